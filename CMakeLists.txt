@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.20)
+project(gaitevo VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GAITEVO_TESTS "Build the test suite" ON)
+option(GAITEVO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GAITEVO_WERROR "Treat warnings as errors" OFF)
+option(GAITEVO_VIEWER "Build the HTML report template (needs node/npm)" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+include(cmake/flags.cmake)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(Boost 1.74 REQUIRED COMPONENTS serialization)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
+
+include(GNUInstallDirs)
+# Where the installed binary finds its data (report template, jobs), relative to bin/.
+set(GAITEVO_DATADIR_REL "../${CMAKE_INSTALL_DATADIR}/gaitevo")
+
+add_subdirectory(src/common)
+add_subdirectory(src/worker)
+add_subdirectory(src/master)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/report/CMakeLists.txt)
+  add_subdirectory(src/report)
+endif()
+add_subdirectory(src/app)
+if(GAITEVO_VIEWER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/CMakeLists.txt)
+  add_subdirectory(viewer)
+endif()
+
+if(GAITEVO_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+install(DIRECTORY jobs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitevo/jobs USE_SOURCE_PERMISSIONS)

@@ -1,0 +1,23 @@
+#pragma once
+// Each subcommand registers itself on the root CLI11 app. A callback returns its exit
+// code through the reference; errors are thrown (errors.hpp) and mapped in main.
+#include <CLI/CLI.hpp>
+
+namespace gaitevo::cli {
+
+// Common options every subcommand that builds a configuration takes.
+struct ConfigOptions {
+  std::string config_path;                 // --config FILE
+  std::vector<std::string> overrides;      // --set section.key=value (repeatable)
+};
+void add_config_options(CLI::App& cmd, ConfigOptions& opts);
+
+void register_eval(CLI::App& app, int& exit_code);     // cmd_eval.cpp
+void register_info(CLI::App& app, int& exit_code);     // cmd_info.cpp
+void register_config(CLI::App& app, int& exit_code);   // cmd_info.cpp
+void register_bench(CLI::App& app, int& exit_code);    // cmd_bench.cpp
+void register_evolve(CLI::App& app, int& exit_code);   // cmd_evolve.cpp (master/worker)
+void register_report(CLI::App& app, int& exit_code);   // cmd_report.cpp
+void register_summary(CLI::App& app, int& exit_code);  // cmd_summary.cpp
+
+}  // namespace gaitevo::cli

@@ -1,0 +1,168 @@
+#pragma once
+// The configuration of an experiment: robot, controller, trial, fitness, GA and run
+// settings. Defaults are the reference configuration of docs/MODEL.md. Every field is a
+// TOML key `section.name`; `gaitevo config --defaults` lists them with unit and range.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace gaitevo {
+
+// Joint range in degrees; the servo and the joint stops keep the angle inside it.
+struct JointRange {
+  double min_deg;  // degrees
+  double max_deg;  // degrees
+};
+
+struct RobotConfig {
+  // Masses of Table 1's bodies (the paper gives none; about 72 kg in all).
+  double torso_mass = 30.0;      // kg
+  double head_mass = 5.0;        // kg
+  double upper_arm_mass = 2.5;   // kg, each
+  double lower_arm_mass = 1.5;   // kg, each
+  double thigh_mass = 8.0;       // kg, each
+  double shank_mass = 4.0;       // kg, each
+  double foot_mass = 2.0;        // kg, each
+  // Dimensions of Table 1.
+  double head_radius = 0.188;    // m
+  double torso_depth = 0.25;     // m, along the walking direction (x)
+  double torso_width = 0.90;     // m, lateral (y)
+  double torso_height = 1.00;    // m
+  double arm_radius = 0.07;      // m, capsule radius of upper and lower arm
+  double arm_length = 0.44;      // m, joint to joint, upper and lower arm each
+  double leg_radius = 0.10;      // m, capsule radius of thigh and shank
+  double thigh_length = 0.70;    // m, hip to knee
+  double shank_length = 0.70;    // m, knee to ankle
+  double foot_length = 0.50;     // m, along x
+  double foot_width = 0.40;      // m, along y
+  double foot_height = 0.10;     // m
+  double hip_spacing = 0.45;     // m, lateral distance between the hip joints
+  double ankle_forward = 0.10;   // m, how far the foot centre lies ahead of the ankle
+  // Joint ranges: hip (ball: flexion, abduction, rotation) and hinges.
+  JointRange hip_flexion{-30.0, 60.0};    // degrees, + swings the leg forward
+  JointRange hip_abduction{-15.0, 25.0};  // degrees, + moves the leg outward
+  JointRange hip_rotation{-20.0, 20.0};   // degrees, + turns the toes outward
+  JointRange knee{0.0, 100.0};            // degrees, + bends the knee (foot back)
+  JointRange ankle{-35.0, 35.0};          // degrees, + lifts the toes
+  JointRange shoulder{-60.0, 60.0};       // degrees, + swings the arm forward
+  JointRange elbow{0.0, 90.0};            // degrees, + bends the elbow forward
+  // Actuators: velocity servos towards the network's target angle.
+  double servo_gain = 8.0;          // 1/s: commanded joint speed = gain x angle error
+  double max_joint_speed = 8.0;     // rad/s, cap on the commanded joint speed
+  double hip_torque = 250.0;        // N m, per hip axis
+  double knee_torque = 150.0;       // N m
+  double ankle_torque = 150.0;      // N m
+  double shoulder_torque = 40.0;    // N m
+  double elbow_torque = 20.0;       // N m
+  double joint_damping = 0.0;       // N m s/rad, passive viscous damping on every joint axis
+  // Contact with the ground.
+  double friction = 1.0;            // Coulomb friction coefficient, feet and ground
+  double contact_erp = 0.2;         // ODE error reduction of the contact, 0..1
+  double contact_cfm = 1e-5;        // ODE constraint force mixing of the contact
+};
+
+struct ControllerConfig {
+  int hidden = 20;                  // hidden (and context) neurons
+  double weight_range = 4.0;        // genes in [0,1] map to weights in [-range, +range]
+  double sigmoid_alpha = 1.0;       // slope a of s(c) = 2/(1+exp(-a c)) - 1
+  double angular_velocity_scale = 5.0;  // rad/s that maps to input 1 (clamped to [-1,1])
+  bool tilt_inputs = false;         // add torso pitch and roll as inputs
+  bool clock_inputs = false;        // add sin and cos of a clock phase as inputs
+  double clock_hz = 1.0;            // Hz, frequency of the clock inputs
+  std::string output_mapping = "range";  // "range": -1..1 -> joint min..max; "rest":
+                                         // 0 -> standing pose, +-1 -> the joint's limits
+};
+
+struct TrialConfig {
+  double duration = 10.0;           // s of simulated time
+  double dt = 0.005;                // s per physics step
+  double control_dt = 0.01;         // s between controller updates (a multiple of dt)
+  int solver_iterations = 30;       // ODE QuickStep iterations
+  double gravity = 9.81;            // m/s^2
+  bool stop_on_fall = true;         // end the trial at the fall (the paper's fitness)
+  double fall_height_fraction = 0.6;  // fallen when the torso centre is below this
+                                      // fraction of its start height
+  bool fall_on_body_contact = true;   // fallen when any body but the feet touches the ground
+  double fall_tilt_deg = 60.0;      // degrees: fallen when the torso tilts further
+  double diverge_speed = 100.0;     // m/s: any body faster than this has diverged
+};
+
+struct FitnessConfig {
+  // "euclidean": the paper's horizontal distance of the centre of mass from its start to
+  // the fall or the end; "forward": only the progress along +x counts (never below 0).
+  std::string measure = "euclidean";
+  double survival_weight = 0.0;     // m per s survived, added to the distance (0 = paper)
+  double fallen_factor = 1.0;       // multiplies the fitness of a robot that fell (1 = paper)
+  double upright_weight = 0.0;      // 0..1: share of the fitness scaled by mean uprightness
+};
+
+struct GaConfig {
+  int population = 100;             // genomes per generation
+  int generations = 200;            // generation limit
+  double elitism = 0.20;            // fraction of the best passed on unchanged
+  double crossover_rate = 0.70;     // probability of single-point crossover per child
+  double mutation_rate = 0.01;      // per-gene mutation probability
+  double mutation_sigma = 0.10;     // standard deviation of the Gaussian perturbation (genes)
+  std::string mutation_bounds = "clamp";  // "clamp" or "reflect" a mutated gene into [0,1]
+  double scaling_c = 2.0;           // linear scaling: the best gets c times the mean weight
+  std::uint64_t seed = 1;           // seed of every random stream of the run
+};
+
+struct RunConfig {
+  int checkpoint_keep = 3;          // newest checkpoints kept in OUT/checkpoints
+  int report_every = 10;            // generations between refreshes of OUT/report.html (0: off)
+};
+
+struct Config {
+  RobotConfig robot;
+  ControllerConfig controller;
+  TrialConfig trial;
+  FitnessConfig fitness;
+  GaConfig ga;
+  RunConfig run;
+};
+
+// One configuration key, for listing, parsing and checking.
+struct KeyInfo {
+  std::string key;         // "section.name"
+  std::string type;        // "float", "int", "bool", "string"
+  std::string unit;        // "kg", "m", "s", "" ...
+  std::string help;        // one line
+  std::string range;       // human-readable valid range
+  bool fitness_relevant;   // changes what a trial computes
+};
+
+// Every key with its metadata, in file order.
+const std::vector<KeyInfo>& config_keys();
+
+// Loads a TOML file over the defaults. Throws ConfigError naming key, value and range.
+Config load_config(const std::string& path);
+// Parses TOML text over `base`.
+Config parse_config(const std::string& toml_text, const std::string& origin,
+                    const Config& base = Config{});
+// Applies one `section.key=value` override, with the same checks.
+void apply_override(Config& cfg, const std::string& assignment);
+// Checks every value against its range and cross-field rules; throws ConfigError.
+void validate(const Config& cfg);
+
+// The full configuration as TOML; parse_config(to_toml(c)) == c, bit for bit.
+std::string to_toml(const Config& cfg);
+// Only the sections that change a trial's outcome (robot, controller, trial, fitness).
+std::string model_toml(const Config& cfg);
+// `gaitevo config --defaults`: every key, default, unit, range and meaning.
+std::string describe_defaults();
+// Keys whose values differ between a and b (fitness-relevant ones only when asked).
+std::vector<std::string> differing_keys(const Config& a, const Config& b,
+                                        bool fitness_relevant_only);
+
+// 64-bit FNV-1a as 16 hex digits: fingerprints of models and topologies.
+std::string fnv1a_hex(const std::string& text);
+// Fingerprint of everything that determines a trial: the model sections and the model
+// code version (kModelVersion).
+std::string model_fingerprint(const Config& cfg);
+
+// Bumped whenever the simulation code changes what a trial computes.
+inline constexpr const char* kModelVersion = "gaitevo-model-1";
+inline constexpr const char* kGaitevoVersion = "0.1.0";
+
+}  // namespace gaitevo

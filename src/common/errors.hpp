@@ -1,0 +1,27 @@
+#pragma once
+// Exceptions for user input and I/O, caught once at the top of main and turned into a
+// message and one of the documented exit codes (README, "Exit codes").
+#include <stdexcept>
+#include <string>
+
+namespace gaitevo {
+
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailure = 1,      // anything else
+  kExitUsage = 2,        // usage or configuration error
+  kExitBadData = 3,      // bad genome, checkpoint or stats file
+  kExitInterrupted = 75  // stopped by a signal after writing a checkpoint; resumable
+};
+
+// A bad command line or configuration value (exit 2).
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// A data file that cannot be used: genome, checkpoint, stats (exit 3).
+struct DataError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace gaitevo

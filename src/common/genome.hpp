@@ -1,0 +1,37 @@
+#pragma once
+// Genome files: a documented JSON text format (docs/FORMATS.md).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "config.hpp"
+
+namespace gaitevo {
+
+using Genes = std::vector<double>;
+
+struct GenomeFile {
+  Genes genes;
+  std::string topology;                 // ElmanTopology::fingerprint()
+  std::string model_fingerprint;        // model_fingerprint(config) when written
+  std::optional<double> fitness;
+  std::optional<int> generation;
+  std::optional<std::uint64_t> seed;
+  std::string gaitevo_version = kGaitevoVersion;
+  std::optional<std::string> config_toml;  // the configuration it was evaluated with
+};
+
+// Writes atomically (temporary file, fsync, rename). Genes read back bit for bit.
+void write_genome_file(const std::string& path, const GenomeFile& g);
+std::string genome_to_json(const GenomeFile& g);
+// Reads and checks structure (genes finite and in [0,1]). Throws DataError naming the problem.
+GenomeFile read_genome_file(const std::string& path);
+GenomeFile genome_from_json(const std::string& text, const std::string& origin);
+// Checks gene count and topology against the expected ones; throws DataError.
+void check_genome_fits(const GenomeFile& g, int gene_count, const std::string& topology,
+                       const std::string& origin);
+
+// Uniform random genes in [0,1] from a seed (Boost.Random, portable).
+Genes random_genes(int count, std::uint64_t seed);
+
+}  // namespace gaitevo

@@ -1,0 +1,62 @@
+#pragma once
+// The paper's humanoid (Table 1): 12 bodies, 11 joints, assembled as chains from the feet.
+// RobotSpec is a plain description; trial.cpp builds it in an ODE world.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "config.hpp"
+
+namespace gaitevo {
+
+enum class Shape { Box, Capsule, Sphere };
+enum class JointType { Fixed, Hinge, Ball };
+
+struct BodySpec {
+  std::string name;
+  Shape shape;
+  std::array<double, 3> size;  // box: x y z extents; capsule: radius, cylinder length, 0;
+                               // sphere: radius, 0, 0 (m). Capsules lie along z.
+  std::array<double, 3> pos;   // centre at the start, m (x forward, y left, z up)
+  double mass;                 // kg
+  bool is_foot;
+};
+
+struct JointSpec {
+  std::string name;
+  JointType type;
+  int parent;                   // body index (closer to the torso)
+  int child;                    // body index
+  std::array<double, 3> anchor; // m, world frame at the start
+  std::array<double, 3> axis;   // hinge axis (world frame) such that + is the named motion
+  int first_axis;               // index of this joint's first actuated axis (-1 for fixed)
+};
+
+// One actuated degree of freedom: a hinge, or one axis of a ball joint's AMotor.
+struct AxisSpec {
+  std::string name;        // e.g. "l_knee", "r_hip_flexion"
+  int joint;               // joint index
+  int dof;                 // 0 for hinges; 0 flexion, 1 rotation, 2 abduction for balls
+  double min_rad, max_rad; // range
+  double rest_rad;         // standing pose (0: straight)
+  double max_torque;       // N m
+  double sign;             // +1, or -1 where the right side mirrors the left
+};
+
+struct RobotSpec {
+  std::vector<BodySpec> bodies;
+  std::vector<JointSpec> joints;
+  std::vector<AxisSpec> axes;   // network outputs, in this order
+  int torso = -1, head = -1, left_foot = -1, right_foot = -1;
+  std::vector<std::string> input_names;  // network inputs, in order
+  RobotConfig robot;
+  ControllerConfig controller;
+};
+
+// Builds the description from the configuration (pure; no ODE calls).
+RobotSpec make_robot_spec(const Config& cfg);
+
+// Total mass, kg.
+double total_mass(const RobotSpec& spec);
+
+}  // namespace gaitevo

@@ -1,0 +1,5 @@
+# Worker ranks: the evaluation loop.
+file(GLOB GAITEVO_WORKER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(gaitevo_worker STATIC ${GAITEVO_WORKER_SOURCES})
+target_include_directories(gaitevo_worker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gaitevo_worker PUBLIC gaitevo_common MPI::MPI_CXX gaitevo_flags)

@@ -1,0 +1,22 @@
+# One GoogleTest target per module, registered with gaitevo_add_test.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# gaitevo_add_test(NAME SOURCES... [LIBS libs...])
+function(gaitevo_add_test name)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} gaitevo_common GTest::gtest_main gaitevo_flags)
+  target_compile_definitions(${name} PRIVATE
+    GAITEVO_BIN="$<TARGET_FILE:gaitevo>"
+    GAITEVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name} gaitevo)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+file(GLOB GAITEVO_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir IN LISTS GAITEVO_TEST_DIRS)
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
