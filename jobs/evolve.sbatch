@@ -1,0 +1,164 @@
+#!/usr/bin/env bash
+# One evolution run as a Slurm job that survives time limits and preemption.
+#
+#   sbatch [sbatch options] jobs/evolve.sbatch CONFIG OUTDIR [gaitevo evolve flags...]
+#
+# Runs `mpirun -np $SLURM_NTASKS gaitevo evolve --config CONFIG --out OUTDIR --resume ...`.
+# Every start passes --resume: an OUTDIR with a checkpoint continues from it, an empty or
+# new OUTDIR starts fresh, a finished run exits at once (add --generations N to extend it),
+# and an OUTDIR holding a run with another configuration is refused by gaitevo.
+# Before the time limit Slurm sends USR1 to this script (--signal below); the script
+# forwards it to mpirun, the run writes its checkpoint and exits 75, and the script requeues
+# the job (same job id, same log) to carry on. See docs/SLURM.md.
+#
+# Signals, for `scancel --batch --signal=SIG JOB`:
+#   USR1  checkpoint, stop and requeue (what the time-limit warning does)
+#   USR2  checkpoint and stop without requeueing (resubmit the same command to continue)
+# A plain `scancel JOB` ends the job for good; the last per-generation checkpoint stays.
+#
+# Environment: GAITEVO (executable; default <repo>/build/bin/gaitevo), GAITEVO_ROOT (the
+# repository; default: found from this script's submitted path), GAITEVO_MPIRUN (default
+# mpirun), GAITEVO_MPIRUN_ARGS (extra mpirun arguments, split on spaces),
+# GAITEVO_MAX_RESTARTS (requeue at most this many times; default 50).
+#
+# Exit: 0 run finished; the run's code when it failed (2 config error, 3 bad data,
+# 1 other); 75 stopped at a checkpoint and not requeued.
+#
+# What to change for your cluster: partition, account, tasks, time and memory below (or
+# pass them to sbatch, which overrides these lines).
+#SBATCH --job-name=gaitevo
+#SBATCH --ntasks=2
+#SBATCH --cpus-per-task=1
+#SBATCH --time=04:00:00
+#SBATCH --signal=B:USR1@300
+#SBATCH --requeue
+#SBATCH --open-mode=append
+#SBATCH --output=gaitevo-%j.out
+##SBATCH --partition=compute
+##SBATCH --account=myproject
+##SBATCH --mem-per-cpu=1G
+set -uo pipefail
+
+note() { echo "evolve.sbatch: [$(date '+%F %T')] $*"; }
+die() { note "error: $1"; exit "${2:-1}"; }
+
+[ $# -ge 2 ] || die "usage: sbatch [sbatch options] jobs/evolve.sbatch CONFIG OUTDIR [evolve flags...]" 2
+submitted_args="$*"
+config="$1" out="$2"
+shift 2
+flags=()
+for a in "$@"; do
+  [ "$a" = --resume ] || flags+=("$a")  # always passed below
+done
+
+# The repository: Slurm runs a copy of this script, so its own path says nothing; the
+# job record's Command is the submitted path followed by the arguments.
+find_root() {
+  if [ -n "${GAITEVO_ROOT:-}" ]; then
+    echo "$GAITEVO_ROOT"
+    return
+  fi
+  local script="" command
+  if [ -n "${SLURM_JOB_ID:-}" ]; then
+    command="$(scontrol show job "$SLURM_JOB_ID" 2>/dev/null | sed -n 's/^ *Command=//p' | head -n 1)"
+    script="${command%" $submitted_args"}"
+    if [ ! -f "$script" ] && [ -f "${SLURM_SUBMIT_DIR:-}/jobs/evolve.sbatch" ]; then
+      script="$SLURM_SUBMIT_DIR/jobs/evolve.sbatch"
+    fi
+  fi
+  [ -f "$script" ] || script="${BASH_SOURCE[0]}"
+  (cd "$(dirname "$script")/.." 2>/dev/null && pwd)
+}
+root="$(find_root)"
+bin="${GAITEVO:-$root/build/bin/gaitevo}"
+[ -x "$bin" ] || die "gaitevo executable not found at $bin (build the repository, or set GAITEVO)"
+mpirun="${GAITEVO_MPIRUN:-mpirun}"
+read -r -a mpirun_args <<<"${GAITEVO_MPIRUN_ARGS:-}"
+ntasks="${SLURM_NTASKS:-1}"
+restarts="${SLURM_RESTART_COUNT:-0}"
+max_restarts="${GAITEVO_MAX_RESTARTS:-50}"
+job="${SLURM_JOB_ID:-none}"
+[ -n "${SLURM_ARRAY_JOB_ID:-}" ] && job="$job (array ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID})"
+if [ "$(id -u)" = 0 ]; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+fi
+
+# Generations recorded so far: a start that adds none must not requeue itself forever.
+generations_done() {
+  local n=0
+  [ -f "$out/stats.csv" ] && n=$(($(wc -l <"$out/stats.csv") - 1))
+  echo $((n < 0 ? 0 : n))
+}
+
+cmd=("$mpirun" -np "$ntasks" "${mpirun_args[@]}" "$bin" evolve --config "$config" --out "$out"
+  --resume "${flags[@]}")
+done_before="$(generations_done)"
+if [ "$restarts" -gt 0 ]; then
+  note "job $job restart $restarts on $(hostname -s): resuming $out ($done_before generations done)"
+else
+  note "job $job start on $(hostname -s): $out ($done_before generations done)"
+fi
+note "running: ${cmd[*]}"
+
+# The signal may come at any moment, mpirun running or not yet.
+pid=""
+stop_signal=""  # the signal that asked for a stop: USR1 (requeue), USR2 or TERM (no requeue)
+# shellcheck disable=SC2317  # called from the traps below
+forward() {
+  if [ -n "$stop_signal" ]; then
+    # A second signal to mpirun would make the run exit without its checkpoint.
+    if [ "$stop_signal" = USR1 ] && [ "$1" != USR1 ]; then
+      stop_signal="$1"
+      note "got SIG$1: the job will not be requeued"
+    fi
+    return 0
+  fi
+  stop_signal="$1"
+  note "got SIG$1: asking the run to checkpoint and stop"
+  [ -n "$pid" ] && kill -USR1 "$pid" 2>/dev/null
+  return 0
+}
+trap 'forward USR1' USR1
+trap 'forward USR2' USR2
+trap 'forward TERM' TERM
+
+"${cmd[@]}" &
+pid=$!
+[ -n "$stop_signal" ] && kill -USR1 "$pid" 2>/dev/null
+# wait returns early whenever a trap runs; wait again until mpirun itself has ended.
+while :; do
+  wait "$pid"
+  rc=$?
+  kill -0 "$pid" 2>/dev/null || break
+done
+done_after="$(generations_done)"
+
+if [ "$rc" -eq 0 ]; then
+  note "run finished ($done_after generations): $out"
+  exit 0
+fi
+case "$rc" in
+  2 | 3) die "the run failed (exit $rc: $([ "$rc" = 2 ] && echo configuration error || echo bad data)); not requeued" "$rc" ;;
+esac
+# 75 is the run's own checkpoint-and-stop; after a USR1 any other ending is one too,
+# since the last per-generation checkpoint stays valid whatever killed the ranks.
+if [ "$rc" -ne 75 ] && [ "$stop_signal" != USR1 ]; then
+  die "the run failed (exit $rc); not requeued" "$rc"
+fi
+note "the run stopped at a checkpoint (exit $rc, $done_after generations done)"
+if [ "$stop_signal" != USR1 ]; then
+  die "stopped on SIG${stop_signal:-?}; not requeued (submit the same command again to continue)" 75
+fi
+if [ -z "${SLURM_JOB_ID:-}" ]; then
+  die "not in a Slurm job; run the same command again to continue" 75
+fi
+if [ "$done_after" -le "$done_before" ]; then
+  die "no generation completed in this allocation; not requeued (is --time long enough for the --signal lead time plus a generation?)" 75
+fi
+if [ "$restarts" -ge "$max_restarts" ]; then
+  die "already restarted $restarts times (GAITEVO_MAX_RESTARTS); not requeued" 75
+fi
+note "requeueing job $SLURM_JOB_ID (restart $((restarts + 1)))"
+trap '' TERM  # the requeue ends this script
+scontrol requeue "$SLURM_JOB_ID" || die "scontrol requeue failed; submit the same command again to continue" 75
+exit 0
