@@ -1,0 +1,113 @@
+// gaitevo evolve: the GA on rank 0, workers on the other ranks (or everything in-process
+// without mpirun). Only the role is decided here; src/master and src/worker do the work.
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "commands.hpp"
+#include "config.hpp"
+#include "errors.hpp"
+#include "evaluator.hpp"
+#include "evolve.hpp"
+#include "mpi_session.hpp"
+#include "scheduler.hpp"
+#include "scheduler_bench.hpp"
+#include "signals.hpp"
+#include "worker.hpp"
+
+namespace gaitevo::cli {
+namespace {
+
+struct EvolveOptions {
+  ConfigOptions config;
+  std::string out;
+  std::optional<int> generations;
+  std::optional<int> population;
+  std::optional<std::uint64_t> seed;
+  bool resume = false;
+};
+
+// Defaults, the --config file, every --set, then --generations/--population/--seed; checked.
+EvolveRequest make_request(const EvolveOptions& o) {
+  EvolveRequest req;
+  req.out_dir = o.out;
+  req.resume = o.resume;
+  req.generations = o.generations;
+  req.config_given = !o.config.config_path.empty() || !o.config.overrides.empty() ||
+                     o.population.has_value() || o.seed.has_value();
+  Config cfg = o.config.config_path.empty() ? Config{} : load_config(o.config.config_path);
+  for (const std::string& s : o.config.overrides) apply_override(cfg, s);
+  if (o.generations) cfg.ga.generations = *o.generations;
+  if (o.population) cfg.ga.population = *o.population;
+  if (o.seed) cfg.ga.seed = *o.seed;
+  validate(cfg);
+  req.config = cfg;
+  return req;
+}
+
+int evolve_in_process(const EvolveOptions& o) {
+  install_stop_handlers(true);
+  EvolveRun run(make_request(o));
+  if (run.nothing_to_do()) return kExitOk;
+  InProcessEvaluator evaluator(run.config(), &stop_requested);
+  return run.run(evaluator, &stop_requested);
+}
+
+int evolve_mpi(const EvolveOptions& o) {
+  mpi::Session session;
+  if (session.rank() != 0) {
+    try {
+      return run_worker(session.comm());
+    } catch (const std::exception& e) {
+      // Never MPI_Finalize here: the master would wait for this rank forever.
+      std::cerr << "gaitevo: worker rank " << session.rank() << " failed: " << e.what() << "\n";
+      session.abort(kExitFailure);
+    }
+  }
+  // SIGTERM and SIGINT make mpirun kill every rank within a second; SIGUSR1 is the
+  // graceful stop it forwards.
+  install_stop_handlers(false);
+  try {
+    int code = kExitOk;
+    {
+      EvolveRun run(make_request(o));
+      if (!run.nothing_to_do()) {
+        MpiEvaluator evaluator(session.comm(), run.config(), &stop_requested);
+        code = run.run(evaluator, &stop_requested);
+      }
+    }
+    stop_workers(session.comm());
+    return code;
+  } catch (...) {
+    // Refusals and errors: release the workers so that every rank ends, then report.
+    stop_workers(session.comm());
+    throw;
+  }
+}
+
+}  // namespace
+
+void register_evolve(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<EvolveOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "evolve", "Evolve a gait: the GA on rank 0, trials on every rank (mpirun -np K), or in-process");
+  add_config_options(*cmd, o->config);
+  cmd->add_option("--out", o->out, "run folder (created; see docs/EVOLVE.md)")->required();
+  cmd->add_option("--generations", o->generations, "generation limit (ga.generations)")
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--population", o->population, "genomes per generation (ga.population)")
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--seed", o->seed, "seed of every random stream (ga.seed)");
+  cmd->add_flag("--resume", o->resume,
+                "continue the run in --out from its newest valid checkpoint (a fresh start when "
+                "there is none yet)");
+  cmd->callback([o, &exit_code] {
+    exit_code = mpi::launched_by_mpi() ? evolve_mpi(*o) : evolve_in_process(*o);
+  });
+}
+
+int run_scheduler_bench(const Config& cfg, int generations) {
+  return scheduler_bench(cfg, generations);
+}
+
+}  // namespace gaitevo::cli

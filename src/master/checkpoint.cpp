@@ -1,0 +1,230 @@
+#include "checkpoint.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+
+#include <boost/archive/binary_iarchive.hpp>
+#include <boost/archive/binary_oarchive.hpp>
+#include <boost/serialization/string.hpp>
+#include <boost/serialization/vector.hpp>
+
+#include "errors.hpp"
+#include "fsutil.hpp"
+
+namespace gaitevo {
+namespace {
+
+constexpr char kMagic[8] = {'G', 'E', 'V', 'O', 'C', 'K', 'P', 'T'};
+
+std::uint64_t fnv1a64(std::uint64_t h, std::string_view data) {
+  for (unsigned char ch : data) {
+    h ^= ch;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+constexpr std::uint64_t kFnvOffset = 0xcbf29ce484222325ULL;
+
+void put_u32(std::string& s, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+}
+void put_u64(std::string& s, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+}
+std::uint64_t get_le(std::string_view s, std::size_t at, int bytes) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < bytes; ++i) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(s[at + i])) << (8 * i);
+  return v;
+}
+
+// One function for both directions: Boost archives define operator& for saving and loading.
+template <class Ar>
+void io(Ar& ar, TrialResult& r) {
+  std::vector<double> v;
+  if constexpr (Ar::is_saving::value) {
+    const auto p = pack(r);
+    v.assign(p.begin(), p.end());
+  }
+  ar & v;
+  if constexpr (Ar::is_loading::value) {
+    if (v.size() != kPackedResultSize) throw DataError("trial result of wrong size");
+    std::array<double, kPackedResultSize> p{};
+    std::copy(v.begin(), v.end(), p.begin());
+    r = unpack(p);
+  }
+}
+
+template <class Ar>
+void io(Ar& ar, GenerationStats& s) {
+  ar & s.generation & s.best_fitness & s.mean_fitness & s.std_fitness & s.best_distance_m &
+      s.best_speed_mps & s.evaluations & s.fell_fraction & s.diverged & s.evaluations_total &
+      s.best_index & s.mean_distance_m & s.champion_fitness & s.champion_generation & s.best_gait;
+}
+
+template <class Ar, class T>
+void io_vector(Ar& ar, std::vector<T>& v) {
+  std::uint64_t n = v.size();
+  ar & n;
+  if constexpr (Ar::is_loading::value) {
+    if (n > (1u << 24)) throw DataError("implausible element count");
+    v.resize(n);
+  }
+  for (T& x : v) io(ar, x);
+}
+
+template <class Ar>
+void io(Ar& ar, Checkpoint& c) {
+  ar & c.config_toml & c.model_fingerprint & c.topology & c.gene_count;
+  GaState& s = c.state;
+  ar & s.generation & s.population & s.engine & s.evaluations_total;
+  io_vector(ar, s.results);
+  io_vector(ar, s.history);
+  ar & s.champion.genes & s.champion.generation & s.champion.index;
+  io(ar, s.champion.result);
+}
+
+void check_consistent(const Checkpoint& c) {
+  const GaState& s = c.state;
+  if (s.generation < 1) throw DataError("generation " + std::to_string(s.generation) + " is not positive");
+  if (s.population.empty()) throw DataError("empty population");
+  if (s.results.size() != s.population.size()) throw DataError("result count differs from population size");
+  if (static_cast<int>(s.history.size()) != s.generation) throw DataError("statistics history length differs from generation");
+  for (const Genes& g : s.population) {
+    if (static_cast<int>(g.size()) != c.gene_count) throw DataError("a genome has the wrong gene count");
+  }
+  if (s.champion.generation < 1 || static_cast<int>(s.champion.genes.size()) != c.gene_count) {
+    throw DataError("champion missing or of the wrong size");
+  }
+}
+
+}  // namespace
+
+std::string encode_checkpoint(const Checkpoint& c) {
+  std::ostringstream os(std::ios::binary);
+  {
+    boost::archive::binary_oarchive oa(os);
+    io(oa, const_cast<Checkpoint&>(c));  // saving does not modify
+  }
+  const std::string payload = os.str();
+  std::string out(kMagic, sizeof kMagic);
+  put_u32(out, kCheckpointFormat);
+  put_u32(out, static_cast<std::uint32_t>(kCheckpointHeaderSize));
+  put_u64(out, payload.size());
+  const std::uint64_t sum = fnv1a64(fnv1a64(kFnvOffset, out), payload);
+  put_u64(out, sum);
+  out += payload;
+  return out;
+}
+
+Checkpoint decode_checkpoint(std::string_view bytes, const std::string& origin) {
+  auto fail = [&](const std::string& why) { return DataError(origin + ": " + why); };
+  if (bytes.size() < kCheckpointHeaderSize) throw fail("too short for a checkpoint header");
+  if (std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) throw fail("not a gaitevo checkpoint (bad magic)");
+  const auto version = static_cast<std::uint32_t>(get_le(bytes, 8, 4));
+  if (version != kCheckpointFormat) {
+    throw fail("checkpoint format " + std::to_string(version) + ", this gaitevo reads format " +
+               std::to_string(kCheckpointFormat));
+  }
+  if (get_le(bytes, 12, 4) != kCheckpointHeaderSize) throw fail("bad header size");
+  const std::uint64_t length = get_le(bytes, 16, 8);
+  if (length != bytes.size() - kCheckpointHeaderSize) {
+    throw fail("payload length " + std::to_string(length) + " but " +
+               std::to_string(bytes.size() - kCheckpointHeaderSize) + " bytes follow the header (truncated?)");
+  }
+  const std::string_view payload = bytes.substr(kCheckpointHeaderSize);
+  const std::uint64_t sum = fnv1a64(fnv1a64(kFnvOffset, bytes.substr(0, 24)), payload);
+  if (sum != get_le(bytes, 24, 8)) throw fail("checksum mismatch (corrupt file)");
+  Checkpoint c;
+  try {
+    std::istringstream is(std::string(payload), std::ios::binary);
+    boost::archive::binary_iarchive ia(is);
+    io(ia, c);
+  } catch (const DataError& e) {
+    throw fail(e.what());
+  } catch (const std::exception& e) {
+    throw fail(std::string("payload does not deserialise: ") + e.what());
+  }
+  try {
+    check_consistent(c);
+  } catch (const DataError& e) {
+    throw fail(e.what());
+  }
+  return c;
+}
+
+std::string checkpoint_file_name(int generation) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "gen-%06d.ckpt", generation);
+  return buf;
+}
+
+std::vector<std::pair<int, std::string>> list_checkpoints(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::vector<std::pair<int, std::string>> out;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return out;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    int gen = 0;
+    char tail[8] = {0};
+    if (name.size() == 15 && std::sscanf(name.c_str(), "gen-%6d.%4s", &gen, tail) == 2 &&
+        std::string(tail) == "ckpt" && checkpoint_file_name(gen) == name) {
+      out.emplace_back(gen, entry.path().string());
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string save_checkpoint(const std::string& dir, const Checkpoint& c, int keep) {
+  namespace fs = std::filesystem;
+  const std::string path = (fs::path(dir) / checkpoint_file_name(c.state.generation)).string();
+  write_file_atomic(path, encode_checkpoint(c));
+  auto all = list_checkpoints(dir);
+  std::vector<std::string> doomed;
+  for (const auto& [gen, p] : all) {
+    if (gen > c.state.generation) doomed.push_back(p);
+  }
+  std::erase_if(all, [&](const auto& e) { return e.first > c.state.generation; });
+  const std::size_t k = static_cast<std::size_t>(std::max(keep, 1));
+  for (std::size_t i = 0; i + k < all.size(); ++i) doomed.push_back(all[i].second);
+  for (const std::string& p : doomed) {
+    std::error_code ec;
+    fs::remove(p, ec);  // a leftover file is harmless; never fail the run for it
+  }
+  return path;
+}
+
+std::optional<LoadedCheckpoint> load_latest_checkpoint(const std::string& dir) {
+  const auto all = list_checkpoints(dir);
+  if (all.empty()) return std::nullopt;
+  LoadedCheckpoint out;
+  for (auto it = all.rbegin(); it != all.rend(); ++it) {
+    try {
+      std::string bytes;
+      try {
+        bytes = read_file(it->second);
+      } catch (const std::exception& e) {
+        throw DataError(it->second + ": " + e.what());
+      }
+      out.checkpoint = decode_checkpoint(bytes, it->second);
+      if (out.checkpoint.state.generation != it->first) {
+        throw DataError(it->second + ": holds generation " +
+                        std::to_string(out.checkpoint.state.generation) + ", not " +
+                        std::to_string(it->first));
+      }
+      out.path = it->second;
+      return out;
+    } catch (const DataError& e) {
+      out.rejected.push_back(e.what());
+    }
+  }
+  std::string msg = "no valid checkpoint in " + dir + ":";
+  for (const std::string& r : out.rejected) msg += "\n  " + r;
+  throw DataError(msg);
+}
+
+}  // namespace gaitevo

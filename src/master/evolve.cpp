@@ -1,0 +1,283 @@
+#include "evolve.hpp"
+
+#include <chrono>
+#include <csignal>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "elman.hpp"
+#include "errors.hpp"
+#include "fsutil.hpp"
+#include "report_hook.hpp"
+#include "robot.hpp"
+#include "signals.hpp"
+
+namespace gaitevo {
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string hms(double s) {
+  if (!std::isfinite(s) || s < 0) s = 0;
+  const long t = std::lround(s);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  return buf;
+}
+
+std::string signal_name(int s) {
+  switch (s) {
+    case SIGUSR1: return "SIGUSR1";
+    case SIGUSR2: return "SIGUSR2";
+    case SIGTERM: return "SIGTERM";
+    case SIGINT: return "SIGINT";
+    default: return "signal " + std::to_string(s);
+  }
+}
+
+// Refuses a resume whose configuration differs from the run's, except a larger
+// generation limit.
+void check_same_run(const Config& run_cfg, const Config& want, const std::string& dir,
+                    const std::string& origin) {
+  std::vector<std::string> diffs;
+  for (const std::string& k : differing_keys(want, run_cfg, false)) {
+    if (k != "ga.generations") diffs.push_back(k);
+  }
+  if (!diffs.empty()) {
+    std::string msg = "cannot resume " + dir + " with a different configuration (" + origin +
+                      "); only a larger ga.generations may change. Differences:";
+    for (const std::string& k : diffs) {
+      msg += "\n  " + k + ": the run has " + config_value_text(run_cfg, k) + ", the request has " +
+             config_value_text(want, k);
+    }
+    msg += "\nResume with the run's own configuration (omit --config/--set/--population/--seed "
+           "to use it), or start a new run in another --out folder.";
+    throw ConfigError(msg);
+  }
+}
+
+}  // namespace
+
+std::string config_value_text(const Config& cfg, const std::string& key) {
+  try {
+    toml::table t = toml::parse(to_toml(cfg));
+    toml::node_view<toml::node> v = t.at_path(key);
+    if (!v) return "(unset)";
+    std::ostringstream os;
+    os << v;
+    return os.str();
+  } catch (const std::exception&) {
+    return "(?)";
+  }
+}
+
+EvolveRun::EvolveRun(const EvolveRequest& req) : dir_(req.out_dir) {
+  // 1 - The folder: refuse another run's folder, create it, take the lock.
+  std::error_code ec;
+  const bool exists = fs::exists(dir_, ec);
+  if (exists && !fs::is_directory(dir_, ec)) {
+    throw ConfigError("--out " + dir_ + " exists and is not a folder");
+  }
+  if (exists && !req.resume && holds_run(dir_)) {
+    throw ConfigError("output folder " + dir_ +
+                      " already holds a run; nothing was changed. Continue it with --resume, or "
+                      "choose another --out folder");
+  }
+  fs::create_directories(dir_, ec);
+  if (ec) throw ConfigError("cannot create output folder " + dir_ + ": " + ec.message());
+  lock_ = std::make_unique<RunLock>(dir_);
+
+  // 2 - What to run: the request, or the run found in DIR.
+  cfg_ = req.config;
+  if (req.resume) {
+    const std::string ckdir = (fs::path(dir_) / "checkpoints").string();
+    std::optional<LoadedCheckpoint> loaded = load_latest_checkpoint(ckdir);  // throws if all invalid
+    if (loaded) {
+      for (const std::string& r : loaded->rejected) {
+        std::cerr << "gaitevo: warning: skipping invalid checkpoint: " << r << "\n";
+      }
+      Checkpoint& ck = loaded->checkpoint;
+      const Config run_cfg = parse_config(ck.config_toml, loaded->path);
+      if (ck.model_fingerprint != model_fingerprint(run_cfg)) {
+        throw DataError(loaded->path + ": written by a gaitevo whose model differs from this one (" +
+                        ck.model_fingerprint + " vs " + model_fingerprint(run_cfg) +
+                        "); its genomes would not replay. Start a new run.");
+      }
+      Config want = run_cfg;
+      if (req.config_given) {
+        want = req.config;
+        check_same_run(run_cfg, want, dir_, "--config/--set/--population/--seed");
+      } else if (req.generations) {
+        want.ga.generations = *req.generations;
+      }
+      const int done = ck.state.generation;
+      const int limit = run_cfg.ga.generations;
+      if (done >= limit && want.ga.generations <= done) {
+        nothing_to_do_ = true;
+        std::cerr << "gaitevo: " << dir_ << " holds a finished run (" << done
+                  << " generations); nothing to do. Pass a larger --generations to extend it.\n";
+      } else if (want.ga.generations < limit) {
+        throw ConfigError("cannot resume " + dir_ + " with a smaller generation limit (" +
+                          std::to_string(want.ga.generations) + ") than the run's (" +
+                          std::to_string(limit) + "); only a larger one may be given");
+      }
+      validate(want);
+      cfg_ = want;
+      start_ = std::move(ck.state);
+      if (!nothing_to_do_) {
+        std::cerr << "gaitevo: resuming " << dir_ << " after generation " << done << " from "
+                  << loaded->path << "\n";
+      }
+    } else {
+      // No checkpoint yet: start afresh, with the configuration the folder holds if any.
+      const fs::path run_toml = fs::path(dir_) / "run.toml";
+      if (fs::exists(run_toml, ec)) {
+        const Config run_cfg = load_config(run_toml.string());
+        if (req.config_given) {
+          check_same_run(run_cfg, req.config, dir_, "--config/--set/--population/--seed");
+        } else {
+          cfg_ = run_cfg;
+          if (req.generations) cfg_.ga.generations = *req.generations;
+          validate(cfg_);
+        }
+      }
+      std::cerr << "gaitevo: no checkpoint in " << dir_ << " yet: starting the run from generation 1\n";
+    }
+  }
+  cfg_toml_ = to_toml(cfg_);
+  const ElmanTopology topo = topology_for(make_robot_spec(cfg_));
+  gene_count_ = topo.gene_count();
+  topology_ = topo.fingerprint();
+  model_fp_ = model_fingerprint(cfg_);
+}
+
+EvolveRun::~EvolveRun() = default;
+
+GenomeFile EvolveRun::genome_file(const Genes& genes, const TrialResult& r, int generation) const {
+  GenomeFile g;
+  g.genes = genes;
+  g.topology = topology_;
+  g.model_fingerprint = model_fp_;
+  g.fitness = r.fitness;
+  g.generation = generation;
+  g.seed = cfg_.ga.seed;
+  g.config_toml = cfg_toml_;
+  return g;
+}
+
+void EvolveRun::prepare_files() {
+  fs::create_directories(fs::path(dir_) / "best");
+  fs::create_directories(fs::path(dir_) / "checkpoints");
+  write_file_atomic((fs::path(dir_) / "run.toml").string(), cfg_toml_);
+  const std::string timing_path = (fs::path(dir_) / "timing.csv").string();
+  if (start_) {
+    // Bring the folder back to the checkpoint's generation: whatever a killed run wrote
+    // after it is rewritten identically when that generation runs again.
+    const GaState& st = *start_;
+    write_file_atomic((fs::path(dir_) / "stats.csv").string(), stats_csv(st.history));
+    write_genome_file((fs::path(dir_) / "champion.genome").string(),
+                      genome_file(st.champion.genes, st.champion.result, st.champion.generation));
+    std::string old;
+    try {
+      old = read_file(timing_path);
+    } catch (const std::exception&) {
+    }
+    timing_ = timing_csv_truncate(old, st.generation);
+  } else {
+    write_file_atomic((fs::path(dir_) / "stats.csv").string(), stats_csv_header());
+    timing_ = timing_csv_header();
+  }
+  write_file_atomic(timing_path, timing_);
+}
+
+void EvolveRun::write_generation(const GaState& st, double wall_s, const std::vector<long>& per_rank) {
+  const GenerationStats& s = st.history.back();
+  const fs::path d(dir_);
+  // Hall of fame, champion and statistics first, the checkpoint last: a checkpoint of
+  // generation g implies every file of generation g is on disk.
+  write_genome_file((d / "best" / best_file_name(s.generation)).string(),
+                    genome_file(st.population[static_cast<std::size_t>(s.best_index)],
+                                st.results[static_cast<std::size_t>(s.best_index)], s.generation));
+  write_genome_file((d / "champion.genome").string(),
+                    genome_file(st.champion.genes, st.champion.result, st.champion.generation));
+  write_file_atomic((d / "stats.csv").string(), stats_csv(st.history));
+  const auto t0 = Clock::now();
+  Checkpoint ck;
+  ck.config_toml = cfg_toml_;
+  ck.model_fingerprint = model_fp_;
+  ck.topology = topology_;
+  ck.gene_count = gene_count_;
+  ck.state = st;
+  save_checkpoint((d / "checkpoints").string(), ck, cfg_.run.checkpoint_keep);
+  const double ck_s = seconds_since(t0);
+  timing_ += timing_csv_row(s.generation, wall_s, s.evaluations, ck_s, per_rank);
+  write_file_atomic((d / "timing.csv").string(), timing_);
+}
+
+int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
+  if (nothing_to_do_) return kExitOk;
+  prepare_files();
+  GeneticAlgorithm ga = start_ ? GeneticAlgorithm(cfg_.ga, gene_count_, *start_)
+                               : GeneticAlgorithm(cfg_.ga, gene_count_);
+  start_.reset();
+  const int limit = cfg_.ga.generations;
+  const int first = ga.generation();
+  const auto session_start = Clock::now();
+  auto interrupted = [&] {
+    std::cerr << "gaitevo: stopped by " << signal_name(stop_signal()) << " after generation "
+              << ga.generation() << "/" << limit;
+    if (ga.generation() > 0) {
+      std::cerr << " (checkpoint " << (fs::path(dir_) / "checkpoints" / checkpoint_file_name(ga.generation())).string() << ")";
+    }
+    std::cerr << "; continue with: gaitevo evolve --out " << dir_ << " --resume\n";
+    return kExitInterrupted;
+  };
+  bool reported_last = false;
+  while (ga.generation() < limit) {
+    if (stop && stop()) return interrupted();
+    const auto t0 = Clock::now();
+    try {
+      ga.step(evaluator);
+    } catch (const EvaluationInterrupted&) {
+      return interrupted();
+    }
+    const double wall = seconds_since(t0);
+    const GaState& st = ga.state();
+    const GenerationStats& s = st.history.back();
+    write_generation(st, wall, evaluator.last_counts());
+    // Progress: generation, fitness, speed, throughput, time left.
+    const double elapsed = seconds_since(session_start);
+    const int done_here = ga.generation() - first;
+    const double eta = elapsed / done_here * (limit - ga.generation());
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "gaitevo: generation %d/%d  best %.4f  mean %.4f  best speed %.3f m/s  %.1f evals/s  eta %s\n",
+                  s.generation, limit, s.best_fitness, s.mean_fitness, s.best_speed_mps,
+                  wall > 0 ? s.evaluations / wall : 0.0, hms(eta).c_str());
+    std::cerr << line << std::flush;
+    reported_last = false;
+    if (cfg_.run.report_every > 0 && s.generation % cfg_.run.report_every == 0) {
+      call_report_hook(dir_);
+      reported_last = true;
+    }
+  }
+  if (!reported_last) call_report_hook(dir_);
+  const Champion& c = ga.state().champion;
+  std::cerr << "gaitevo: evolve finished: " << limit << " generations; champion fitness "
+            << fmt_double(c.result.fitness) << " (generation " << c.generation << ") in "
+            << (fs::path(dir_) / "champion.genome").string() << "\n";
+  return kExitOk;
+}
+
+}  // namespace gaitevo

@@ -1,0 +1,60 @@
+#pragma once
+// `gaitevo evolve` on rank 0: the run folder, resume decisions, the generation loop and its
+// outputs (docs/EVOLVE.md). Transport-free: the evaluator brings the trials.
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "checkpoint.hpp"
+#include "evaluator.hpp"
+#include "ga.hpp"
+#include "run_folder.hpp"
+
+namespace gaitevo {
+
+struct EvolveRequest {
+  std::string out_dir;              // --out DIR
+  bool resume = false;              // --resume
+  Config config;                    // defaults, --config, --set, then the flags below; validated
+  bool config_given = false;        // any of --config, --set, --population, --seed was given
+  std::optional<int> generations;   // --generations N (already applied to `config`)
+};
+
+class EvolveRun {
+ public:
+  // Looks at DIR and decides: a fresh run, a resumed one, or nothing to do (a finished run
+  // resumed without a larger --generations). Takes DIR's lock. Refusals throw ConfigError
+  // (exit 2) or DataError (exit 3) before anything in DIR is written.
+  explicit EvolveRun(const EvolveRequest& request);
+  ~EvolveRun();
+
+  const Config& config() const { return cfg_; }
+  bool nothing_to_do() const { return nothing_to_do_; }
+  int start_generation() const { return start_ ? start_->generation : 0; }
+
+  // Writes run.toml, then runs generations up to ga.generations, writing every output after
+  // each. Returns kExitOk when the limit is reached, kExitInterrupted when `stop` asked
+  // (the newest checkpoint then holds the last complete generation).
+  int run(Evaluator& evaluator, const StopPredicate& stop);
+
+ private:
+  void prepare_files();
+  void write_generation(const GaState& st, double wall_s, const std::vector<long>& per_rank);
+  GenomeFile genome_file(const Genes& genes, const TrialResult& r, int generation) const;
+
+  std::string dir_;
+  Config cfg_;
+  std::string cfg_toml_;
+  int gene_count_ = 0;
+  std::string topology_;
+  std::string model_fp_;
+  std::optional<GaState> start_;
+  bool nothing_to_do_ = false;
+  std::string timing_;  // timing.csv text
+  std::unique_ptr<RunLock> lock_;
+};
+
+// Returns the text of `key` ("section.name") in cfg's TOML form, for messages.
+std::string config_value_text(const Config& cfg, const std::string& key);
+
+}  // namespace gaitevo

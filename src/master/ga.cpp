@@ -1,0 +1,292 @@
+#include "ga.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include <boost/random/normal_distribution.hpp>
+#include <boost/random/uniform_int_distribution.hpp>
+#include <boost/random/uniform_real_distribution.hpp>
+
+#include "errors.hpp"
+
+namespace gaitevo {
+namespace {
+
+// Each draw builds a fresh distribution, so the engine's state alone defines the stream
+// (no distribution carries a cached value across a checkpoint).
+double uniform01(Engine& e) { return boost::random::uniform_real_distribution<double>(0.0, 1.0)(e); }
+
+double standard_normal(Engine& e) { return boost::random::normal_distribution<double>(0.0, 1.0)(e); }
+
+double rank_key(double f) { return std::isfinite(f) ? f : -std::numeric_limits<double>::infinity(); }
+
+}  // namespace
+
+std::string engine_state(const Engine& e) {
+  std::ostringstream os;
+  os << e;
+  return os.str();
+}
+
+void set_engine_state(Engine& e, const std::string& state) {
+  std::istringstream is(state);
+  is >> e;  // Boost's extractor may set failbit at the end of the text even when it succeeded
+  if (engine_state(e) != state) throw DataError("random engine state does not parse");
+}
+
+Bounds parse_bounds(const std::string& name) {
+  if (name == "clamp") return Bounds::Clamp;
+  if (name == "reflect") return Bounds::Reflect;
+  throw ConfigError("ga.mutation_bounds must be \"clamp\" or \"reflect\", while \"" + name +
+                    "\" was given");
+}
+
+std::vector<int> rank_order(std::span<const double> fitness) {
+  std::vector<int> order(fitness.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return rank_key(fitness[a]) > rank_key(fitness[b]); });
+  return order;
+}
+
+std::vector<double> linear_scaling(std::span<const double> fitness, double c) {
+  const std::size_t n = fitness.size();
+  std::vector<double> w(n, 1.0);
+  if (n == 0) return w;
+  // Non-finite values count as the lowest finite one (or 0 when none is finite).
+  double lowest = std::numeric_limits<double>::infinity();
+  for (double f : fitness) {
+    if (std::isfinite(f)) lowest = std::min(lowest, f);
+  }
+  if (!std::isfinite(lowest)) return w;
+  std::vector<double> f(n);
+  for (std::size_t i = 0; i < n; ++i) f[i] = std::isfinite(fitness[i]) ? fitness[i] : lowest;
+  // Shift negative fitness so that the minimum is 0.
+  if (lowest < 0.0) {
+    for (double& x : f) x -= lowest;
+  }
+  const double fmin = *std::min_element(f.begin(), f.end());
+  const double fmax = *std::max_element(f.begin(), f.end());
+  double sum = 0.0;
+  for (double x : f) sum += x;
+  const double favg = sum / static_cast<double>(n);
+  // Degenerate: all equal, a zero mean, or c <= 1 (no selection pressure asked for).
+  const double tol = 1e-12 * std::max(1.0, std::fabs(fmax));
+  if (!(c > 1.0) || !(favg > 0.0) || fmax - favg <= tol) return w;
+  double a = 0.0;
+  double b = 0.0;
+  if (fmin > (c * favg - fmax) / (c - 1.0)) {
+    const double delta = fmax - favg;  // normal case: max(w) = c mean(f)
+    a = (c - 1.0) * favg / delta;
+    b = favg * (fmax - c * favg) / delta;
+  } else {
+    const double delta = favg - fmin;  // would go negative: min(w) = 0
+    a = favg / delta;
+    b = -fmin * favg / delta;
+  }
+  double total = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    w[i] = std::max(0.0, a * f[i] + b);
+    total += w[i];
+  }
+  if (!(total > 0.0) || !std::isfinite(total)) std::fill(w.begin(), w.end(), 1.0);
+  return w;
+}
+
+int roulette_pick(std::span<const double> weights, Engine& engine) {
+  if (weights.empty()) throw std::logic_error("roulette_pick: no weights");
+  double total = 0.0;
+  for (double w : weights) total += w;
+  const double r = uniform01(engine) * total;
+  double cum = 0.0;
+  int last_positive = 0;
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    if (weights[i] <= 0.0) continue;
+    cum += weights[i];
+    last_positive = static_cast<int>(i);
+    if (r < cum) return last_positive;
+  }
+  return last_positive;  // r == total after rounding
+}
+
+int elite_count(const GaConfig& ga) {
+  const int e = static_cast<int>(std::floor(ga.elitism * ga.population + 1e-9));
+  return std::clamp(e, 0, ga.population);
+}
+
+Genes crossover(const Genes& a, const Genes& b, int cut) {
+  if (a.size() != b.size()) throw std::logic_error("crossover: parents of different length");
+  if (cut < 0 || static_cast<std::size_t>(cut) > a.size()) throw std::logic_error("crossover: bad cut");
+  Genes child(a.begin(), a.begin() + cut);
+  child.insert(child.end(), b.begin() + cut, b.end());
+  return child;
+}
+
+int crossover_point(int gene_count, Engine& engine) {
+  if (gene_count < 2) return gene_count;
+  return boost::random::uniform_int_distribution<int>(1, gene_count - 1)(engine);
+}
+
+double bound_gene(double x, Bounds bounds) {
+  if (std::isnan(x)) return 0.5;
+  if (bounds == Bounds::Clamp) return std::clamp(x, 0.0, 1.0);
+  if (!std::isfinite(x)) return x > 0 ? 1.0 : 0.0;
+  double y = std::fmod(std::fabs(x), 2.0);  // reflection has period 2
+  if (y > 1.0) y = 2.0 - y;
+  return y;
+}
+
+int mutate(Genes& genes, double rate, double sigma, Bounds bounds, Engine& engine) {
+  int changed = 0;
+  for (double& g : genes) {
+    if (uniform01(engine) < rate) {
+      const double before = g;
+      g = bound_gene(g + sigma * standard_normal(engine), bounds);
+      if (g != before) ++changed;
+    }
+  }
+  return changed;
+}
+
+Offspring breed(const GaConfig& ga, const std::vector<Genes>& parents,
+                std::span<const double> fitness, Engine& engine) {
+  const int n = static_cast<int>(parents.size());
+  if (static_cast<int>(fitness.size()) != n) throw std::logic_error("breed: fitness count");
+  const Bounds bounds = parse_bounds(ga.mutation_bounds);
+  const int elites = std::min(elite_count(ga), n);
+  Offspring out;
+  out.genomes.reserve(static_cast<std::size_t>(ga.population));
+  // 1 - Elitism: the best pass unchanged, in rank order.
+  const std::vector<int> order = rank_order(fitness);
+  for (int k = 0; k < elites; ++k) {
+    out.genomes.push_back(parents[order[k]]);
+    out.elite_parent.push_back(order[k]);
+  }
+  // 2 - Scaling of the parents' fitness for selection.
+  const std::vector<double> w = linear_scaling(fitness, ga.scaling_c);
+  for (int child = elites; child < ga.population; ++child) {
+    // 3 - Selection.
+    const int a = roulette_pick(w, engine);
+    // 4 - Crossover, else a copy of the first parent.
+    Genes genes;
+    if (uniform01(engine) < ga.crossover_rate) {
+      const int b = roulette_pick(w, engine);
+      const int cut = crossover_point(static_cast<int>(parents[a].size()), engine);
+      genes = crossover(parents[a], parents[b], cut);
+    } else {
+      genes = parents[a];
+    }
+    // 5 - Mutation.
+    mutate(genes, ga.mutation_rate, ga.mutation_sigma, bounds, engine);
+    out.genomes.push_back(std::move(genes));
+  }
+  return out;
+}
+
+std::vector<Genes> initial_population(int population, int gene_count, Engine& engine) {
+  std::vector<Genes> pop(static_cast<std::size_t>(population));
+  for (Genes& g : pop) {
+    g.resize(static_cast<std::size_t>(gene_count));
+    for (double& x : g) x = uniform01(engine);
+  }
+  return pop;
+}
+
+GenerationStats population_stats(const std::vector<TrialResult>& results) {
+  GenerationStats s;
+  const std::size_t n = results.size();
+  if (n == 0) return s;
+  std::vector<double> f(n);
+  for (std::size_t i = 0; i < n; ++i) f[i] = results[i].fitness;
+  const int best = rank_order(f)[0];
+  double sum = 0.0;
+  double dist = 0.0;
+  int fell = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sum += f[i];
+    dist += results[i].distance_m;
+    if (results[i].fell) ++fell;
+    if (results[i].diverged) ++s.diverged;
+  }
+  s.mean_fitness = sum / static_cast<double>(n);
+  double sq = 0.0;
+  for (double x : f) sq += (x - s.mean_fitness) * (x - s.mean_fitness);
+  s.std_fitness = std::sqrt(sq / static_cast<double>(n));
+  s.best_index = best;
+  s.best_fitness = f[best];
+  s.best_distance_m = results[best].distance_m;
+  s.best_speed_mps = results[best].speed_mps;
+  s.best_gait = results[best].gait.gait_class;
+  s.mean_distance_m = dist / static_cast<double>(n);
+  s.fell_fraction = static_cast<double>(fell) / static_cast<double>(n);
+  return s;
+}
+
+GeneticAlgorithm::GeneticAlgorithm(const GaConfig& ga, int gene_count)
+    : ga_(ga), gene_count_(gene_count) {
+  Engine e(ga.seed);
+  state_.engine = engine_state(e);
+}
+
+GeneticAlgorithm::GeneticAlgorithm(const GaConfig& ga, int gene_count, GaState state)
+    : ga_(ga), gene_count_(gene_count), state_(std::move(state)) {
+  if (state_.generation > 0 && static_cast<int>(state_.population.size()) != ga_.population) {
+    throw DataError("saved population holds " + std::to_string(state_.population.size()) +
+                    " genomes, the configuration asks for " + std::to_string(ga_.population));
+  }
+}
+
+const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
+  Engine engine;
+  set_engine_state(engine, state_.engine);
+  std::vector<Genes> pop;
+  std::vector<TrialResult> results;
+  int first_new = 0;
+  if (state_.generation == 0) {
+    pop = initial_population(ga_.population, gene_count_, engine);
+  } else {
+    std::vector<double> fitness(state_.results.size());
+    for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = state_.results[i].fitness;
+    Offspring off = breed(ga_, state_.population, fitness, engine);
+    pop = std::move(off.genomes);
+    first_new = static_cast<int>(off.elite_parent.size());
+    // Elites keep their results: trials are deterministic.
+    for (int p : off.elite_parent) results.push_back(state_.results[p]);
+  }
+  // Evaluation of every genome but the elites.
+  const std::vector<Genes> todo(pop.begin() + first_new, pop.end());
+  std::vector<TrialResult> fresh = evaluator.evaluate(todo);
+  if (fresh.size() != todo.size()) throw std::logic_error("evaluator returned a wrong result count");
+  results.insert(results.end(), fresh.begin(), fresh.end());
+
+  GenerationStats s = population_stats(results);
+  s.generation = state_.generation + 1;
+  s.evaluations = static_cast<int>(todo.size());
+  s.evaluations_total = state_.evaluations_total + s.evaluations;
+  Champion champion = state_.champion;
+  if (champion.generation == 0 || results[s.best_index].fitness > champion.result.fitness) {
+    champion.genes = pop[s.best_index];
+    champion.result = results[s.best_index];
+    champion.generation = s.generation;
+    champion.index = s.best_index;
+  }
+  s.champion_fitness = champion.result.fitness;
+  s.champion_generation = champion.generation;
+
+  // Commit: nothing above changed the state, so an exception leaves it as it was.
+  state_.generation = s.generation;
+  state_.population = std::move(pop);
+  state_.results = std::move(results);
+  state_.engine = engine_state(engine);
+  state_.champion = std::move(champion);
+  state_.evaluations_total = s.evaluations_total;
+  state_.history.push_back(std::move(s));
+  return state_.history.back();
+}
+
+}  // namespace gaitevo

@@ -1,0 +1,132 @@
+#pragma once
+// The genetic algorithm of section 3.4.1 and Table 2: generational, elitism, roulette
+// selection on linearly scaled fitness, single-point crossover, per-gene Gaussian mutation.
+// Every random draw comes from one boost::random::mt19937_64 owned by the GA state, through
+// Boost.Random distributions (their output is fixed by the library, unlike std::'s).
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <boost/random/mersenne_twister.hpp>
+
+#include "config.hpp"
+#include "evaluator.hpp"
+#include "genome.hpp"
+#include "trial.hpp"
+
+namespace gaitevo {
+
+using Engine = boost::random::mt19937_64;
+
+// The engine's full state as text (operator<<), and back; used by checkpoints.
+std::string engine_state(const Engine& e);
+void set_engine_state(Engine& e, const std::string& state);
+
+enum class Bounds { Clamp, Reflect };
+Bounds parse_bounds(const std::string& name);  // "clamp" / "reflect"; throws ConfigError
+
+// 1 - Ranking: genome indices, best fitness first; equal fitness by lower index.
+std::vector<int> rank_order(std::span<const double> fitness);
+
+// 2 - Linear fitness scaling (Goldberg 1989), the paper's "linear fitness function":
+// w_i = a f_i + b with mean(w) = mean(f) and max(w) = c * mean(f), so that the best genome
+// expects c offspring whatever the spread of raw fitness. When that line would give the
+// worst genome a negative weight, the line through (min f, 0) and (mean f, mean f) is used
+// instead (min(w) = 0, mean kept). Fitness below 0 is first shifted so its minimum is 0.
+// When every fitness is equal (or the mean is 0) every weight is 1: uniform selection.
+// Non-finite fitness counts as the lowest. Returns weights >= 0 with a positive sum.
+std::vector<double> linear_scaling(std::span<const double> fitness, double c);
+
+// 3 - Roulette wheel: index i with probability weights[i] / sum(weights). One uniform draw.
+int roulette_pick(std::span<const double> weights, Engine& engine);
+
+// Number of elites: floor(elitism * population), at most population.
+int elite_count(const GaConfig& ga);
+
+// 4 - Single-point crossover: child = a[0, cut) + b[cut, n). cut in [1, n-1].
+Genes crossover(const Genes& a, const Genes& b, int cut);
+// A crossover point uniform in [1, n-1] (n >= 2).
+int crossover_point(int gene_count, Engine& engine);
+
+// 5 - Mutation: each gene with probability `rate` gets N(0, sigma) added, then is put back
+// into [0,1] by clamping (to 0 or 1) or reflecting (x < 0 -> -x, x > 1 -> 2 - x, repeated).
+// Returns how many genes changed.
+int mutate(Genes& genes, double rate, double sigma, Bounds bounds, Engine& engine);
+double bound_gene(double x, Bounds bounds);
+
+// The next generation, before evaluation: indices [0, elites) are the elites (copies of the
+// best parents, in rank order); the rest are children.
+struct Offspring {
+  std::vector<Genes> genomes;
+  std::vector<int> elite_parent;  // parent index of each elite; size elites
+};
+Offspring breed(const GaConfig& ga, const std::vector<Genes>& parents,
+                std::span<const double> fitness, Engine& engine);
+
+// Uniform random genes in [0,1] for a whole population, drawn from the engine.
+std::vector<Genes> initial_population(int population, int gene_count, Engine& engine);
+
+// One row of stats.csv: statistics of one evaluated generation, in genome-index order.
+struct GenerationStats {
+  int generation = 0;            // 1-based
+  double best_fitness = 0.0;     // of the best genome (lowest index among equals)
+  double mean_fitness = 0.0;
+  double std_fitness = 0.0;      // population standard deviation (divides by N)
+  double best_distance_m = 0.0;  // of the best genome
+  double best_speed_mps = 0.0;   // of the best genome
+  int evaluations = 0;           // trials run for this generation (elites are not re-run)
+  double fell_fraction = 0.0;    // share of the population that fell
+  int diverged = 0;              // genomes whose trial diverged
+  long long evaluations_total = 0;  // trials run so far in the whole run
+  int best_index = 0;            // genome index of the best in this generation
+  double mean_distance_m = 0.0;
+  double champion_fitness = 0.0; // best fitness of any generation so far
+  int champion_generation = 0;   // generation the champion was found in
+  std::string best_gait = "none";  // gait class of the best genome
+};
+
+// The best genome of the run so far: first to reach the highest fitness.
+struct Champion {
+  Genes genes;
+  TrialResult result;
+  int generation = 0;  // 0: none yet
+  int index = 0;       // genome index within its generation
+};
+
+// Everything the GA carries from one generation to the next; a checkpoint stores it.
+struct GaState {
+  int generation = 0;                 // generations evaluated so far (0: none)
+  std::vector<Genes> population;      // of generation `generation`
+  std::vector<TrialResult> results;   // results[i] belongs to population[i]
+  std::string engine;                 // engine_state() after breeding `population`
+  std::vector<GenerationStats> history;  // one entry per generation, 1..generation
+  Champion champion;
+  long long evaluations_total = 0;
+};
+
+class GeneticAlgorithm {
+ public:
+  // A fresh run: engine seeded with cfg.ga.seed, no generation evaluated.
+  GeneticAlgorithm(const GaConfig& ga, int gene_count);
+  // Continues from a saved state.
+  GeneticAlgorithm(const GaConfig& ga, int gene_count, GaState state);
+
+  // Breeds the next generation (the random initial one first), has the evaluator run every
+  // genome but the elites, and updates statistics and champion. When the evaluator throws
+  // (EvaluationInterrupted included) the state is left as it was.
+  const GenerationStats& step(Evaluator& evaluator);
+
+  const GaState& state() const { return state_; }
+  int generation() const { return state_.generation; }
+
+ private:
+  GaConfig ga_;
+  int gene_count_;
+  GaState state_;
+};
+
+// Statistics of an evaluated population (generation number and totals filled by the caller).
+GenerationStats population_stats(const std::vector<TrialResult>& results);
+
+}  // namespace gaitevo

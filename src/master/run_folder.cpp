@@ -1,0 +1,130 @@
+#include "run_folder.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include "errors.hpp"
+
+namespace gaitevo {
+
+RunLock::RunLock(const std::string& dir) {
+  const std::string path = (std::filesystem::path(dir) / kLockFile).string();
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    throw ConfigError("output folder " + dir + " is not writable: cannot create " + path + ": " +
+                      std::strerror(errno));
+  }
+  struct flock fl;
+  std::memset(&fl, 0, sizeof fl);
+  fl.l_type = F_WRLCK;
+  fl.l_whence = SEEK_SET;
+  if (::fcntl(fd_, F_SETLK, &fl) != 0) {
+    const int err = errno;
+    struct flock probe;
+    std::memset(&probe, 0, sizeof probe);
+    probe.l_type = F_WRLCK;
+    probe.l_whence = SEEK_SET;
+    std::string who;
+    if (::fcntl(fd_, F_GETLK, &probe) == 0 && probe.l_type != F_UNLCK) {
+      who = " (pid " + std::to_string(probe.l_pid) + ")";
+    }
+    ::close(fd_);
+    fd_ = -1;
+    if (err == EACCES || err == EAGAIN) {
+      throw ConfigError("output folder " + dir + " is in use by another running gaitevo evolve" +
+                        who + "; wait for it to end or choose another --out");
+    }
+    throw ConfigError("cannot lock " + path + ": " + std::strerror(err));
+  }
+}
+
+RunLock::~RunLock() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool holds_run(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const char* name : {"run.toml", "stats.csv", "champion.genome", "checkpoints", "best"}) {
+    if (fs::exists(fs::path(dir) / name, ec)) return true;
+  }
+  return false;
+}
+
+std::string fmt_double(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+std::string stats_csv_header() {
+  return "generation,best_fitness,mean_fitness,std_fitness,best_distance_m,best_speed_mps,"
+         "evaluations,fell_fraction,diverged,evaluations_total,best_index,mean_distance_m,"
+         "champion_fitness,champion_generation,best_gait\n";
+}
+
+std::string stats_csv_row(const GenerationStats& s) {
+  std::ostringstream os;
+  os << s.generation << ',' << fmt_double(s.best_fitness) << ',' << fmt_double(s.mean_fitness) << ','
+     << fmt_double(s.std_fitness) << ',' << fmt_double(s.best_distance_m) << ','
+     << fmt_double(s.best_speed_mps) << ',' << s.evaluations << ',' << fmt_double(s.fell_fraction)
+     << ',' << s.diverged << ',' << s.evaluations_total << ',' << s.best_index << ','
+     << fmt_double(s.mean_distance_m) << ',' << fmt_double(s.champion_fitness) << ','
+     << s.champion_generation << ',' << s.best_gait << '\n';
+  return os.str();
+}
+
+std::string stats_csv(const std::vector<GenerationStats>& history) {
+  std::string out = stats_csv_header();
+  for (const auto& s : history) out += stats_csv_row(s);
+  return out;
+}
+
+std::string timing_csv_header() {
+  return "generation,wall_s,evaluations,evals_per_s,checkpoint_s,ranks,per_rank_evaluations\n";
+}
+
+std::string timing_csv_row(int generation, double wall_s, int evaluations, double checkpoint_s,
+                           const std::vector<long>& per_rank) {
+  char buf[160];
+  const double rate = wall_s > 0 ? evaluations / wall_s : 0.0;
+  std::snprintf(buf, sizeof buf, "%d,%.6f,%d,%.3f,%.6f,%zu,", generation, wall_s, evaluations, rate,
+                checkpoint_s, per_rank.size());
+  std::string row = buf;
+  for (std::size_t i = 0; i < per_rank.size(); ++i) {
+    if (i) row += ';';
+    row += std::to_string(per_rank[i]);
+  }
+  return row + '\n';
+}
+
+std::string timing_csv_truncate(const std::string& text, int last) {
+  std::istringstream is(text);
+  std::string line;
+  std::string out = timing_csv_header();
+  bool first = true;
+  while (std::getline(is, line)) {
+    if (first) {
+      first = false;
+      continue;  // header
+    }
+    if (line.empty()) continue;
+    int gen = 0;
+    if (std::sscanf(line.c_str(), "%d,", &gen) == 1 && gen >= 1 && gen <= last) out += line + '\n';
+  }
+  return out;
+}
+
+std::string best_file_name(int generation) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "gen-%04d.genome", generation);
+  return buf;
+}
+
+}  // namespace gaitevo

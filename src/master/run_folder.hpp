@@ -1,0 +1,50 @@
+#pragma once
+// The run folder OUT of `gaitevo evolve` (docs/EVOLVE.md, "Run folder"): its lock, and the
+// text of its deterministic files.
+#include <string>
+#include <vector>
+
+#include "ga.hpp"
+
+namespace gaitevo {
+
+// An exclusive lock on OUT/evolve.lock (a POSIX record lock, released by the kernel when
+// the process ends, kill -9 included). The file itself is left in place.
+class RunLock {
+ public:
+  // Throws ConfigError when the folder is not writable or another process holds the lock
+  // (naming its pid).
+  explicit RunLock(const std::string& dir);
+  ~RunLock();
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+inline constexpr const char* kLockFile = "evolve.lock";
+
+// True when dir holds files of an evolve run (run.toml, stats.csv, champion.genome,
+// checkpoints/ or best/).
+bool holds_run(const std::string& dir);
+
+// stats.csv: a header and one row per generation; doubles as %.17g, no timing, no hosts.
+std::string stats_csv_header();
+std::string stats_csv_row(const GenerationStats& s);
+std::string stats_csv(const std::vector<GenerationStats>& history);
+
+// timing.csv (informational, not compared between runs).
+std::string timing_csv_header();
+std::string timing_csv_row(int generation, double wall_s, int evaluations, double checkpoint_s,
+                           const std::vector<long>& per_rank);
+// Keeps the header and the rows of generations <= last of an existing timing.csv text.
+std::string timing_csv_truncate(const std::string& text, int last);
+
+// best/gen-NNNN.genome
+std::string best_file_name(int generation);
+
+// A double as the shortest %.17g text (round-trips exactly).
+std::string fmt_double(double x);
+
+}  // namespace gaitevo

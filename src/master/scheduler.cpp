@@ -1,0 +1,182 @@
+#include "scheduler.hpp"
+
+#include <array>
+#include <csignal>
+#include <list>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include <pthread.h>
+
+#include "mpi_session.hpp"
+#include "protocol.hpp"
+
+namespace gaitevo {
+
+using mpi::Tag;
+
+MpiEvaluator::MpiEvaluator(MPI_Comm comm, const Config& cfg, StopPredicate stop,
+                           TrialFunction local_trial)
+    : comm_(comm), cfg_(cfg), stop_(std::move(stop)), trial_(std::move(local_trial)) {
+  if (!trial_) trial_ = TrialFunction(&evaluate_genes);
+  MPI_Comm_size(comm_, &size_);
+  counts_.assign(static_cast<std::size_t>(size_), 0);
+  std::string text = to_toml(cfg_);
+  for (int w = 1; w < size_; ++w) {
+    MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, w, static_cast<int>(Tag::Config), comm_);
+  }
+  thread_ = std::thread([this] { local_loop(); });
+}
+
+MpiEvaluator::~MpiEvaluator() {
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    quit_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void MpiEvaluator::local_loop() {
+  // Signals are for the main thread: it decides how to stop.
+  sigset_t set;
+  sigemptyset(&set);
+  for (int s : {SIGUSR1, SIGUSR2, SIGTERM, SIGINT}) sigaddset(&set, s);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  int seen = 0;
+  for (;;) {
+    {
+      std::unique_lock<std::mutex> lk(mutex_);
+      wake_.wait(lk, [&] { return quit_ || batch_ != seen; });
+      if (quit_) return;
+      seen = batch_;
+    }
+    long count = 0;
+    try {
+      for (;;) {
+        if (halt_.load()) break;
+        const int i = next_.fetch_add(1);
+        if (i >= batch_size_) break;
+        (*results_)[static_cast<std::size_t>(i)] = trial_(cfg_, (*genomes_)[static_cast<std::size_t>(i)]);
+        ++count;
+      }
+    } catch (...) {
+      local_error_ = std::current_exception();
+      halt_.store(true);
+    }
+    local_count_ = count;
+    finished_batch_.store(seen, std::memory_order_release);
+  }
+}
+
+std::vector<TrialResult> MpiEvaluator::evaluate(const std::vector<Genes>& genomes) {
+  const int n = static_cast<int>(genomes.size());
+  const int workers = size_ - 1;
+  std::vector<TrialResult> results(static_cast<std::size_t>(n));
+  std::vector<long> counts(static_cast<std::size_t>(size_), 0);
+  std::vector<int> in_flight(static_cast<std::size_t>(size_), 0);
+  struct PendingSend {
+    MPI_Request request;
+    std::vector<double> buffer;
+  };
+  std::list<PendingSend> sends;  // buffers must stay put until their send completes
+
+  // 1 - Start the batch: the local thread claims genomes from the same counter.
+  int batch = 0;
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    genomes_ = &genomes;
+    results_ = &results;
+    batch_size_ = n;
+    next_.store(0);
+    halt_.store(false);
+    local_error_ = nullptr;
+    batch = ++batch_;
+  }
+  wake_.notify_all();
+
+  bool stopping = false;
+  int remote_done = 0;
+  int remote_sent = 0;
+  auto dispatch = [&](int w) {
+    const int i = next_.fetch_add(1);
+    if (i >= n) return false;
+    sends.push_back({MPI_REQUEST_NULL, mpi::genome_message(i, genomes[static_cast<std::size_t>(i)])});
+    PendingSend& s = sends.back();
+    MPI_Isend(s.buffer.data(), static_cast<int>(s.buffer.size()), MPI_DOUBLE, w,
+              static_cast<int>(Tag::Genome), comm_, &s.request);
+    ++in_flight[static_cast<std::size_t>(w)];
+    ++remote_sent;
+    return true;
+  };
+  // Two in flight keep a worker busy while its next genome travels; near the end of the
+  // batch one is enough, so that no worker sits on a queued genome while others idle.
+  auto top_up = [&](int w) {
+    while (!stopping && !halt_.load()) {
+      const int remaining = n - next_.load();
+      const int depth = remaining > workers + 1 ? 2 : 1;
+      if (in_flight[static_cast<std::size_t>(w)] >= depth || !dispatch(w)) break;
+    }
+  };
+  for (int w = 1; w < size_; ++w) top_up(w);
+
+  // 2 - Collect results, refill whoever answered, until every genome is back.
+  mpi::Backoff backoff;
+  std::array<double, mpi::kResultMessageSize> msg{};
+  for (;;) {
+    bool progress = false;
+    if (!stopping && stop_ && stop_()) {
+      stopping = true;
+      halt_.store(true);
+    }
+    int flag = 0;
+    MPI_Status status;
+    MPI_Iprobe(MPI_ANY_SOURCE, static_cast<int>(Tag::Result), comm_, &flag, &status);
+    if (flag) {
+      MPI_Recv(msg.data(), mpi::kResultMessageSize, MPI_DOUBLE, status.MPI_SOURCE,
+               static_cast<int>(Tag::Result), comm_, MPI_STATUS_IGNORE);
+      const int w = status.MPI_SOURCE;
+      const int i = static_cast<int>(msg[0]);
+      if (i < 0 || i >= n) throw std::runtime_error("rank " + std::to_string(w) + " returned a result for unknown genome " + std::to_string(i));
+      results[static_cast<std::size_t>(i)] = mpi::result_from_message(msg);
+      --in_flight[static_cast<std::size_t>(w)];
+      ++counts[static_cast<std::size_t>(w)];
+      ++remote_done;
+      progress = true;
+      top_up(w);
+    }
+    for (auto it = sends.begin(); it != sends.end();) {
+      int done = 0;
+      MPI_Test(&it->request, &done, MPI_STATUS_IGNORE);
+      it = done ? sends.erase(it) : std::next(it);
+    }
+    // The local thread stops only when every genome is claimed or claiming was halted.
+    const bool local_done = finished_batch_.load(std::memory_order_acquire) == batch;
+    if (local_done && remote_done == remote_sent) break;
+    if (progress) backoff.reset(); else backoff.wait();
+  }
+  for (auto& s : sends) MPI_Wait(&s.request, MPI_STATUS_IGNORE);
+
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    counts[0] = local_count_;
+    genomes_ = nullptr;
+    results_ = nullptr;
+  }
+  if (local_error_) std::rethrow_exception(local_error_);
+  const long done = counts[0] + remote_done;
+  if (done < n) throw EvaluationInterrupted();
+  counts_ = std::move(counts);
+  return results;
+}
+
+void stop_workers(MPI_Comm comm) {
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  for (int w = 1; w < size; ++w) {
+    MPI_Send(nullptr, 0, MPI_CHAR, w, static_cast<int>(Tag::Stop), comm);
+  }
+}
+
+}  // namespace gaitevo

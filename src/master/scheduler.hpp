@@ -1,0 +1,68 @@
+#pragma once
+// Rank 0's evaluator under MPI: dynamic dispatch of genomes to the worker ranks plus one
+// evaluating thread in rank 0 itself, so that `mpirun -np 2` on two cores keeps both cores
+// simulating. Only the thread that constructed the evaluator calls MPI (MPI_THREAD_FUNNELED);
+// the local thread only runs trials, one at a time (ODE's random seed is process-wide).
+#include <atomic>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include <mpi.h>
+
+#include "evaluator.hpp"
+#include "worker.hpp"
+
+namespace gaitevo {
+
+class MpiEvaluator : public Evaluator {
+ public:
+  // Sends the configuration to every worker and starts the local evaluating thread.
+  // `local_trial` replaces evaluate_genes in rank 0's thread (tests).
+  MpiEvaluator(MPI_Comm comm, const Config& cfg, StopPredicate stop = {},
+               TrialFunction local_trial = {});
+  // Joins the local thread. Does not stop the workers (stop_workers does).
+  ~MpiEvaluator() override;
+  MpiEvaluator(const MpiEvaluator&) = delete;
+  MpiEvaluator& operator=(const MpiEvaluator&) = delete;
+
+  // Each worker is kept fed one genome ahead (two in flight) while enough genomes remain;
+  // the next genome goes to whoever is free first. Results are stored by genome index.
+  // On a stop request: dispatches nothing more, waits for the trials in flight, throws
+  // EvaluationInterrupted.
+  std::vector<TrialResult> evaluate(const std::vector<Genes>& genomes) override;
+  std::vector<long> last_counts() const override { return counts_; }
+  int ranks() const override { return size_; }
+
+ private:
+  void local_loop();
+
+  MPI_Comm comm_;
+  int size_ = 1;
+  Config cfg_;
+  StopPredicate stop_;
+  TrialFunction trial_;
+  std::vector<long> counts_;
+
+  // Shared with the local thread.
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool quit_ = false;
+  int batch_ = 0;                       // incremented per evaluate() call
+  std::atomic<int> finished_batch_{0};  // last batch the local thread is done with
+  std::atomic<int> next_{0};            // next unclaimed genome index
+  std::atomic<bool> halt_{false};       // claim nothing more
+  int batch_size_ = 0;
+  const std::vector<Genes>* genomes_ = nullptr;
+  std::vector<TrialResult>* results_ = nullptr;
+  long local_count_ = 0;
+  std::exception_ptr local_error_;
+  std::thread thread_;
+};
+
+// Sends Tag::Stop to every worker rank of comm; each leaves its loop and exits 0.
+void stop_workers(MPI_Comm comm);
+
+}  // namespace gaitevo

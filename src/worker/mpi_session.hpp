@@ -1,0 +1,43 @@
+#pragma once
+// Deciding whether this process runs under an MPI launcher, and owning MPI's lifetime.
+// `gaitevo evolve` started without mpirun never initialises MPI.
+#include <mpi.h>
+
+namespace gaitevo::mpi {
+
+// True when an MPI launcher (OpenMPI's mpirun, a PMI/PMIx launcher such as srun --mpi)
+// started this process, judged by the variables those launchers set.
+bool launched_by_mpi();
+
+// MPI_Init_thread(MPI_THREAD_FUNNELED) in the constructor, MPI_Finalize in the
+// destructor: only the thread that constructed it calls MPI. Not copyable.
+class Session {
+ public:
+  Session();
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  MPI_Comm comm() const { return MPI_COMM_WORLD; }
+  // Ends the job at once (MPI_Abort): for failures that would otherwise leave ranks waiting.
+  [[noreturn]] void abort(int code) const;
+
+ private:
+  int rank_ = 0;
+  int size_ = 1;
+};
+
+// Sleeps with a growing pause (50 us to 1 ms) between MPI_Iprobe calls, so that a
+// waiting rank does not keep a core busy the way a blocking MPI_Recv does in OpenMPI.
+class Backoff {
+ public:
+  void reset() { pause_us_ = 50; }
+  void wait();
+
+ private:
+  long pause_us_ = 50;
+};
+
+}  // namespace gaitevo::mpi

@@ -1,0 +1,48 @@
+#pragma once
+// The master/worker message protocol on MPI_COMM_WORLD. Rank 0 is the master; every other
+// rank is a worker. All messages go between the master and one worker.
+//
+//   master -> worker  Tag::Config  char[]    the run's configuration as TOML (to_toml)
+//   master -> worker  Tag::Genome  double[]  job index, then the genes
+//   worker -> master  Tag::Result  double[]  job index, then pack(TrialResult)
+//   master -> worker  Tag::Stop    (empty)   the worker leaves its loop and exits 0
+//
+// A worker may receive Stop at any time, also before any Config. Messages from one sender
+// arrive in the order sent, so a Stop is handled after every genome sent before it.
+#include <array>
+#include <span>
+#include <vector>
+
+#include "trial.hpp"
+
+namespace gaitevo::mpi {
+
+enum class Tag : int { Config = 1, Genome = 2, Result = 3, Stop = 4 };
+
+inline constexpr int kMasterRank = 0;
+inline constexpr int kResultMessageSize = 1 + kPackedResultSize;  // doubles
+
+// Job indices travel as doubles; they are exact far beyond any population size.
+inline std::vector<double> genome_message(int job, std::span<const double> genes) {
+  std::vector<double> msg;
+  msg.reserve(genes.size() + 1);
+  msg.push_back(static_cast<double>(job));
+  msg.insert(msg.end(), genes.begin(), genes.end());
+  return msg;
+}
+
+inline std::array<double, kResultMessageSize> result_message(int job, const TrialResult& r) {
+  std::array<double, kResultMessageSize> msg{};
+  msg[0] = static_cast<double>(job);
+  const auto packed = pack(r);
+  for (int i = 0; i < kPackedResultSize; ++i) msg[i + 1] = packed[i];
+  return msg;
+}
+
+inline TrialResult result_from_message(const std::array<double, kResultMessageSize>& msg) {
+  std::array<double, kPackedResultSize> packed{};
+  for (int i = 0; i < kPackedResultSize; ++i) packed[i] = msg[i + 1];
+  return unpack(packed);
+}
+
+}  // namespace gaitevo::mpi

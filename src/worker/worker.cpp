@@ -1,0 +1,71 @@
+#include "worker.hpp"
+
+#include <csignal>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "mpi_session.hpp"
+#include "protocol.hpp"
+
+namespace gaitevo {
+
+void ignore_forwarded_signals() {
+  std::signal(SIGUSR1, SIG_IGN);
+  std::signal(SIGUSR2, SIG_IGN);
+}
+
+int run_worker(MPI_Comm comm, const TrialFunction& trial) {
+  using mpi::Tag;
+  ignore_forwarded_signals();
+  const TrialFunction run = trial ? trial : TrialFunction(&evaluate_genes);
+  std::optional<Config> cfg;
+  std::vector<double> genome;
+  mpi::Backoff backoff;
+  for (;;) {
+    // 1 - Wait for the master's next message without spinning.
+    MPI_Status status;
+    int flag = 0;
+    for (;;) {
+      MPI_Iprobe(mpi::kMasterRank, MPI_ANY_TAG, comm, &flag, &status);
+      if (flag) break;
+      backoff.wait();
+    }
+    backoff.reset();
+    // 2 - Handle it.
+    switch (static_cast<Tag>(status.MPI_TAG)) {
+      case Tag::Config: {
+        int count = 0;
+        MPI_Get_count(&status, MPI_CHAR, &count);
+        std::string text(static_cast<std::size_t>(count), '\0');
+        MPI_Recv(text.data(), count, MPI_CHAR, mpi::kMasterRank, status.MPI_TAG, comm,
+                 MPI_STATUS_IGNORE);
+        cfg = parse_config(text, "configuration sent by the master");
+        break;
+      }
+      case Tag::Genome: {
+        int count = 0;
+        MPI_Get_count(&status, MPI_DOUBLE, &count);
+        genome.resize(static_cast<std::size_t>(count));
+        MPI_Recv(genome.data(), count, MPI_DOUBLE, mpi::kMasterRank, status.MPI_TAG, comm,
+                 MPI_STATUS_IGNORE);
+        if (!cfg) throw std::runtime_error("worker: genome received before any configuration");
+        if (count < 1) throw std::runtime_error("worker: empty genome message");
+        const int job = static_cast<int>(genome[0]);
+        const TrialResult r = run(*cfg, std::span<const double>(genome).subspan(1));
+        auto msg = mpi::result_message(job, r);
+        MPI_Send(msg.data(), mpi::kResultMessageSize, MPI_DOUBLE, mpi::kMasterRank,
+                 static_cast<int>(Tag::Result), comm);
+        break;
+      }
+      case Tag::Stop:
+        MPI_Recv(nullptr, 0, MPI_CHAR, mpi::kMasterRank, status.MPI_TAG, comm, MPI_STATUS_IGNORE);
+        return 0;
+      default:
+        throw std::runtime_error("worker: unexpected message tag " + std::to_string(status.MPI_TAG));
+    }
+  }
+}
+
+}  // namespace gaitevo

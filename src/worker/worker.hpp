@@ -1,0 +1,25 @@
+#pragma once
+// The worker rank's loop: receive a configuration, then genomes; run each trial; send the
+// result back; leave on Tag::Stop. It knows nothing of the GA.
+#include <functional>
+#include <span>
+
+#include <mpi.h>
+
+#include "config.hpp"
+#include "trial.hpp"
+
+namespace gaitevo {
+
+// What a rank does with one genome; evaluate_genes unless a test substitutes another.
+using TrialFunction = std::function<TrialResult(const Config&, std::span<const double>)>;
+
+// Runs until the master sends Tag::Stop, then returns 0. SIGUSR1 and SIGUSR2 (which
+// OpenMPI's mpirun forwards to every rank) are ignored here: the master decides when the
+// run stops and tells the worker. Throws std::runtime_error on a protocol violation.
+int run_worker(MPI_Comm comm, const TrialFunction& trial = {});
+
+// Makes this process ignore the signals mpirun forwards (SIGUSR1, SIGUSR2).
+void ignore_forwarded_signals();
+
+}  // namespace gaitevo
