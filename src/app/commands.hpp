@@ -20,4 +20,11 @@ void register_evolve(CLI::App& app, int& exit_code);   // cmd_evolve.cpp (master
 void register_report(CLI::App& app, int& exit_code);   // cmd_report.cpp
 void register_summary(CLI::App& app, int& exit_code);  // cmd_summary.cpp
 
+// `gaitevo bench --scheduler`: the master/worker loop over the configured population with
+// full-length trials; prints one line of JSON. Defined with the master (cmd_evolve.cpp).
+}  // namespace gaitevo::cli
+namespace gaitevo { struct Config; }
+namespace gaitevo::cli {
+int run_scheduler_bench(const gaitevo::Config& cfg, int generations);
+
 }  // namespace gaitevo::cli

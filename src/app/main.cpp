@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "config.hpp"
 #include "errors.hpp"
 
 int main(int argc, char** argv) {

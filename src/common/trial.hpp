@@ -60,6 +60,8 @@ struct TrialOptions {
   const std::vector<std::vector<double>>* replay_commands = nullptr;
   // Hash of every body pose after every step (golden-hash determinism tests).
   bool hash_poses = false;
+  // Linear velocity given to every body at the start, m/s (a push; tests of the fall check).
+  std::array<double, 3> push_velocity{0, 0, 0};
 };
 
 // Runs one trial in a fresh ODE world. The same arguments give the same bits, in any

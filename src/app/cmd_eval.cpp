@@ -1,0 +1,119 @@
+// gaitevo eval: one trial of one genome; one line of compact JSON on stdout.
+#include <cstdio>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "elman.hpp"
+#include "errors.hpp"
+#include "fsutil.hpp"
+#include "genome.hpp"
+#include "robot.hpp"
+#ifdef GAITEVO_HAVE_REPORT
+#include "report.hpp"
+#endif
+
+namespace gaitevo::cli {
+namespace {
+
+struct EvalOptions {
+  ConfigOptions config;
+  std::string genome_path;
+  std::uint64_t random_seed = 0;
+  double duration = 0;
+  std::string trace_path, trajectory_path, replay_path;
+};
+
+std::string trace_csv(const TrialRecording& rec) {
+  std::string out;
+  for (std::size_t i = 0; i < rec.trace_columns.size(); ++i) out += (i ? "," : "") + rec.trace_columns[i];
+  out += "\n";
+  char buf[32];
+  for (auto& row : rec.trace) {
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      std::snprintf(buf, sizeof buf, "%s%.9g", i ? "," : "", row[i]);
+      out += buf;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+int run_eval(const EvalOptions& o, CLI::App& cmd) {
+  GenomeFile genome;
+  Config cfg;
+  const bool from_file = cmd.count("--genome") > 0;
+  if (from_file) {
+    genome = read_genome_file(o.genome_path);
+    if (genome.config_toml) {
+      const Config embedded = parse_config(*genome.config_toml, o.genome_path + " (embedded config)");
+      cfg = embedded;
+      if (!o.config.config_path.empty()) cfg = load_config(o.config.config_path);
+      for (auto& s : o.config.overrides) apply_override(cfg, s);
+      auto diff = differing_keys(embedded, cfg, true);
+      if (!diff.empty()) {
+        std::string keys;
+        for (auto& k : diff) keys += " " + k;
+        std::cerr << "gaitevo eval: warning: overriding the genome's embedded configuration changes "
+                     "fitness-relevant keys:" << keys << "\n";
+      }
+    } else {
+      cfg = build_config(o.config);
+    }
+  } else {
+    cfg = build_config(o.config);
+  }
+  if (cmd.count("--duration")) apply_override(cfg, "trial.duration=" + std::to_string(o.duration));
+
+  const RobotSpec spec = make_robot_spec(cfg);
+  const ElmanTopology topo = topology_for(spec);
+  if (from_file) {
+    check_genome_fits(genome, topo.gene_count(), topo.fingerprint(), o.genome_path);
+    if (!genome.model_fingerprint.empty() && genome.model_fingerprint != model_fingerprint(cfg))
+      std::cerr << "gaitevo eval: warning: " << o.genome_path << " was written for model " << genome.model_fingerprint
+                << ", this configuration and gaitevo give model " << model_fingerprint(cfg)
+                << "; its recorded fitness may not reproduce\n";
+  } else {
+    genome.genes = random_genes(topo.gene_count(), o.random_seed);
+    genome.topology = topo.fingerprint();
+    genome.model_fingerprint = model_fingerprint(cfg);
+    genome.seed = o.random_seed;
+    genome.config_toml = to_toml(cfg);
+  }
+
+  TrialRecording rec;
+  rec.want_trace = !o.trace_path.empty() || !o.replay_path.empty();
+  rec.want_frames = !o.trajectory_path.empty() || !o.replay_path.empty();
+  const TrialResult r = run_trial(spec, genome.genes, cfg, rec.want_trace || rec.want_frames ? &rec : nullptr);
+  if (!o.trace_path.empty()) write_file_atomic(o.trace_path, trace_csv(rec));
+#ifdef GAITEVO_HAVE_REPORT
+  if (!o.trajectory_path.empty()) write_file_atomic(o.trajectory_path, trajectory_json(spec, rec, r).dump() + "\n");
+  if (!o.replay_path.empty()) write_genome_report(cfg, genome, o.replay_path);
+#else
+  if (!o.trajectory_path.empty() || !o.replay_path.empty())
+    throw std::runtime_error("this gaitevo was built without the report library (GAITEVO_VIEWER=OFF)");
+#endif
+  std::cout << result_json(r).dump() << std::endl;
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_eval(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<EvalOptions>();
+  CLI::App* cmd = app.add_subcommand("eval", "Evaluate one genome in one trial; prints one line of JSON");
+  auto* g = cmd->add_option("--genome", o->genome_path, "genome file (JSON, docs/FORMATS.md)")->check(CLI::ExistingFile);
+  auto* r = cmd->add_option("--random-genome", o->random_seed, "evaluate a random genome drawn from SEED");
+  g->excludes(r);
+  add_config_options(*cmd, o->config);
+  cmd->add_option("--duration", o->duration, "simulated seconds (overrides trial.duration)");
+  cmd->add_option("--trace", o->trace_path, "write one CSV row per control step (joint angles, outputs, CoM, contacts)");
+  cmd->add_option("--trajectory", o->trajectory_path, "write body poses per frame as JSON (docs/REPORT.md)");
+  cmd->add_option("--replay", o->replay_path, "write a self-contained HTML replay of the trial");
+  cmd->callback([o, cmd, &exit_code] {
+    if (cmd->count("--genome") + cmd->count("--random-genome") != 1)
+      throw CLI::ValidationError("eval", "give exactly one of --genome FILE or --random-genome SEED");
+    exit_code = run_eval(*o, *cmd);
+  });
+}
+
+}  // namespace gaitevo::cli

@@ -1,0 +1,416 @@
+#include "config.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <variant>
+
+#include <toml++/toml.h>
+
+#include "errors.hpp"
+
+namespace gaitevo {
+namespace {
+
+// A key bound to one field of Config. Access goes through a function so that nested
+// fields (JointRange) fit the same table.
+struct Key {
+  KeyInfo info;
+  using Ref = std::variant<double*, int*, bool*, std::string*, std::uint64_t*>;
+  std::function<Ref(Config&)> ref;
+  double lo = 0, hi = 0;                 // numeric range (inclusive)
+  std::vector<std::string> choices;      // for strings
+};
+
+std::string fmt_double(double v) {
+  char buf[64];
+  // %.17g reads back bit for bit; make sure TOML sees a float.
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  std::string s = buf;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string range_text(const Key& k) {
+  if (!k.choices.empty()) {
+    std::string s = "one of";
+    for (auto& c : k.choices) s += " \"" + c + "\"";
+    return s;
+  }
+  if (k.info.type == "bool") return "true or false";
+  std::ostringstream o;
+  o << "[" << k.lo << ", " << k.hi << "]";
+  return o.str();
+}
+
+std::vector<Key> build_keys() {
+  std::vector<Key> keys;
+  auto real = [&](std::string key, std::string unit, double lo, double hi, std::string help,
+                  std::function<double&(Config&)> f) {
+    bool fit = key.rfind("ga.", 0) != 0 && key.rfind("run.", 0) != 0;
+    Key k{{key, "float", unit, help, "", fit}, [f](Config& c) { return Key::Ref{&f(c)}; }, lo, hi, {}};
+    k.info.range = range_text(k);
+    keys.push_back(k);
+  };
+  auto integer = [&](std::string key, std::string unit, double lo, double hi, std::string help,
+                     std::function<int&(Config&)> f) {
+    bool fit = key.rfind("ga.", 0) != 0 && key.rfind("run.", 0) != 0;
+    Key k{{key, "int", unit, help, "", fit}, [f](Config& c) { return Key::Ref{&f(c)}; }, lo, hi, {}};
+    k.info.range = range_text(k);
+    keys.push_back(k);
+  };
+  auto boolean = [&](std::string key, std::string help, std::function<bool&(Config&)> f) {
+    Key k{{key, "bool", "", help, "", true}, [f](Config& c) { return Key::Ref{&f(c)}; }, 0, 1, {}};
+    k.info.range = range_text(k);
+    keys.push_back(k);
+  };
+  auto choice = [&](std::string key, std::vector<std::string> choices, std::string help,
+                    std::function<std::string&(Config&)> f) {
+    bool fit = key.rfind("ga.", 0) != 0 && key.rfind("run.", 0) != 0;
+    Key k{{key, "string", "", help, "", fit}, [f](Config& c) { return Key::Ref{&f(c)}; }, 0, 0, choices};
+    k.info.range = range_text(k);
+    keys.push_back(k);
+  };
+  auto joint = [&](std::string name, double lo, double hi, std::string what,
+                   std::function<JointRange&(Config&)> f) {
+    real("robot." + name + "_min_deg", "deg", lo, hi, "lower limit of " + what,
+         [f](Config& c) -> double& { return f(c).min_deg; });
+    real("robot." + name + "_max_deg", "deg", lo, hi, "upper limit of " + what,
+         [f](Config& c) -> double& { return f(c).max_deg; });
+  };
+#define R(field) [](Config& c) -> auto& { return c.field; }
+  // robot
+  real("robot.torso_mass", "kg", 0.1, 1000, "torso mass", R(robot.torso_mass));
+  real("robot.head_mass", "kg", 0.1, 1000, "head mass", R(robot.head_mass));
+  real("robot.upper_arm_mass", "kg", 0.01, 1000, "upper arm mass, each", R(robot.upper_arm_mass));
+  real("robot.lower_arm_mass", "kg", 0.01, 1000, "lower arm mass, each", R(robot.lower_arm_mass));
+  real("robot.thigh_mass", "kg", 0.01, 1000, "thigh mass, each", R(robot.thigh_mass));
+  real("robot.shank_mass", "kg", 0.01, 1000, "shank mass, each", R(robot.shank_mass));
+  real("robot.foot_mass", "kg", 0.01, 1000, "foot mass, each", R(robot.foot_mass));
+  real("robot.head_radius", "m", 0.01, 2, "head sphere radius (Table 1)", R(robot.head_radius));
+  real("robot.torso_depth", "m", 0.01, 3, "torso box depth, along x (Table 1)", R(robot.torso_depth));
+  real("robot.torso_width", "m", 0.01, 3, "torso box width, along y (Table 1)", R(robot.torso_width));
+  real("robot.torso_height", "m", 0.01, 3, "torso box height (Table 1)", R(robot.torso_height));
+  real("robot.arm_radius", "m", 0.005, 1, "arm capsule radius (Table 1)", R(robot.arm_radius));
+  real("robot.arm_length", "m", 0.02, 3, "upper and lower arm length, joint to joint", R(robot.arm_length));
+  real("robot.leg_radius", "m", 0.005, 1, "thigh and shank capsule radius (Table 1)", R(robot.leg_radius));
+  real("robot.thigh_length", "m", 0.02, 3, "thigh length, hip to knee (Table 1)", R(robot.thigh_length));
+  real("robot.shank_length", "m", 0.02, 3, "shank length, knee to ankle (Table 1)", R(robot.shank_length));
+  real("robot.foot_length", "m", 0.02, 3, "foot box length, along x (Table 1)", R(robot.foot_length));
+  real("robot.foot_width", "m", 0.02, 3, "foot box width, along y (Table 1)", R(robot.foot_width));
+  real("robot.foot_height", "m", 0.01, 1, "foot box height (Table 1)", R(robot.foot_height));
+  real("robot.hip_spacing", "m", 0.02, 3, "lateral distance between the hip joints", R(robot.hip_spacing));
+  real("robot.ankle_forward", "m", -1, 1, "foot centre ahead of the ankle", R(robot.ankle_forward));
+  joint("hip_flexion", -120, 120, "hip flexion (+ leg forward)", R(robot.hip_flexion));
+  joint("hip_abduction", -60, 60, "hip abduction (+ leg outward)", R(robot.hip_abduction));
+  joint("hip_rotation", -60, 60, "hip rotation (+ toes outward)", R(robot.hip_rotation));
+  joint("knee", -10, 160, "knee flexion (+ foot back)", R(robot.knee));
+  joint("ankle", -80, 80, "ankle (+ toes up)", R(robot.ankle));
+  joint("shoulder", -180, 180, "shoulder (+ arm forward)", R(robot.shoulder));
+  joint("elbow", -10, 160, "elbow (+ forearm forward)", R(robot.elbow));
+  real("robot.servo_gain", "1/s", 0.01, 1000, "servo: commanded speed = gain x angle error", R(robot.servo_gain));
+  real("robot.max_joint_speed", "rad/s", 0.01, 100, "cap on commanded joint speed", R(robot.max_joint_speed));
+  real("robot.hip_torque", "N m", 0, 10000, "torque limit per hip axis", R(robot.hip_torque));
+  real("robot.knee_torque", "N m", 0, 10000, "knee torque limit", R(robot.knee_torque));
+  real("robot.ankle_torque", "N m", 0, 10000, "ankle torque limit", R(robot.ankle_torque));
+  real("robot.shoulder_torque", "N m", 0, 10000, "shoulder torque limit", R(robot.shoulder_torque));
+  real("robot.elbow_torque", "N m", 0, 10000, "elbow torque limit", R(robot.elbow_torque));
+  real("robot.joint_damping", "N m s/rad", 0, 1000, "passive viscous damping per joint axis", R(robot.joint_damping));
+  real("robot.friction", "", 0, 10, "Coulomb friction, feet on ground", R(robot.friction));
+  real("robot.contact_erp", "", 0, 1, "ODE contact error reduction", R(robot.contact_erp));
+  real("robot.contact_cfm", "", 0, 1, "ODE contact constraint force mixing", R(robot.contact_cfm));
+  // controller
+  integer("controller.hidden", "neurons", 1, 500, "hidden (= context) neurons", R(controller.hidden));
+  real("controller.weight_range", "", 0.001, 1000, "genes map to weights in [-range, range]", R(controller.weight_range));
+  real("controller.sigmoid_alpha", "", 0.001, 100, "slope a of the bipolar sigmoid", R(controller.sigmoid_alpha));
+  real("controller.angular_velocity_scale", "rad/s", 0.001, 1000, "angular speed that maps to input 1", R(controller.angular_velocity_scale));
+  boolean("controller.tilt_inputs", "torso pitch and roll as inputs", R(controller.tilt_inputs));
+  boolean("controller.clock_inputs", "sin and cos of a clock phase as inputs", R(controller.clock_inputs));
+  real("controller.clock_hz", "Hz", 0.01, 100, "frequency of the clock inputs", R(controller.clock_hz));
+  choice("controller.output_mapping", {"range", "rest"}, "how outputs map to target angles", R(controller.output_mapping));
+  // trial
+  real("trial.duration", "s", 0.01, 3600, "simulated time of a trial", R(trial.duration));
+  real("trial.dt", "s", 1e-5, 0.05, "physics time step", R(trial.dt));
+  real("trial.control_dt", "s", 1e-5, 1, "controller period (a multiple of dt)", R(trial.control_dt));
+  integer("trial.solver_iterations", "", 1, 1000, "ODE QuickStep iterations", R(trial.solver_iterations));
+  real("trial.gravity", "m/s^2", 0, 100, "gravitational acceleration", R(trial.gravity));
+  boolean("trial.stop_on_fall", "end the trial when the robot falls", R(trial.stop_on_fall));
+  real("trial.fall_height_fraction", "", 0, 1, "fallen: torso below this fraction of its start height", R(trial.fall_height_fraction));
+  boolean("trial.fall_on_body_contact", "fallen: a body other than the feet touches the ground", R(trial.fall_on_body_contact));
+  real("trial.fall_tilt_deg", "deg", 1, 180, "fallen: torso tilted further than this", R(trial.fall_tilt_deg));
+  real("trial.diverge_speed", "m/s", 1, 1e6, "diverged: a body moves faster than this", R(trial.diverge_speed));
+  // fitness
+  choice("fitness.measure", {"euclidean", "forward"}, "distance measure", R(fitness.measure));
+  real("fitness.survival_weight", "m/s", 0, 100, "metres of fitness per second survived", R(fitness.survival_weight));
+  real("fitness.fallen_factor", "", 0, 1, "multiplies the fitness of a fallen robot", R(fitness.fallen_factor));
+  real("fitness.upright_weight", "", 0, 1, "share of fitness scaled by mean uprightness", R(fitness.upright_weight));
+  // ga
+  integer("ga.population", "genomes", 2, 100000, "population size (Table 2: 100)", R(ga.population));
+  integer("ga.generations", "", 1, 1000000, "generation limit (Table 2: up to 200)", R(ga.generations));
+  real("ga.elitism", "", 0, 1, "fraction passed on unchanged (Table 2: 0.2)", R(ga.elitism));
+  real("ga.crossover_rate", "", 0, 1, "single-point crossover probability (Table 2: 0.7)", R(ga.crossover_rate));
+  real("ga.mutation_rate", "", 0, 1, "per-gene mutation probability (Table 2: 0.01)", R(ga.mutation_rate));
+  real("ga.mutation_sigma", "", 0, 10, "Gaussian mutation standard deviation, gene units", R(ga.mutation_sigma));
+  choice("ga.mutation_bounds", {"clamp", "reflect"}, "how a mutated gene is kept in [0,1]", R(ga.mutation_bounds));
+  real("ga.scaling_c", "", 1, 100, "linear fitness scaling: best gets c x the mean weight", R(ga.scaling_c));
+  {
+    Key k{{"ga.seed", "int", "", "seed of every random stream of the run", "", false},
+          [](Config& c) { return Key::Ref{&c.ga.seed}; }, 0, 9.2e18, {}};
+    k.info.range = "[0, 2^63)";
+    keys.push_back(k);
+  }
+  // run
+  integer("run.checkpoint_keep", "", 1, 1000, "newest checkpoints kept", R(run.checkpoint_keep));
+  integer("run.report_every", "generations", 0, 1000000, "report.html refresh period (0: only at the end)", R(run.report_every));
+#undef R
+  return keys;
+}
+
+const std::vector<Key>& keys() {
+  static const std::vector<Key> k = build_keys();
+  return k;
+}
+
+const Key* find_key(const std::string& name) {
+  for (auto& k : keys())
+    if (k.info.key == name) return &k;
+  return nullptr;
+}
+
+[[noreturn]] void bad_value(const Key& k, const std::string& value, const std::string& origin,
+                            const std::string& why = "") {
+  throw ConfigError(origin + ": " + k.info.key + " = " + value + (why.empty() ? "" : " (" + why + ")") +
+                    " is invalid; valid: " + k.info.range +
+                    (k.info.unit.empty() ? "" : " " + k.info.unit));
+}
+
+void check_range(const Key& k, double v, const std::string& text, const std::string& origin) {
+  if (!std::isfinite(v) || v < k.lo || v > k.hi) bad_value(k, text, origin);
+}
+
+// The node as the user wrote it, for messages.
+std::string node_text(const toml::node& node) {
+  std::ostringstream o;
+  node.visit([&](auto&& v) {
+    if constexpr (toml::is_string<decltype(v)>) o << '"' << v.get() << '"';
+    else if constexpr (toml::is_number<decltype(v)> || toml::is_boolean<decltype(v)>) o << v.get();
+    else if constexpr (toml::is_table<decltype(v)>) o << "a table";
+    else if constexpr (toml::is_array<decltype(v)>) o << "an array";
+    else o << "a value";
+  });
+  return o.str();
+}
+
+// Sets a key from a TOML node.
+void set_from_node(const Key& k, Config& cfg, const toml::node& node, const std::string& origin) {
+  std::string text = node_text(node);
+  auto ref = k.ref(cfg);
+  if (auto* d = std::get_if<double*>(&ref)) {
+    double v;
+    if (auto f = node.value_exact<double>()) v = *f;
+    else if (auto i = node.value_exact<int64_t>()) v = double(*i);
+    else bad_value(k, text, origin, "expected a number");
+    check_range(k, v, text, origin);
+    **d = v;
+  } else if (auto* i = std::get_if<int*>(&ref)) {
+    auto v = node.value_exact<int64_t>();
+    if (!v) bad_value(k, text, origin, "expected an integer");
+    check_range(k, double(*v), text, origin);
+    **i = int(*v);
+  } else if (auto* u = std::get_if<std::uint64_t*>(&ref)) {
+    auto v = node.value_exact<int64_t>();
+    if (!v || *v < 0) bad_value(k, text, origin, "expected a non-negative integer");
+    **u = std::uint64_t(*v);
+  } else if (auto* b = std::get_if<bool*>(&ref)) {
+    auto v = node.value_exact<bool>();
+    if (!v) bad_value(k, text, origin, "expected true or false");
+    **b = *v;
+  } else if (auto* s = std::get_if<std::string*>(&ref)) {
+    auto v = node.value_exact<std::string>();
+    if (!v) bad_value(k, text, origin, "expected a string");
+    bool ok = false;
+    for (auto& c : k.choices) ok |= c == *v;
+    if (!ok) bad_value(k, "\"" + *v + "\"", origin);
+    **s = *v;
+  }
+}
+
+std::string value_text(const Key& k, Config& cfg) {
+  auto ref = k.ref(cfg);
+  if (auto* d = std::get_if<double*>(&ref)) return fmt_double(**d);
+  if (auto* i = std::get_if<int*>(&ref)) return std::to_string(**i);
+  if (auto* u = std::get_if<std::uint64_t*>(&ref)) return std::to_string(**u);
+  if (auto* b = std::get_if<bool*>(&ref)) return **b ? "true" : "false";
+  return "\"" + *std::get<std::string*>(ref) + "\"";
+}
+
+std::string emit(const Config& cfg_in, bool model_only) {
+  Config cfg = cfg_in;
+  std::string out, section;
+  for (auto& k : keys()) {
+    if (model_only && !k.info.fitness_relevant) continue;
+    auto dot = k.info.key.find('.');
+    std::string sec = k.info.key.substr(0, dot);
+    if (sec != section) {
+      out += (section.empty() ? "" : "\n") + ("[" + sec + "]\n");
+      section = sec;
+    }
+    out += k.info.key.substr(dot + 1) + " = " + value_text(k, cfg) + "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+const std::vector<KeyInfo>& config_keys() {
+  static const std::vector<KeyInfo> infos = [] {
+    std::vector<KeyInfo> v;
+    for (auto& k : keys()) v.push_back(k.info);
+    return v;
+  }();
+  return infos;
+}
+
+Config parse_config(const std::string& text, const std::string& origin, const Config& base) {
+  toml::table tbl;
+  try {
+    tbl = toml::parse(std::string_view(text), std::string_view(origin));
+  } catch (const toml::parse_error& e) {
+    std::ostringstream o;
+    o << origin << ": TOML syntax error at line " << e.source().begin.line << ": " << e.description();
+    throw ConfigError(o.str());
+  }
+  Config cfg = base;
+  for (auto&& [sec, node] : tbl) {
+    auto* t = node.as_table();
+    if (!t) throw ConfigError(origin + ": top-level key '" + std::string(sec.str()) +
+                              "' is not a section; sections are robot, controller, trial, fitness, ga, run");
+    for (auto&& [name, value] : *t) {
+      std::string full = std::string(sec.str()) + "." + std::string(name.str());
+      const Key* k = find_key(full);
+      if (!k) throw ConfigError(origin + ": unknown key '" + full + "' (gaitevo config --defaults lists every key)");
+      set_from_node(*k, cfg, value, origin);
+    }
+  }
+  validate(cfg);
+  return cfg;
+}
+
+Config load_config(const std::string& path) {
+  std::ifstream probe(path);
+  if (!probe) throw ConfigError("cannot read configuration file '" + path + "'");
+  std::stringstream ss;
+  ss << probe.rdbuf();
+  return parse_config(ss.str(), path);
+}
+
+void apply_override(Config& cfg, const std::string& assignment) {
+  auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("--set '" + assignment + "': expected section.key=value");
+  std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  while (!key.empty() && key.back() == ' ') key.pop_back();
+  const Key* k = find_key(key);
+  if (!k) throw ConfigError("--set: unknown key '" + key + "' (gaitevo config --defaults lists every key)");
+  auto sec = key.substr(0, key.find('.'));
+  auto name = key.substr(key.find('.') + 1);
+  std::string v = value;
+  // Bare words are strings for string keys: --set fitness.measure=forward.
+  if (k->info.type == "string" && (v.empty() || v.front() != '"')) v = "\"" + v + "\"";
+  toml::table tbl;
+  try {
+    tbl = toml::parse(std::string_view("[" + sec + "]\n" + name + " = " + v + "\n"), std::string_view("--set"));
+  } catch (const toml::parse_error&) {
+    bad_value(*k, value, "--set", "not a valid " + k->info.type);
+  }
+  set_from_node(*k, cfg, *tbl[sec][name].node(), "--set");
+  validate(cfg);
+}
+
+void validate(const Config& c) {
+  auto fail = [](const std::string& key, const std::string& msg) {
+    throw ConfigError(key + ": " + msg);
+  };
+  auto ranges = [&](const char* name, const JointRange& r) {
+    if (!(r.min_deg < r.max_deg))
+      fail(std::string("robot.") + name + "_min_deg",
+           "must be below robot." + std::string(name) + "_max_deg (" + fmt_double(r.min_deg) +
+               " >= " + fmt_double(r.max_deg) + ")");
+  };
+  ranges("hip_flexion", c.robot.hip_flexion);
+  ranges("hip_abduction", c.robot.hip_abduction);
+  ranges("hip_rotation", c.robot.hip_rotation);
+  ranges("knee", c.robot.knee);
+  ranges("ankle", c.robot.ankle);
+  ranges("shoulder", c.robot.shoulder);
+  ranges("elbow", c.robot.elbow);
+  if (c.robot.hip_rotation.min_deg <= -80 || c.robot.hip_rotation.max_deg >= 80)
+    fail("robot.hip_rotation", "must stay inside (-80, 80) degrees (Euler singularity of the hip motor)");
+  double ratio = c.trial.control_dt / c.trial.dt;
+  if (std::fabs(ratio - std::round(ratio)) > 1e-9 || std::round(ratio) < 1)
+    fail("trial.control_dt", "= " + fmt_double(c.trial.control_dt) + " must be a whole multiple of trial.dt = " +
+                                 fmt_double(c.trial.dt));
+  if (c.trial.duration < c.trial.dt)
+    fail("trial.duration", "= " + fmt_double(c.trial.duration) + " is shorter than one step (trial.dt)");
+  if (c.robot.leg_radius * 2 >= std::min(c.robot.thigh_length, c.robot.shank_length))
+    fail("robot.leg_radius", "= " + fmt_double(c.robot.leg_radius) + " must be below half the thigh and shank length");
+  if (c.robot.arm_radius * 2 >= c.robot.arm_length)
+    fail("robot.arm_radius", "= " + fmt_double(c.robot.arm_radius) + " must be below half robot.arm_length");
+  int elite = int(std::floor(c.ga.elitism * c.ga.population + 1e-9));
+  if (elite >= c.ga.population)
+    fail("ga.elitism", "= " + fmt_double(c.ga.elitism) + " keeps the whole population; valid: below 1 - 1/population");
+}
+
+std::string to_toml(const Config& cfg) { return emit(cfg, false); }
+std::string model_toml(const Config& cfg) { return emit(cfg, true); }
+
+std::string describe_defaults() {
+  Config def;
+  std::string out = "# gaitevo configuration keys: default, unit, valid range, meaning\n";
+  std::string section;
+  for (auto& k : keys()) {
+    auto dot = k.info.key.find('.');
+    std::string sec = k.info.key.substr(0, dot);
+    if (sec != section) {
+      out += (section.empty() ? "" : "\n") + ("[" + sec + "]\n");
+      section = sec;
+    }
+    std::string line = k.info.key.substr(dot + 1) + " = " + value_text(k, def);
+    if (line.size() < 36) line.resize(36, ' ');
+    out += line + "  # " + (k.info.unit.empty() ? "" : "[" + k.info.unit + "] ") + "range " + k.info.range +
+           "; " + k.info.help + "\n";
+  }
+  return out;
+}
+
+std::vector<std::string> differing_keys(const Config& a_in, const Config& b_in, bool fitness_only) {
+  Config a = a_in, b = b_in;
+  std::vector<std::string> out;
+  for (auto& k : keys()) {
+    if (fitness_only && !k.info.fitness_relevant) continue;
+    if (value_text(k, a) != value_text(k, b)) out.push_back(k.info.key);
+  }
+  return out;
+}
+
+std::string fnv1a_hex(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : text) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string model_fingerprint(const Config& cfg) {
+  return fnv1a_hex(std::string(kModelVersion) + "\n" + model_toml(cfg));
+}
+
+}  // namespace gaitevo

@@ -1,0 +1,61 @@
+#include "elman.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "robot.hpp"
+
+namespace gaitevo {
+
+std::string ElmanTopology::fingerprint() const {
+  return "elman-i" + std::to_string(inputs) + "-h" + std::to_string(hidden) + "-o" + std::to_string(outputs);
+}
+
+double bipolar_sigmoid(double c, double alpha) { return 2.0 / (1.0 + std::exp(-alpha * c)) - 1.0; }
+
+ElmanNet::ElmanNet(const ElmanTopology& t, std::span<const double> genes, double weight_range, double alpha)
+    : topology_(t), alpha_(alpha) {
+  if (int(genes.size()) != t.gene_count())
+    throw std::invalid_argument("ElmanNet: " + std::to_string(genes.size()) + " genes for topology " +
+                                t.fingerprint() + " which needs " + std::to_string(t.gene_count()));
+  std::size_t g = 0;
+  auto w = [&]() { return (2.0 * genes[g++] - 1.0) * weight_range; };
+  w_in_.resize(t.hidden, t.inputs);
+  w_ctx_.resize(t.hidden, t.hidden);
+  b_h_.resize(t.hidden);
+  w_out_.resize(t.outputs, t.hidden);
+  b_o_.resize(t.outputs);
+  for (int r = 0; r < t.hidden; ++r)
+    for (int c = 0; c < t.inputs; ++c) w_in_(r, c) = w();
+  for (int r = 0; r < t.hidden; ++r)
+    for (int c = 0; c < t.hidden; ++c) w_ctx_(r, c) = w();
+  for (int r = 0; r < t.hidden; ++r) b_h_(r) = w();
+  for (int r = 0; r < t.outputs; ++r)
+    for (int c = 0; c < t.hidden; ++c) w_out_(r, c) = w();
+  for (int r = 0; r < t.outputs; ++r) b_o_(r) = w();
+  reset();
+}
+
+void ElmanNet::reset() {
+  context_ = Eigen::VectorXd::Zero(topology_.hidden);
+  hidden_ = Eigen::VectorXd::Zero(topology_.hidden);
+  output_ = Eigen::VectorXd::Zero(topology_.outputs);
+}
+
+const Eigen::VectorXd& ElmanNet::step(const Eigen::VectorXd& input) {
+  hidden_.noalias() = w_in_ * input;
+  hidden_.noalias() += w_ctx_ * context_;
+  hidden_ += b_h_;
+  for (int i = 0; i < topology_.hidden; ++i) hidden_(i) = bipolar_sigmoid(hidden_(i), alpha_);
+  context_ = hidden_;
+  output_.noalias() = w_out_ * hidden_;
+  output_ += b_o_;
+  for (int i = 0; i < topology_.outputs; ++i) output_(i) = bipolar_sigmoid(output_(i), alpha_);
+  return output_;
+}
+
+ElmanTopology topology_for(const RobotSpec& spec) {
+  return {int(spec.input_names.size()), spec.controller.hidden, int(spec.axes.size())};
+}
+
+}  // namespace gaitevo

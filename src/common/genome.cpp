@@ -1,0 +1,118 @@
+#include "genome.hpp"
+
+#include <cmath>
+
+#include <boost/random/mersenne_twister.hpp>
+#include <boost/random/uniform_01.hpp>
+#include <nlohmann/json.hpp>
+
+#include "errors.hpp"
+#include "fsutil.hpp"
+
+namespace gaitevo {
+
+using nlohmann::json;
+
+namespace {
+constexpr const char* kFormat = "gaitevo-genome";
+constexpr int kFormatVersion = 1;
+}  // namespace
+
+std::string genome_to_json(const GenomeFile& g) {
+  // Key order is fixed (ordered_json) so a file's bytes depend only on its content.
+  nlohmann::ordered_json j;
+  j["format"] = kFormat;
+  j["format_version"] = kFormatVersion;
+  j["gene_count"] = g.genes.size();
+  j["topology"] = g.topology;
+  j["model_fingerprint"] = g.model_fingerprint;
+  j["gaitevo_version"] = g.gaitevo_version;
+  if (g.fitness) j["fitness"] = *g.fitness;
+  if (g.generation) j["generation"] = *g.generation;
+  if (g.seed) j["seed"] = *g.seed;
+  if (g.config_toml) j["config"] = *g.config_toml;
+  j["genes"] = g.genes;  // shortest round-trip decimal: reads back bit for bit
+  return j.dump(1) + "\n";
+}
+
+void write_genome_file(const std::string& path, const GenomeFile& g) { write_file_atomic(path, genome_to_json(g)); }
+
+GenomeFile genome_from_json(const std::string& text, const std::string& origin) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    for (const char* bad : {"NaN", "nan", "Infinity", "inf"})
+      if (text.find(bad) != std::string::npos)
+        throw DataError(origin + ": genes must be finite numbers in [0, 1]; found '" + bad + "'");
+    throw DataError(origin + ": not a genome file (JSON syntax error: " + e.what() + ")");
+  }
+  auto need = [&](const char* key) -> const json& {
+    if (!j.is_object() || !j.contains(key)) throw DataError(origin + ": genome file has no '" + key + "'");
+    return j.at(key);
+  };
+  if (need("format") != kFormat) throw DataError(origin + ": 'format' is not \"gaitevo-genome\"");
+  if (!need("format_version").is_number_integer() || need("format_version").get<int>() != kFormatVersion)
+    throw DataError(origin + ": unsupported genome format_version " + need("format_version").dump() +
+                    " (this gaitevo reads version 1)");
+  GenomeFile g;
+  const json& genes = need("genes");
+  if (!genes.is_array()) throw DataError(origin + ": 'genes' is not an array");
+  for (std::size_t i = 0; i < genes.size(); ++i) {
+    if (!genes[i].is_number())
+      throw DataError(origin + ": gene " + std::to_string(i) + " is not a number (" + genes[i].dump() + ")");
+    double v = genes[i].get<double>();
+    if (!std::isfinite(v)) throw DataError(origin + ": gene " + std::to_string(i) + " is not finite");
+    if (v < 0.0 || v > 1.0)
+      throw DataError(origin + ": gene " + std::to_string(i) + " = " + genes[i].dump() + " is outside [0, 1]");
+    g.genes.push_back(v);
+  }
+  const json& count = need("gene_count");
+  if (!count.is_number_unsigned() || count.get<std::size_t>() != g.genes.size())
+    throw DataError(origin + ": gene_count " + count.dump() + " does not match the " +
+                    std::to_string(g.genes.size()) + " genes listed");
+  if (!need("topology").is_string()) throw DataError(origin + ": 'topology' is not a string");
+  g.topology = j["topology"].get<std::string>();
+  if (j.contains("model_fingerprint") && j["model_fingerprint"].is_string())
+    g.model_fingerprint = j["model_fingerprint"].get<std::string>();
+  if (j.contains("gaitevo_version") && j["gaitevo_version"].is_string())
+    g.gaitevo_version = j["gaitevo_version"].get<std::string>();
+  if (j.contains("fitness")) {
+    if (!j["fitness"].is_number()) throw DataError(origin + ": 'fitness' is not a number");
+    g.fitness = j["fitness"].get<double>();
+  }
+  if (j.contains("generation")) {
+    if (!j["generation"].is_number_integer()) throw DataError(origin + ": 'generation' is not an integer");
+    g.generation = j["generation"].get<int>();
+  }
+  if (j.contains("seed")) {
+    if (!j["seed"].is_number_unsigned()) throw DataError(origin + ": 'seed' is not a non-negative integer");
+    g.seed = j["seed"].get<std::uint64_t>();
+  }
+  if (j.contains("config")) {
+    if (!j["config"].is_string()) throw DataError(origin + ": 'config' is not a TOML string");
+    g.config_toml = j["config"].get<std::string>();
+  }
+  return g;
+}
+
+GenomeFile read_genome_file(const std::string& path) { return genome_from_json(read_file(path), path); }
+
+void check_genome_fits(const GenomeFile& g, int gene_count, const std::string& topology, const std::string& origin) {
+  if (g.topology != topology)
+    throw DataError(origin + ": genome topology " + g.topology + " does not match the configured controller " +
+                    topology);
+  if (int(g.genes.size()) != gene_count)
+    throw DataError(origin + ": genome has " + std::to_string(g.genes.size()) + " genes, the controller needs " +
+                    std::to_string(gene_count));
+}
+
+Genes random_genes(int count, std::uint64_t seed) {
+  boost::random::mt19937_64 engine(seed);
+  boost::random::uniform_01<double> u;
+  Genes g(static_cast<std::size_t>(count));
+  for (auto& x : g) x = u(engine);
+  return g;
+}
+
+}  // namespace gaitevo

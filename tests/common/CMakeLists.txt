@@ -1,0 +1,6 @@
+gaitevo_add_test(config_test config_test.cpp)
+gaitevo_add_test(elman_test elman_test.cpp)
+gaitevo_add_test(genome_test genome_test.cpp)
+gaitevo_add_test(robot_test robot_test.cpp)
+gaitevo_add_test(trial_test trial_test.cpp)
+gaitevo_add_test(cli_test cli_test.cpp)

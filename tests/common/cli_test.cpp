@@ -1,0 +1,129 @@
+// The command line as a user meets it: one JSON line, exit codes, refusals that name
+// the problem, and a genome file that reproduces its own fitness.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "fsutil.hpp"
+#include "genome.hpp"
+#include "test_util.hpp"
+#include "trial.hpp"
+
+using namespace gaitevo;
+using test::run_gaitevo;
+
+TEST(Cli, EvalPrintsExactlyOneLineOfJson) {
+  auto r = run_gaitevo("eval --random-genome 3 --duration 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"distance_m", "speed_mps", "fell", "fall_time_s", "steps", "status", "fitness"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_TRUE(j["fell"].is_boolean());
+  EXPECT_TRUE(j["gait"].contains("class"));
+}
+
+TEST(Cli, EvalInASecondProcessMatchesThisProcess) {
+  Config cfg;
+  cfg.trial.duration = 3;
+  const RobotSpec s = make_robot_spec(cfg);
+  const TrialResult here = run_trial(s, random_genes(topology_for(s).gene_count(), 17), cfg);
+  auto r = run_gaitevo("eval --random-genome 17 --set trial.duration=3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["fitness"].get<double>(), here.fitness);
+  EXPECT_EQ(j["steps"].get<int>(), here.steps);
+}
+
+TEST(Cli, AGenomeFileAloneReproducesItsFitness) {
+  Config cfg;
+  cfg.trial.duration = 4;
+  cfg.robot.friction = 0.8;  // not the default: the embedded config must be used
+  const RobotSpec s = make_robot_spec(cfg);
+  GenomeFile g;
+  g.genes = random_genes(topology_for(s).gene_count(), 5);
+  g.topology = topology_for(s).fingerprint();
+  g.model_fingerprint = model_fingerprint(cfg);
+  g.config_toml = to_toml(cfg);
+  const TrialResult want = run_trial(s, g.genes, cfg);
+  g.fitness = want.fitness;
+  const std::string dir = test::temp_dir();
+  write_genome_file(dir + "/g.genome", g);
+  auto r = run_gaitevo("eval --genome " + dir + "/g.genome");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["fitness"].get<double>(), want.fitness);
+  EXPECT_EQ(r.err, "");  // no warning
+  // --config overrides, with a warning naming the fitness-relevant keys that changed
+  std::ofstream(dir + "/other.toml") << "[robot]\nfriction = 1.0\n[trial]\nduration = 4.0\n";
+  r = run_gaitevo("eval --genome " + dir + "/g.genome --config " + dir + "/other.toml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("robot.friction"), std::string::npos) << r.err;
+}
+
+TEST(Cli, TraceHasOneRowPerControlStep) {
+  const std::string dir = test::temp_dir();
+  auto r = run_gaitevo("eval --random-genome 1 --duration 1 --set trial.stop_on_fall=false --trace " + dir + "/t.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::string csv = read_file(dir + "/t.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 100);  // header + 1 s at 10 ms
+  EXPECT_EQ(csv.rfind("time_s,l_hip_flexion_angle_rad", 0), 0u) << csv.substr(0, 80);
+  EXPECT_NE(csv.find("l_contact,r_contact"), std::string::npos);
+}
+
+TEST(Cli, ConfigErrorsExitTwoAndNameKeyValueRange) {
+  auto r = run_gaitevo("eval --random-genome 1 --set ga.crossover_rate=2");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("ga.crossover_rate"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[0, 1]"), std::string::npos) << r.err;
+  r = run_gaitevo("eval --random-genome 1 --set robot.nothing=2");
+  EXPECT_EQ(r.exit_code, 2);
+  r = run_gaitevo("eval --random-genome 1 --config /nonexistent.toml");
+  EXPECT_EQ(r.exit_code, 2);
+  r = run_gaitevo("eval --bogus-flag");
+  EXPECT_EQ(r.exit_code, 2);
+  r = run_gaitevo("eval");
+  EXPECT_EQ(r.exit_code, 2);
+  const std::string dir = test::temp_dir();
+  std::ofstream(dir + "/bad.toml") << "[trial]\nduration = -3\n";
+  r = run_gaitevo("eval --random-genome 1 --config " + dir + "/bad.toml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("trial.duration"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST(Cli, BadGenomeFilesExitThree) {
+  const std::string dir = test::temp_dir();
+  std::ofstream(dir + "/short.genome")
+      << R"({"format":"gaitevo-genome","format_version":1,"gene_count":2,"topology":"elman-i18-h20-o14","genes":[0.5,0.5]})";
+  auto r = run_gaitevo("eval --genome " + dir + "/short.genome");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("genes"), std::string::npos) << r.err;
+  std::ofstream(dir + "/garbage.genome") << "\x01\x02garbage";
+  r = run_gaitevo("eval --genome " + dir + "/garbage.genome");
+  EXPECT_EQ(r.exit_code, 3);
+}
+
+TEST(Cli, HelpOnEverySubcommand) {
+  for (const char* sub : {"", "eval", "info", "config", "bench", "evolve", "report", "summary"}) {
+    auto r = run_gaitevo(std::string(sub) + " --help");
+    EXPECT_EQ(r.exit_code, 0) << sub;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
+  }
+}
+
+TEST(Cli, InfoReportsTheGeneCount) {
+  auto r = run_gaitevo("info --json");
+  ASSERT_EQ(r.exit_code, 0);
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["gene_count"].get<int>(), 20 * (18 + 20) + 20 + 14 * 20 + 14);
+  EXPECT_EQ(j["outputs"].size(), 14u);
+}
+
+TEST(Cli, ConfigDefaultsListsEveryKey) {
+  auto r = run_gaitevo("config --defaults");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("[robot]"), std::string::npos);
+  EXPECT_NE(r.out.find("crossover_rate = 0.69999999999999996"), std::string::npos) << r.out.substr(0, 200);
+}

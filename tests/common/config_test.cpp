@@ -1,0 +1,122 @@
+// Configuration: defaults, round trip, and every error names key, value and range.
+#include <gtest/gtest.h>
+
+#include "config.hpp"
+#include "errors.hpp"
+
+using namespace gaitevo;
+
+namespace {
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Config, DefaultsAreThePapersGaSettings) {
+  Config c;
+  EXPECT_EQ(c.ga.population, 100);
+  EXPECT_DOUBLE_EQ(c.ga.elitism, 0.2);
+  EXPECT_DOUBLE_EQ(c.ga.crossover_rate, 0.7);
+  EXPECT_DOUBLE_EQ(c.ga.mutation_rate, 0.01);
+  EXPECT_EQ(c.ga.generations, 200);
+  EXPECT_DOUBLE_EQ(c.trial.duration, 10.0);
+}
+
+TEST(Config, TomlRoundTripsBitForBit) {
+  Config c;
+  c.robot.torso_mass = 0.1 + 0.2;  // not exactly representable in short decimal
+  c.trial.dt = 1.0 / 300.0;
+  c.trial.control_dt = 2.0 / 300.0;
+  c.ga.seed = 123456789012345ull;
+  c.fitness.measure = "forward";
+  c.controller.clock_inputs = true;
+  const Config d = parse_config(to_toml(c), "test");
+  EXPECT_EQ(to_toml(c), to_toml(d));
+  EXPECT_EQ(d.robot.torso_mass, c.robot.torso_mass);
+  EXPECT_EQ(d.trial.dt, c.trial.dt);
+  EXPECT_EQ(d.ga.seed, c.ga.seed);
+  EXPECT_TRUE(differing_keys(c, d, false).empty());
+}
+
+TEST(Config, UnknownKeyIsNamed) {
+  auto msg = error_of([] { parse_config("[robot]\ntorso_mas = 3\n", "f.toml"); });
+  EXPECT_NE(msg.find("robot.torso_mas"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("unknown"), std::string::npos) << msg;
+}
+
+TEST(Config, OutOfRangeValueNamesKeyValueAndRange) {
+  auto msg = error_of([] { parse_config("[ga]\ncrossover_rate = 1.5\n", "f.toml"); });
+  EXPECT_NE(msg.find("ga.crossover_rate"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("1.5"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("[0, 1]"), std::string::npos) << msg;
+}
+
+TEST(Config, WrongTypeIsNamed) {
+  auto msg = error_of([] { parse_config("[ga]\npopulation = \"many\"\n", "f.toml"); });
+  EXPECT_NE(msg.find("ga.population"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("integer"), std::string::npos) << msg;
+  msg = error_of([] { parse_config("[trial]\nstop_on_fall = 1\n", "f.toml"); });
+  EXPECT_NE(msg.find("trial.stop_on_fall"), std::string::npos) << msg;
+  msg = error_of([] { parse_config("[fitness]\nmeasure = \"manhattan\"\n", "f.toml"); });
+  EXPECT_NE(msg.find("euclidean"), std::string::npos) << msg;
+}
+
+TEST(Config, SyntaxErrorGivesTheLine) {
+  auto msg = error_of([] { parse_config("[ga]\npopulation = = 3\n", "f.toml"); });
+  EXPECT_NE(msg.find("line 2"), std::string::npos) << msg;
+}
+
+TEST(Config, OverridesUseTheSameChecks) {
+  Config c;
+  apply_override(c, "trial.duration=3.5");
+  EXPECT_DOUBLE_EQ(c.trial.duration, 3.5);
+  apply_override(c, "fitness.measure=forward");
+  EXPECT_EQ(c.fitness.measure, "forward");
+  apply_override(c, "ga.population=10");
+  EXPECT_EQ(c.ga.population, 10);
+  auto msg = error_of([&] { apply_override(c, "trial.dt=-1"); });
+  EXPECT_NE(msg.find("trial.dt"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("-1"), std::string::npos) << msg;
+  EXPECT_FALSE(error_of([&] { apply_override(c, "nokey"); }).empty());
+  EXPECT_FALSE(error_of([&] { apply_override(c, "ga.nokey=1"); }).empty());
+}
+
+TEST(Config, CrossFieldRulesAreChecked) {
+  EXPECT_NE(error_of([] { parse_config("[trial]\ncontrol_dt = 0.007\n", "f"); }).find("trial.control_dt"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_config("[robot]\nknee_min_deg = 50\nknee_max_deg = 10\n", "f"); }).find("knee"),
+            std::string::npos);
+}
+
+TEST(Config, DefaultsListingHasEveryKeyWithUnitAndRange) {
+  const std::string d = describe_defaults();
+  for (auto& k : config_keys()) {
+    EXPECT_NE(d.find(k.key.substr(k.key.find('.') + 1) + " = "), std::string::npos) << k.key;
+  }
+  EXPECT_NE(d.find("[kg]"), std::string::npos);
+  EXPECT_NE(d.find("range [0, 1]"), std::string::npos);
+}
+
+TEST(Config, ModelFingerprintIgnoresGaSettings) {
+  Config a, b;
+  b.ga.seed = 99;
+  b.ga.population = 7;
+  EXPECT_EQ(model_fingerprint(a), model_fingerprint(b));
+  b.robot.friction = 0.5;
+  EXPECT_NE(model_fingerprint(a), model_fingerprint(b));
+}
+
+TEST(Config, ShippedJobConfigsLoad) {
+  for (const char* f : {"/jobs/paper.toml", "/jobs/flat.toml"}) {
+    const std::string path = std::string(GAITEVO_SOURCE_DIR) + f;
+    if (FILE* probe = fopen(path.c_str(), "r")) {
+      fclose(probe);
+      EXPECT_NO_THROW(load_config(path)) << path;
+    }
+  }
+}

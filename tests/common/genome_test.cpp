@@ -1,0 +1,77 @@
+// Genome files: bit-exact round trip, and every malformed file refused with a message.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "errors.hpp"
+#include "genome.hpp"
+#include "test_util.hpp"
+
+using namespace gaitevo;
+
+namespace {
+std::string refusal(const std::string& text) {
+  try {
+    genome_from_json(text, "g.genome");
+  } catch (const DataError& e) {
+    return e.what();
+  }
+  return "";
+}
+std::string valid(const std::string& genes, const std::string& count) {
+  return R"({"format":"gaitevo-genome","format_version":1,"gene_count":)" + count +
+         R"(,"topology":"elman-i1-h1-o1","genes":)" + genes + "}";
+}
+}  // namespace
+
+TEST(Genome, RoundTripsBitForBit) {
+  GenomeFile g;
+  g.genes = random_genes(1074, 7);
+  g.genes.push_back(0.1 + 0.2);
+  g.genes.push_back(1.0);
+  g.genes.push_back(0.0);
+  g.genes.push_back(5e-324);
+  g.topology = "elman-i18-h20-o14";
+  g.fitness = 1.0 / 3.0;
+  g.generation = 12;
+  g.seed = 99;
+  g.config_toml = to_toml(Config{});
+  const std::string dir = test::temp_dir();
+  write_genome_file(dir + "/a.genome", g);
+  const GenomeFile h = read_genome_file(dir + "/a.genome");
+  ASSERT_EQ(h.genes.size(), g.genes.size());
+  for (std::size_t i = 0; i < g.genes.size(); ++i) ASSERT_EQ(h.genes[i], g.genes[i]) << i;
+  EXPECT_EQ(*h.fitness, *g.fitness);
+  EXPECT_EQ(*h.generation, 12);
+  EXPECT_EQ(*h.seed, 99u);
+  EXPECT_EQ(*h.config_toml, *g.config_toml);
+  EXPECT_EQ(genome_to_json(h), genome_to_json(g));  // same content, same bytes
+}
+
+TEST(Genome, RandomGenesAreInTheUnitIntervalAndSeeded) {
+  auto a = random_genes(500, 1), b = random_genes(500, 1), c = random_genes(500, 2);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  for (double x : a) EXPECT_TRUE(x >= 0.0 && x < 1.0);
+}
+
+TEST(Genome, RefusesMalformedFiles) {
+  EXPECT_EQ(refusal(valid("[0.5]", "1")), "");
+  EXPECT_NE(refusal("{not json").find("JSON"), std::string::npos);
+  EXPECT_NE(refusal(valid("[0.5, NaN]", "2")).find("NaN"), std::string::npos);
+  EXPECT_NE(refusal(valid("[0.5, 1.5]", "2")).find("gene 1 = 1.5 is outside [0, 1]"), std::string::npos);
+  EXPECT_NE(refusal(valid("[-0.1]", "1")).find("outside"), std::string::npos);
+  EXPECT_NE(refusal(valid("[0.5, \"x\"]", "2")).find("not a number"), std::string::npos);
+  EXPECT_NE(refusal(valid("[0.5]", "3")).find("gene_count"), std::string::npos);
+  EXPECT_NE(refusal(R"({"format":"other"})").find("format"), std::string::npos);
+  EXPECT_NE(refusal(R"({"format":"gaitevo-genome","format_version":9})").find("format_version"), std::string::npos);
+}
+
+TEST(Genome, RefusesAGenomeThatDoesNotFitTheController) {
+  GenomeFile g = genome_from_json(valid("[0.5, 0.5]", "2"), "g");
+  EXPECT_THROW(check_genome_fits(g, 2, "elman-i18-h20-o14", "g"), DataError);
+  EXPECT_THROW(check_genome_fits(g, 3, "elman-i1-h1-o1", "g"), DataError);
+  EXPECT_NO_THROW(check_genome_fits(g, 2, "elman-i1-h1-o1", "g"));
+}
+
+TEST(Genome, MissingFileIsADataError) { EXPECT_THROW(read_genome_file("/nonexistent/x.genome"), DataError); }

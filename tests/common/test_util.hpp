@@ -1,0 +1,58 @@
+#pragma once
+// Helpers for the core tests: genomes with chosen output biases, running the CLI.
+#include <array>
+#include <cstdio>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <cstdlib>
+
+#include "config.hpp"
+#include "elman.hpp"
+#include "genome.hpp"
+#include "robot.hpp"
+
+namespace gaitevo::test {
+
+// Genes that give zero weights (gene 0.5) and output biases chosen per axis, so the
+// network's outputs are constant: s(bias).
+inline Genes constant_output_genes(const RobotSpec& spec, const std::vector<double>& bias_genes) {
+  const ElmanTopology t = topology_for(spec);
+  Genes g(static_cast<std::size_t>(t.gene_count()), 0.5);
+  for (std::size_t i = 0; i < bias_genes.size(); ++i) g[g.size() - std::size_t(t.outputs) + i] = bias_genes[i];
+  return g;
+}
+
+struct CommandResult {
+  int exit_code;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+// Runs the built gaitevo with arguments (a shell string); captures stdout and stderr.
+inline CommandResult run_gaitevo(const std::string& args) {
+  char err_path[] = "/tmp/gaitevo-test-err-XXXXXX";
+  int fd = mkstemp(err_path);
+  if (fd >= 0) close(fd);
+  std::string cmd = std::string(GAITEVO_BIN) + " " + args + " 2>" + err_path;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  int status = pclose(p);
+  std::string err;
+  if (FILE* e = fopen(err_path, "r")) {
+    while ((n = fread(buf, 1, sizeof buf, e)) > 0) err.append(buf, n);
+    fclose(e);
+  }
+  std::remove(err_path);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err};
+}
+
+inline std::string temp_dir() {
+  char tmpl[] = "/tmp/gaitevo-test-XXXXXX";
+  return mkdtemp(tmpl);
+}
+
+}  // namespace gaitevo::test

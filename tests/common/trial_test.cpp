@@ -1,0 +1,159 @@
+// The trial: no NaN, falls detected, deterministic to the bit in any order and process.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "genome.hpp"
+#include "test_util.hpp"
+#include "trial.hpp"
+
+using namespace gaitevo;
+
+#ifndef GOLDEN_POSE_HASH
+#define GOLDEN_POSE_HASH 0xbada6c9c1fb03fdfull
+#endif
+
+namespace {
+Genes genes_for(const Config& cfg, std::uint64_t seed) {
+  return random_genes(topology_for(make_robot_spec(cfg)).gene_count(), seed);
+}
+bool same(const TrialResult& a, const TrialResult& b) { return pack(a) == pack(b); }
+}  // namespace
+
+TEST(Trial, ZeroOutputsGiveNoNanOverAFullTrial) {
+  for (const char* mapping : {"range", "rest"}) {
+    Config cfg;
+    cfg.controller.output_mapping = mapping;
+    cfg.trial.stop_on_fall = false;
+    const RobotSpec s = make_robot_spec(cfg);
+    TrialRecording rec;
+    rec.want_trace = true;
+    rec.want_frames = true;
+    const TrialResult r = run_trial(s, Genes(std::size_t(topology_for(s).gene_count()), 0.5), cfg, &rec);
+    EXPECT_FALSE(r.diverged) << mapping;
+    EXPECT_EQ(r.steps, 2000) << mapping;
+    EXPECT_TRUE(std::isfinite(r.fitness));
+    for (auto& row : rec.trace)
+      for (double v : row) ASSERT_TRUE(std::isfinite(v)) << mapping;
+    for (auto& row : rec.frames)
+      for (double v : row) ASSERT_TRUE(std::isfinite(v)) << mapping;
+  }
+}
+
+TEST(Trial, TheStandingPoseHoldsForTheWholeTrial) {
+  Config cfg;
+  cfg.controller.output_mapping = "rest";
+  const RobotSpec s = make_robot_spec(cfg);
+  const TrialResult r = run_trial(s, Genes(std::size_t(topology_for(s).gene_count()), 0.5), cfg);
+  EXPECT_FALSE(r.fell);
+  EXPECT_NEAR(r.time_s, 10.0, 1e-9);
+  EXPECT_LT(r.distance_m, 0.05);
+  EXPECT_EQ(r.gait.gait_class, "stand");
+}
+
+TEST(Trial, ARobotPushedOverIsDetectedAsFallen) {
+  Config cfg;
+  cfg.controller.output_mapping = "rest";
+  const RobotSpec s = make_robot_spec(cfg);
+  TrialOptions push;
+  push.push_velocity = {0, 3.0, 0};  // sideways
+  const TrialResult r = run_trial(s, Genes(std::size_t(topology_for(s).gene_count()), 0.5), cfg, nullptr, push);
+  EXPECT_TRUE(r.fell);
+  EXPECT_GT(r.fall_time_s, 0.0);
+  EXPECT_LT(r.fall_time_s, 5.0);
+  EXPECT_LT(r.time_s, 10.0);  // stop_on_fall ends the trial at the fall
+  EXPECT_NEAR(r.time_s, r.fall_time_s, 1e-12);
+}
+
+TEST(Trial, ALimpRobotFalls) {
+  Config cfg;
+  cfg.robot.hip_torque = cfg.robot.knee_torque = cfg.robot.ankle_torque = 0;
+  const RobotSpec s = make_robot_spec(cfg);
+  const TrialResult r = run_trial(s, genes_for(cfg, 3), cfg);
+  EXPECT_TRUE(r.fell);
+  EXPECT_EQ(r.fitness, r.distance_m);  // the paper's fitness: distance to the fall
+}
+
+TEST(Trial, SameResultTwiceAndInAnyOrder) {
+  Config cfg;
+  const RobotSpec s = make_robot_spec(cfg);
+  const Genes a = genes_for(cfg, 11), b = genes_for(cfg, 12);
+  const TrialResult a1 = run_trial(s, a, cfg);
+  const TrialResult b1 = run_trial(s, b, cfg);
+  const TrialResult a2 = run_trial(s, a, cfg);
+  const TrialResult b2 = run_trial(s, b, cfg);
+  EXPECT_TRUE(same(a1, a2));
+  EXPECT_TRUE(same(b1, b2));
+}
+
+TEST(Trial, GoldenHashOfAllBodyPoses) {
+  // A fixed genome, 500 steps, hashed pose by pose. A change here means the simulation
+  // changed: bump kModelVersion, and say so in the change.
+  Config cfg;
+  cfg.trial.duration = 2.5;
+  cfg.trial.stop_on_fall = false;
+  const RobotSpec s = make_robot_spec(cfg);
+  std::uint64_t h1 = 0, h2 = 0;
+  run_trial(s, genes_for(cfg, 42), cfg, nullptr, {}, &h1);
+  run_trial(s, genes_for(cfg, 42), cfg, nullptr, {}, &h2);
+  EXPECT_EQ(h1, h2);
+  EXPECT_EQ(h1, GOLDEN_POSE_HASH) << "pose hash " << std::hex << h1;
+}
+
+TEST(Trial, ReplayingRecordedCommandsGivesTheSamePhysics) {
+  Config cfg;
+  cfg.trial.duration = 3;
+  cfg.trial.stop_on_fall = false;
+  const RobotSpec s = make_robot_spec(cfg);
+  TrialRecording rec;
+  rec.want_commands = true;
+  std::uint64_t h1 = 0, h2 = 0;
+  run_trial(s, genes_for(cfg, 5), cfg, &rec, {}, &h1);
+  TrialOptions replay;
+  replay.replay_commands = &rec.commands;
+  run_trial(s, {}, cfg, nullptr, replay, &h2);
+  EXPECT_EQ(h1, h2);
+}
+
+TEST(Trial, AThousandRandomGenomesNeitherCrashNorGiveNan) {
+  Config cfg;
+  const RobotSpec s = make_robot_spec(cfg);
+  const int n = topology_for(s).gene_count();
+  int diverged = 0;
+  for (std::uint64_t seed = 0; seed < 1000; ++seed) {
+    const TrialResult r = run_trial(s, random_genes(n, seed), cfg);
+    ASSERT_TRUE(std::isfinite(r.fitness)) << seed;
+    ASSERT_TRUE(std::isfinite(r.distance_m)) << seed;
+    ASSERT_GE(r.fitness, 0.0) << seed;
+    diverged += r.diverged;
+  }
+  EXPECT_LT(diverged, 50);
+}
+
+TEST(Trial, ExtremeGenomesAndWeightsNeverYieldNan) {
+  Config cfg;
+  cfg.controller.weight_range = 1000;
+  cfg.robot.servo_gain = 1000;
+  cfg.robot.max_joint_speed = 100;
+  cfg.robot.hip_torque = cfg.robot.knee_torque = cfg.robot.ankle_torque = 10000;
+  const RobotSpec s = make_robot_spec(cfg);
+  const int n = topology_for(s).gene_count();
+  for (double v : {0.0, 1.0}) {
+    const TrialResult r = run_trial(s, Genes(std::size_t(n), v), cfg);
+    EXPECT_TRUE(std::isfinite(r.fitness));
+  }
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    const TrialResult r = run_trial(s, random_genes(n, seed), cfg);
+    ASSERT_TRUE(std::isfinite(r.fitness)) << seed;
+    if (r.diverged) {
+      EXPECT_EQ(r.fitness, 0.0);
+    }
+  }
+}
+
+TEST(Trial, PackRoundTrips) {
+  Config cfg;
+  const TrialResult r = run_trial(make_robot_spec(cfg), genes_for(cfg, 8), cfg);
+  EXPECT_TRUE(same(unpack(pack(r)), r));
+  EXPECT_EQ(unpack(pack(r)).gait.gait_class, r.gait.gait_class);
+}
