@@ -1,0 +1,37 @@
+// gaitevo report RUN_DIR [--out FILE.html]: the run's self-contained HTML report.
+// Without the report library (GAITEVO_HAVE_REPORT unset) the weak placeholder of stubs.cpp
+// stays in place.
+#include "commands.hpp"
+
+#ifdef GAITEVO_HAVE_REPORT
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "errors.hpp"
+#include "report.hpp"
+
+namespace gaitevo::cli {
+
+void register_report(CLI::App& app, int& exit_code) {
+  struct Options {
+    std::string run_dir;
+    std::string out;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "report", "Write a run's HTML report: fitness curve, joint traces and a 3-D replay of the champion");
+  cmd->add_option("RUN_DIR", o->run_dir, "run folder of `gaitevo evolve` (stats.csv, champion.genome)")->required();
+  cmd->add_option("--out", o->out, "the HTML file to write (default RUN_DIR/report.html)");
+  cmd->callback([o, &exit_code] {
+    namespace fs = std::filesystem;
+    if (!fs::is_directory(o->run_dir)) throw ConfigError("RUN_DIR '" + o->run_dir + "' is not a folder");
+    const std::string out = o->out.empty() ? (fs::path(o->run_dir) / "report.html").string() : o->out;
+    write_run_report(o->run_dir, out);
+    std::cerr << "gaitevo report: wrote " << out << " (" << fs::file_size(out) << " bytes)\n";
+    exit_code = kExitOk;
+  });
+}
+
+}  // namespace gaitevo::cli
+#endif  // GAITEVO_HAVE_REPORT

@@ -1,0 +1,304 @@
+// The HTML report: page data from a trial, the template filled, run folders read.
+#include "report.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+
+#include "elman.hpp"
+#include "errors.hpp"
+#include "fsutil.hpp"
+
+#ifndef GAITEVO_DATADIR_REL
+#define GAITEVO_DATADIR_REL "../share/gaitevo"
+#endif
+
+namespace gaitevo {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+constexpr const char* kTitleToken = "@@GAITEVO_TITLE@@";
+constexpr const char* kDataToken = "@@GAITEVO_DATA@@";
+
+// v rounded to `decimals` (-1: unchanged); non-finite values become null.
+json number(double v, int decimals) {
+  if (!std::isfinite(v)) return nullptr;
+  if (decimals < 0) return v;
+  const double p = std::pow(10.0, decimals);
+  const double r = std::round(v * p) / p;
+  return r == 0.0 ? 0.0 : r;  // no "-0"
+}
+
+const char* shape_name(Shape s) {
+  switch (s) {
+    case Shape::Box: return "box";
+    case Shape::Capsule: return "capsule";
+    case Shape::Sphere: return "sphere";
+  }
+  return "box";
+}
+
+json optional_json(const auto& v) { return v ? json(*v) : json(nullptr); }
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+json result_json(const TrialResult& r) {
+  return {{"fitness", number(r.fitness, -1)},       {"distance_m", number(r.distance_m, -1)},
+          {"forward_m", number(r.forward_m, -1)},   {"speed_mps", number(r.speed_mps, -1)},
+          {"fell", r.fell},                         {"fall_time_s", r.fell ? number(r.fall_time_s, -1) : json(nullptr)},
+          {"time_s", number(r.time_s, -1)},         {"steps", r.steps},
+          {"diverged", r.diverged},                 {"upright", number(r.upright, -1)},
+          {"status", r.status()}};
+}
+
+json gait_json(const GaitSummary& g) {
+  return {{"gait_class", g.gait_class},         {"steps_left", g.steps_left},
+          {"steps_right", g.steps_right},       {"double_support", number(g.double_support, -1)},
+          {"flight", number(g.flight, -1)},     {"max_tilt_deg", number(g.max_tilt_deg, -1)}};
+}
+
+std::string fmt_double(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+}  // namespace
+
+TrajectoryOptions report_trajectory_options() { return TrajectoryOptions{50.0, 5}; }
+
+json trajectory_json(const RobotSpec& spec, const TrialRecording& rec, const TrialResult& r,
+                     const TrajectoryOptions& options) {
+  const std::size_t n = spec.bodies.size();
+  json bodies = json::array();
+  double total_mass = 0;
+  for (const BodySpec& b : spec.bodies) {
+    bodies.push_back({{"name", b.name},
+                      {"shape", shape_name(b.shape)},
+                      {"size", {b.size[0], b.size[1], b.size[2]}},
+                      {"mass", b.mass},
+                      {"is_foot", b.is_foot},
+                      {"start_pos", {b.pos[0], b.pos[1], b.pos[2]}}});
+    total_mass += b.mass;
+  }
+  const double interval = options.max_fps > 0 ? 1.0 / options.max_fps : 0.0;
+  const double eps = 1e-9;
+  double next_t = -1e300;
+  json frames = json::array();
+  for (std::size_t k = 0; k < rec.frames.size(); ++k) {
+    const std::vector<double>& row = rec.frames[k];
+    if (row.size() != 1 + 7 * n)
+      throw std::runtime_error("trajectory: recorded frame " + std::to_string(k) + " has " +
+                               std::to_string(row.size()) + " values, expected " + std::to_string(1 + 7 * n) +
+                               " (time, then x y z qw qx qy qz per body)");
+    const double t = row[0];
+    const bool last = k + 1 == rec.frames.size();
+    const bool fall_frame = r.fell && std::abs(t - r.fall_time_s) < eps;
+    const bool due = interval == 0 || t >= next_t - eps;
+    if (!(due || last || fall_frame)) continue;
+    if (due && interval > 0) {
+      if (next_t < -1e299) next_t = t;
+      while (next_t <= t + eps) next_t += interval;
+    }
+    std::array<double, 3> com{0, 0, 0};
+    json poses = json::array();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double* p = &row[1 + 7 * i];
+      for (int j = 0; j < 3; ++j) com[j] += spec.bodies[i].mass * p[j];
+      json pose = json::array();
+      for (int j = 0; j < 7; ++j) pose.push_back(number(p[j], options.decimals));
+      poses.push_back(std::move(pose));
+    }
+    json c = json::array();
+    for (int j = 0; j < 3; ++j) c.push_back(number(total_mass > 0 ? com[j] / total_mass : 0.0, options.decimals));
+    frames.push_back({{"t", number(t, options.decimals < 0 ? -1 : 6)}, {"com", std::move(c)}, {"poses", std::move(poses)}});
+  }
+  return {{"format", "gaitevo-trajectory"},
+          {"version", 1},
+          {"coordinates", "x forward, y left, z up, metres; quaternion w x y z rotates body axes into world axes"},
+          {"bodies", std::move(bodies)},
+          {"torso", spec.torso},
+          {"head", spec.head},
+          {"left_foot", spec.left_foot},
+          {"right_foot", spec.right_foot},
+          {"max_fps", options.max_fps > 0 ? json(options.max_fps) : json(nullptr)},
+          {"duration_s", number(r.time_s, -1)},
+          {"fell", r.fell},
+          {"fall_time_s", r.fell ? number(r.fall_time_s, -1) : json(nullptr)},
+          {"status", r.status()},
+          {"frames", std::move(frames)}};
+}
+
+json trace_json(const TrialRecording& rec, int decimals) {
+  json rows = json::array();
+  for (const auto& row : rec.trace) {
+    json out = json::array();
+    for (double v : row) out.push_back(number(v, decimals));
+    rows.push_back(std::move(out));
+  }
+  return {{"columns", rec.trace_columns}, {"rows", std::move(rows)}};
+}
+
+json trial_report_data(const Config& cfg, const GenomeFile& genome, const std::string& title,
+                       const std::string& origin) {
+  const RobotSpec spec = make_robot_spec(cfg);
+  const ElmanTopology topo = topology_for(spec);
+  check_genome_fits(genome, topo.gene_count(), topo.fingerprint(), origin);
+
+  TrialRecording rec;
+  rec.want_trace = true;
+  rec.want_frames = true;
+  const TrialResult r = run_trial(spec, genome.genes, cfg, &rec);
+
+  json warnings = json::array();
+  const std::string model = model_fingerprint(cfg);
+  if (!genome.model_fingerprint.empty() && genome.model_fingerprint != model)
+    warnings.push_back(origin + " was written for model " + genome.model_fingerprint + ", this gaitevo gives model " +
+                       model + ": the replay may differ from the evolved trial");
+  if (genome.fitness && std::abs(*genome.fitness - r.fitness) > 1e-9 * std::max(1.0, std::abs(r.fitness)))
+    warnings.push_back("the replay's fitness " + fmt_double(r.fitness) + " differs from the recorded fitness " +
+                       fmt_double(*genome.fitness));
+  if (r.diverged) warnings.push_back("the simulation diverged at " + fmt_double(r.time_s) + " s");
+
+  json axes = json::array();
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  for (const AxisSpec& a : spec.axes)
+    axes.push_back({{"name", a.name}, {"min_deg", a.min_rad * kDeg}, {"max_deg", a.max_rad * kDeg},
+                    {"rest_deg", a.rest_rad * kDeg}});
+
+  json g = {{"topology", genome.topology},
+            {"model_fingerprint", genome.model_fingerprint},
+            {"genes", genome.genes.size()},
+            {"gaitevo_version", genome.gaitevo_version}};
+  if (genome.generation) g["generation"] = *genome.generation;
+  if (genome.fitness) g["fitness"] = number(*genome.fitness, -1);
+  if (genome.seed) g["seed"] = *genome.seed;
+
+  return {{"format", "gaitevo-report"},
+          {"version", 1},
+          {"title", title},
+          {"generated_by", std::string("gaitevo ") + kGaitevoVersion},
+          {"config", to_toml(cfg)},
+          {"result", result_json(r)},
+          {"gait", gait_json(r.gait)},
+          {"genome", std::move(g)},
+          {"axes", std::move(axes)},
+          {"trace", trace_json(rec, 5)},
+          {"trajectory", trajectory_json(spec, rec, r, report_trajectory_options())},
+          {"warnings", std::move(warnings)}};
+}
+
+std::string report_template_path() {
+  fs::path p;
+  if (const char* dir = std::getenv("GAITEVO_DATA_DIR"); dir != nullptr && *dir != '\0') {
+    p = fs::path(dir) / "report_template.html";
+  } else {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (ec) throw std::runtime_error("cannot find this executable's folder (/proc/self/exe): " + ec.message());
+    p = (exe.parent_path() / GAITEVO_DATADIR_REL / "report_template.html").lexically_normal();
+  }
+  if (!fs::is_regular_file(p))
+    throw std::runtime_error("the report template " + p.string() +
+                             " does not exist; build with -DGAITEVO_VIEWER=ON (needs node and npm) and "
+                             "install, or set GAITEVO_DATA_DIR to the folder that holds report_template.html");
+  return p.string();
+}
+
+std::string fill_report_template(const std::string& template_html, const json& data) {
+  const std::size_t ti = template_html.find(kTitleToken);
+  const std::size_t di = template_html.find(kDataToken);
+  if (ti == std::string::npos || di == std::string::npos || di < ti)
+    throw std::runtime_error("the report template lacks its @@GAITEVO_TITLE@@ or @@GAITEVO_DATA@@ placeholder");
+  std::string title = "gaitevo report";
+  if (data.is_object() && data.contains("title") && data["title"].is_string()) title = data["title"].get<std::string>();
+
+  // JSON inside <script>: every '<' as \u003c, so no "</script" or "<!--" can occur. A '<'
+  // only ever appears inside JSON strings, where the escape means the same character.
+  const std::string text = data.dump(-1, ' ', false, json::error_handler_t::replace);
+  std::string safe;
+  safe.reserve(text.size() + 64);
+  for (char c : text) {
+    if (c == '<') safe += "\\u003c";
+    else safe += c;
+  }
+  const std::size_t tl = std::string(kTitleToken).size();
+  const std::size_t dl = std::string(kDataToken).size();
+  std::string out;
+  out.reserve(template_html.size() + safe.size() + title.size());
+  out.append(template_html, 0, ti);
+  out += html_escape(title);
+  out.append(template_html, ti + tl, di - (ti + tl));
+  out += safe;
+  out.append(template_html, di + dl, std::string::npos);
+  return out;
+}
+
+std::string render_report(const json& data) {
+  return fill_report_template(read_file(report_template_path()), data);
+}
+
+void write_run_report(const std::string& run_dir, const std::string& out_html) {
+  if (!fs::is_directory(run_dir)) throw DataError(run_dir + ": no such run folder");
+  const fs::path dir(run_dir);
+  json stats = read_stats_csv((dir / "stats.csv").string());
+
+  const std::string genome_path = (dir / "champion.genome").string();
+  if (!fs::exists(genome_path)) throw DataError(genome_path + ": missing (the run has no champion yet)");
+  const GenomeFile genome = read_genome_file(genome_path);
+  Config cfg;
+  try {
+    if (genome.config_toml) {
+      cfg = parse_config(*genome.config_toml, genome_path + " (embedded config)");
+    } else if (fs::exists(dir / "run.toml")) {
+      cfg = load_config((dir / "run.toml").string());
+    } else {
+      throw DataError(genome_path + ": no embedded configuration and no run.toml beside it");
+    }
+  } catch (const ConfigError& e) {
+    throw DataError(std::string("the run's configuration cannot be used: ") + e.what());
+  }
+
+  std::string name = dir.lexically_normal().filename().string();
+  if (name.empty() || name == ".") name = fs::absolute(dir).lexically_normal().parent_path().filename().string();
+  json data = trial_report_data(cfg, genome, "gaitevo run " + name, genome_path);
+
+  // The champion should be the best of all generations.
+  const auto& columns = stats["columns"];
+  std::size_t best_at = 0;
+  while (columns[best_at] != "best_fitness") ++best_at;
+  double best = -1e300;
+  for (const auto& row : stats["rows"]) best = std::max(best, row[best_at].get<double>());
+  if (genome.fitness && std::abs(best - *genome.fitness) > 1e-6 * std::max(1.0, std::abs(best)))
+    data["warnings"].push_back("stats.csv's best fitness " + fmt_double(best) + " differs from the champion's " +
+                               fmt_double(*genome.fitness));
+  data["stats"] = std::move(stats);
+  write_file_atomic(out_html, render_report(data));
+}
+
+void write_genome_report(const Config& cfg, const GenomeFile& genome, const std::string& out_html) {
+  std::string title = "gaitevo genome";
+  if (genome.generation) title += ", generation " + std::to_string(*genome.generation);
+  if (genome.fitness) title += ", fitness " + fmt_double(*genome.fitness);
+  const json data = trial_report_data(cfg, genome, title, "the genome");
+  write_file_atomic(out_html, render_report(data));
+}
+
+}  // namespace gaitevo
