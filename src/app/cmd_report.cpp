@@ -10,10 +10,16 @@
 
 #include "errors.hpp"
 #include "report.hpp"
+#include "report_hook.hpp"
 
 namespace gaitevo::cli {
 
 void register_report(CLI::App& app, int& exit_code) {
+  // `gaitevo evolve` refreshes OUT/report.html through this hook (every run.report_every
+  // generations and at the end); a failure there is a warning, not the end of the run.
+  set_report_hook([](const std::string& run_dir) {
+    write_run_report(run_dir, (std::filesystem::path(run_dir) / "report.html").string());
+  });
   struct Options {
     std::string run_dir;
     std::string out;

@@ -7,7 +7,9 @@
 //
 // usage: node browser_test.mjs --report FILE.html --out-dir DIR --node-modules DIR
 //          [--generations N] [--expect-problem TEXT] [--max-bytes N]
-import { mkdirSync, mkdtempSync, rmSync, statSync } from 'node:fs';
+//          [--strip KEY,KEY]   first removes these keys from the page's data (a report with
+//                              missing parts), writes it under --out-dir and opens that
+import { mkdirSync, mkdtempSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import os from 'node:os';
 import path from 'node:path';
@@ -19,15 +21,28 @@ function arg(name, fallback) {
   const i = args.indexOf(name);
   return i >= 0 && i + 1 < args.length ? args[i + 1] : fallback;
 }
-const reportPath = path.resolve(arg('--report'));
+let reportPath = path.resolve(arg('--report'));
 const outDir = path.resolve(arg('--out-dir', '.'));
+const strip = arg('--strip', null);
 const nodeModules = path.resolve(arg('--node-modules', 'node_modules'));
 const generations = arg('--generations') === undefined ? null : Number(arg('--generations'));
 const expectProblem = arg('--expect-problem', null);
 const maxBytes = Number(arg('--max-bytes', String(5 * 1024 * 1024)));
 const chromiumPath = arg('--chromium', '/usr/bin/chromium');
-const name = path.basename(reportPath, '.html');
 mkdirSync(outDir, { recursive: true });
+if (strip !== null) {
+  // The same page with parts of its data taken out.
+  const html = readFileSync(reportPath, 'utf8');
+  const open = '<script type="application/json" id="gaitevo-data">';
+  const a = html.indexOf(open) + open.length;
+  const b = html.indexOf('</script>', a);
+  const data = JSON.parse(html.slice(a, b));
+  for (const key of strip.split(',')) delete data[key];
+  const stripped = path.join(outDir, `${path.basename(reportPath, '.html')}-without-${strip.replace(/,/g, '-')}.html`);
+  writeFileSync(stripped, html.slice(0, a) + JSON.stringify(data).replace(/</g, '\\u003c') + html.slice(b));
+  reportPath = stripped;
+}
+const name = path.basename(reportPath, '.html');
 
 const require = createRequire(path.join(nodeModules, 'index.js'));
 const { chromium } = require('playwright-core');

@@ -42,6 +42,7 @@ function sectionNote(el, msg) {
 function isNum(v) { return typeof v === 'number' && Number.isFinite(v); }
 function fmt(v, digits = 3) {
   if (v === null || v === undefined) return '–';
+  if (typeof v === 'number' && Number.isInteger(v) && Math.abs(v) > 1e6) return String(v);
   if (typeof v === 'number') return Number.isFinite(v) ? v.toFixed(digits) : String(v);
   return String(v);
 }
@@ -71,7 +72,7 @@ function checkTable(t, what) {
 
 // ---------------------------------------------------------------------------------------
 // The API the browser tests use (and handy in the console).
-const api = { problems, ready: false };
+const api = { problems, warnings: [], ready: false };
 window.gaitevoReport = api;
 
 
@@ -106,6 +107,21 @@ function initHeader(d) {
   const foot = document.getElementById('footer');
   foot.textContent = `${d.generated_by || 'gaitevo'}; format ${d.format || '?'} ${d.version ?? ''}. ` +
     'Self-contained page: three.js and uPlot are inlined, nothing is loaded from the network.';
+}
+
+// Warnings of the C++ side (a replay that differs from the recorded fitness, a model
+// fingerprint that changed): shown, but the page is complete.
+function initWarnings(w) {
+  if (!Array.isArray(w) || w.length === 0) return;
+  const box = document.getElementById('warnings');
+  const list = document.getElementById('warning-list');
+  for (const msg of w) {
+    const li = document.createElement('li');
+    li.textContent = String(msg);
+    list.appendChild(li);
+  }
+  box.hidden = false;
+  api.warnings = w.map(String);
 }
 
 function kvTable(el, rows) {
@@ -158,7 +174,9 @@ function initSummary(d) {
   const gen = d.genome;
   const genomeEl = document.getElementById('genome-table');
   if (gen && typeof gen === 'object') {
-    kvTable(genomeEl, Object.entries(gen).map(([k, v]) => [k, fmt(v, 4)]));
+    const order = ['generation', 'fitness', 'seed', 'genes', 'topology', 'model_fingerprint', 'gaitevo_version'];
+    const keys = [...order.filter((k) => k in gen), ...Object.keys(gen).filter((k) => !order.includes(k))];
+    kvTable(genomeEl, keys.map((k) => [k.replace(/_/g, ' '), Number.isInteger(gen[k]) ? String(gen[k]) : fmt(gen[k], 4)]));
   } else {
     sectionNote(genomeEl, 'No genome details.');
   }
@@ -190,8 +208,8 @@ const plots = [];  // [uPlot, element] resized with the window
 function initFitness(stats) {
   const el = document.getElementById('fitness-plot');
   if (stats === undefined || stats === null) {
-    sectionNote(el, 'No run statistics: this report shows a single genome, not a run.');
-    document.getElementById('fitness-section').classList.add('absent');
+    // A single genome's page (gaitevo eval --replay): no run, no fitness curve.
+    document.getElementById('fitness-section').hidden = true;
     return;
   }
   const cols = checkTable(stats, 'stats.csv');
@@ -502,13 +520,14 @@ function initReplay(tr) {
   sun.shadow.bias = -0.0005;
   scene.add(sun);
   scene.add(sun.target);
-  const sunOffset = new Vector3(-4, 5, 10);
+  const sunOffset = new Vector3(3, -5, 10);  // from the camera's side: lit faces in view
 
   // Ground, 1 m grid (10 m lines darker), start line at x = 0.
-  const ground = new Mesh(new PlaneGeometry(400, 400), new MeshStandardMaterial({ color: 0xd8d6cf, roughness: 1 }));
+  const ground = new Mesh(new PlaneGeometry(400, 400), new MeshStandardMaterial({
+    color: 0xd8d6cf, roughness: 1, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 }));
   ground.receiveShadow = true;
   scene.add(ground);
-  const grid = new GridHelper(200, 200, 0x9a978e, 0xb9b6ad);
+  const grid = new GridHelper(200, 200, 0x6f6c64, 0x8f8c84);
   grid.rotation.x = Math.PI / 2;
   grid.position.z = 0.001;
   scene.add(grid);
@@ -605,12 +624,12 @@ function initReplay(tr) {
   }
 
   // Camera: orbit around a target that follows the centre of mass.
-  const orbit = { azimuth: -1.2, elevation: 0.22, radius: 8.5 };
+  const orbit = { azimuth: -1.2, elevation: 0.25, radius: 6.5 };
   const target = new Vector3();
   let follow = true;
   let showPath = true;
   function placeCamera(c, snap) {
-    const want = new Vector3(c[0], c[1], 1.0);
+    const want = new Vector3(c[0], c[1], 1.1);
     if (follow || snap) target.copy(want);
     const ce = Math.cos(orbit.elevation);
     camera.position.set(
@@ -779,6 +798,7 @@ let replay = null;  // set by initReplay; the trace plots move it
 
 if (data) {
   safely('Header', null, () => initHeader(data));
+  safely('Warnings', null, () => initWarnings(data.warnings));
   safely('3-D replay', document.getElementById('viewport'), () => { replay = initReplay(data.trajectory); });
   safely('Fitness curve', document.getElementById('fitness-plot'), () => initFitness(data.stats));
   safely('Joint traces', document.getElementById('trace-plots'), () => initTraces(data));
