@@ -147,6 +147,7 @@ std::vector<Key> build_keys() {
   // fitness
   choice("fitness.measure", {"euclidean", "forward"}, "distance measure", R(fitness.measure));
   real("fitness.survival_weight", "m/s", 0, 100, "metres of fitness per second survived", R(fitness.survival_weight));
+  real("fitness.survival_power", "", 0, 10, "distance x (time survived / duration)^power", R(fitness.survival_power));
   real("fitness.fallen_factor", "", 0, 1, "multiplies the fitness of a fallen robot", R(fitness.fallen_factor));
   real("fitness.upright_weight", "", 0, 1, "share of fitness scaled by mean uprightness", R(fitness.upright_weight));
   // ga

@@ -92,6 +92,7 @@ struct FitnessConfig {
   // the fall or the end; "forward": only the progress along +x counts (never below 0).
   std::string measure = "euclidean";
   double survival_weight = 0.0;     // m per s survived, added to the distance (0 = paper)
+  double survival_power = 0.0;      // distance x (time survived / duration)^power (0 = paper)
   double fallen_factor = 1.0;       // multiplies the fitness of a robot that fell (1 = paper)
   double upright_weight = 0.0;      // 0..1: share of the fitness scaled by mean uprightness
 };

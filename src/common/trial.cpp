@@ -552,7 +552,9 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
   if (!res.diverged) {
     const FitnessConfig& fc = cfg.fitness;
     double f = fc.measure == "forward" ? std::max(0.0, res.forward_m) : res.distance_m;
-    f += fc.survival_weight * (res.fell ? res.fall_time_s : res.time_s);
+    const double alive = res.fell ? res.fall_time_s : res.time_s;
+    if (fc.survival_power > 0) f *= std::pow(std::clamp(alive / tc.duration, 0.0, 1.0), fc.survival_power);
+    f += fc.survival_weight * alive;
     f *= 1.0 - fc.upright_weight + fc.upright_weight * res.upright;
     if (res.fell) f *= fc.fallen_factor;
     res.fitness = std::isfinite(f) ? f : 0.0;

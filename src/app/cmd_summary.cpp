@@ -1,0 +1,161 @@
+// gaitevo summary RUN_DIR...: the multi-seed table of docs/RESULTS.md, one row per run.
+// Each champion is evaluated again (10 s as configured, and 30 s for stability).
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "errors.hpp"
+#include "genome.hpp"
+#include "robot.hpp"
+
+namespace gaitevo::cli {
+namespace {
+
+struct SummaryOptions {
+  std::vector<std::string> runs;
+  double target_speed = 0.94;
+  double long_duration = 30.0;
+  bool json = false;
+};
+
+// Columns of a CSV file by header name; rows as strings.
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int col(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return int(i);
+    return -1;
+  }
+};
+
+Csv read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw DataError("cannot read '" + path + "'");
+  Csv c;
+  std::string line;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> out;
+    std::stringstream ss(l);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) out.push_back(cell);
+    return out;
+  };
+  if (!std::getline(in, line)) throw DataError(path + " is empty");
+  c.header = split(line);
+  while (std::getline(in, line))
+    if (!line.empty()) c.rows.push_back(split(line));
+  return c;
+}
+
+double num(const std::string& s, const std::string& where) {
+  try {
+    return std::stod(s);
+  } catch (...) {
+    throw DataError(where + ": '" + s + "' is not a number");
+  }
+}
+
+// Counts as walking (issue 5): class walk, at least 6 steps per foot, torso within 30
+// degrees of upright, no fall, and the target speed.
+bool walks(const TrialResult& r, double target) {
+  return r.gait.gait_class == "walk" && r.gait.steps_left >= 6 && r.gait.steps_right >= 6 &&
+         r.gait.max_tilt_deg <= 30.0 && !r.fell && r.speed_mps >= target;
+}
+
+nlohmann::ordered_json summarise(const std::string& dir, const SummaryOptions& o) {
+  const GenomeFile champ = read_genome_file(dir + "/champion.genome");
+  if (!champ.config_toml) throw DataError(dir + "/champion.genome carries no configuration");
+  Config cfg = parse_config(*champ.config_toml, dir + "/champion.genome");
+  const RobotSpec spec = make_robot_spec(cfg);
+  const TrialResult r = run_trial(spec, champ.genes, cfg);
+  Config long_cfg = cfg;
+  long_cfg.trial.duration = o.long_duration;
+  const TrialResult r30 = run_trial(spec, champ.genes, long_cfg);
+
+  const Csv stats = read_csv(dir + "/stats.csv");
+  const int c_gen = stats.col("generation"), c_speed = stats.col("best_speed_mps");
+  if (c_gen < 0 || c_speed < 0) throw DataError(dir + "/stats.csv lacks generation or best_speed_mps");
+  int first = -1, generations = 0;
+  for (auto& row : stats.rows) {
+    if (int(row.size()) <= std::max(c_gen, c_speed)) throw DataError(dir + "/stats.csv: short row");
+    generations = int(num(row[std::size_t(c_gen)], dir + "/stats.csv"));
+    if (first < 0 && num(row[std::size_t(c_speed)], dir + "/stats.csv") >= o.target_speed) first = generations;
+  }
+  double wall = 0;
+  int ranks = 0;
+  try {
+    const Csv timing = read_csv(dir + "/timing.csv");
+    const int c_wall = timing.col("wall_s"), c_ranks = timing.col("ranks");
+    for (auto& row : timing.rows) {
+      if (c_wall >= 0 && c_wall < int(row.size())) wall += num(row[std::size_t(c_wall)], dir + "/timing.csv");
+      if (c_ranks >= 0 && c_ranks < int(row.size()))
+        ranks = std::max(ranks, int(num(row[std::size_t(c_ranks)], dir + "/timing.csv")));
+    }
+  } catch (const DataError&) {
+    // timing.csv is informative only
+  }
+  nlohmann::ordered_json j;
+  j["run"] = dir;
+  j["seed"] = cfg.ga.seed;
+  j["generations"] = generations;
+  j["best_fitness"] = r.fitness;
+  j["champion_generation"] = champ.generation.value_or(-1);
+  j["distance_m"] = r.distance_m;
+  j["speed_mps"] = r.speed_mps;
+  j["fell"] = r.fell;
+  j["fall_time_s"] = r.fall_time_s;
+  j["first_generation_at_target"] = first;
+  j["gait"] = result_json(r)["gait"];
+  j["walks"] = walks(r, o.target_speed);
+  j["distance_30s_m"] = r30.distance_m;
+  j["fell_30s"] = r30.fell;
+  j["fall_time_30s"] = r30.fall_time_s;
+  j["wall_s"] = wall;
+  j["ranks"] = ranks;
+  return j;
+}
+
+}  // namespace
+
+void register_summary(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<SummaryOptions>();
+  CLI::App* cmd = app.add_subcommand("summary", "One row per run: champion speed, gait, 30-s stability, wall time (docs/RESULTS.md)");
+  cmd->add_option("runs", o->runs, "run folders")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("--target", o->target_speed, "target speed, m/s (the paper's 0.94)");
+  cmd->add_option("--long", o->long_duration, "duration of the stability trial, s");
+  cmd->add_flag("--json", o->json, "one JSON object per line instead of a Markdown table");
+  cmd->callback([o, &exit_code] {
+    std::vector<nlohmann::ordered_json> rows;
+    for (auto& d : o->runs) rows.push_back(summarise(d, *o));
+    if (o->json) {
+      for (auto& r : rows) std::cout << r.dump() << "\n";
+    } else {
+      std::printf("| run | seed | gens | best fitness | speed m/s | fell | first gen >= %.2f m/s | gait | steps L/R | max tilt deg | walks | 30 s: distance m | 30 s: fell at s | wall s | ranks |\n",
+                  o->target_speed);
+      std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      int walking = 0;
+      for (auto& r : rows) {
+        walking += r["walks"].get<bool>();
+        const std::string first = r["first_generation_at_target"].get<int>() < 0
+                                      ? "-" : std::to_string(r["first_generation_at_target"].get<int>());
+        const std::string fell30 = r["fell_30s"].get<bool>() ? std::to_string(r["fall_time_30s"].get<double>()).substr(0, 5) : "no fall";
+        std::printf("| %s | %llu | %d | %.3f | %.3f | %s | %s | %s | %d/%d | %.1f | %s | %.2f | %s | %.0f | %d |\n",
+                    r["run"].get<std::string>().c_str(), (unsigned long long)r["seed"].get<std::uint64_t>(),
+                    r["generations"].get<int>(), r["best_fitness"].get<double>(), r["speed_mps"].get<double>(),
+                    r["fell"].get<bool>() ? "yes" : "no", first.c_str(),
+                    r["gait"]["class"].get<std::string>().c_str(), r["gait"]["steps_left"].get<int>(),
+                    r["gait"]["steps_right"].get<int>(), r["gait"]["max_tilt_deg"].get<double>(),
+                    r["walks"].get<bool>() ? "yes" : "no", r["distance_30s_m"].get<double>(), fell30.c_str(),
+                    r["wall_s"].get<double>(), r["ranks"].get<int>());
+      }
+      std::printf("\n%d of %zu runs walk at >= %.2f m/s (class walk, >= 6 steps per foot, tilt <= 30 deg, no fall in %.0f s)\n",
+                  walking, rows.size(), o->target_speed, 10.0);
+    }
+    exit_code = kExitOk;
+  });
+}
+
+}  // namespace gaitevo::cli
