@@ -1,0 +1,32 @@
+# The Slurm job scripts (jobs/*.sbatch) on a real single-node cluster started on localhost
+# by cluster.sh. The fixture slurm_cluster starts it before the first test and stops it
+# after the last, whether the tests pass or not (and its watchdog stops it if ctest dies).
+# Without root, slurm-wlm or munge the tests are skipped. Serialised by one resource lock;
+# PROCESSORS 2 keeps ctest -j2 from running other tests beside the two-rank runs.
+set(slurm_dir ${CMAKE_CURRENT_SOURCE_DIR})
+set(slurm_state ${CMAKE_CURRENT_BINARY_DIR}/cluster.env)
+set(slurm_work ${CMAKE_CURRENT_BINARY_DIR}/work)
+set(slurm_args $<TARGET_FILE:gaitevo> ${PROJECT_SOURCE_DIR} ${slurm_work} ${slurm_state})
+
+add_test(NAME slurm.cluster_start COMMAND bash ${slurm_dir}/cluster.sh start ${slurm_state})
+add_test(NAME slurm.cluster_stop COMMAND bash ${slurm_dir}/cluster.sh stop ${slurm_state})
+set_tests_properties(slurm.cluster_start PROPERTIES FIXTURES_SETUP slurm_cluster TIMEOUT 120)
+set_tests_properties(slurm.cluster_stop PROPERTIES FIXTURES_CLEANUP slurm_cluster TIMEOUT 60)
+
+add_test(NAME slurm.baseline COMMAND bash ${slurm_dir}/evolve_sbatch_test.sh baseline ${slurm_args})
+set_tests_properties(slurm.baseline PROPERTIES FIXTURES_SETUP slurm_baseline TIMEOUT 120)
+
+foreach(case matches_mpirun requeue_resume bad_config)
+  add_test(NAME slurm.evolve_sbatch.${case}
+    COMMAND bash ${slurm_dir}/evolve_sbatch_test.sh ${case} ${slurm_args})
+endforeach()
+add_test(NAME slurm.seeds_sbatch COMMAND bash ${slurm_dir}/seeds_sbatch_test.sh seeds ${slurm_args})
+
+set(slurm_tests slurm.evolve_sbatch.matches_mpirun slurm.evolve_sbatch.requeue_resume
+  slurm.evolve_sbatch.bad_config slurm.seeds_sbatch)
+set_tests_properties(${slurm_tests} PROPERTIES FIXTURES_REQUIRED slurm_cluster TIMEOUT 240)
+set_tests_properties(slurm.evolve_sbatch.matches_mpirun slurm.evolve_sbatch.requeue_resume
+  PROPERTIES FIXTURES_REQUIRED "slurm_cluster;slurm_baseline")
+set_tests_properties(slurm.cluster_start slurm.cluster_stop slurm.baseline ${slurm_tests}
+  PROPERTIES RESOURCE_LOCK slurm SKIP_RETURN_CODE 77 LABELS slurm)
+set_tests_properties(slurm.baseline ${slurm_tests} PROPERTIES PROCESSORS 2)

@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# jobs/evolve.sbatch on the local Slurm cluster (cluster.sh). One case per ctest test:
+#   baseline         the small run with plain mpirun, the reference for the others
+#   matches_mpirun   the run submitted with sbatch completes with identical results
+#   requeue_resume   signalled mid-run, it checkpoints, requeues, resumes, same results
+#   bad_config       a run that fails ends FAILED with its message, never requeued
+# Usage: evolve_sbatch_test.sh CASE GAITEVO_BIN SOURCE_DIR WORK_DIR STATE_FILE
+# shellcheck source=lib.sh
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+SBATCH_SCRIPT="$SRC/jobs/evolve.sbatch"
+
+case_baseline() {
+  require_config
+  local d
+  d="$(case_dir)"
+  say "mpirun -np $NTASKS: ${RUN_FLAGS[*]}"
+  mpirun -np "$NTASKS" --oversubscribe "$BIN" evolve --config "$CONFIG" --out "$d/run" \
+    "${RUN_FLAGS[@]}" 2>"$d/run.log" || { cat "$d/run.log" >&2; fail "baseline run failed"; }
+  [ "$(rows "$d/run/stats.csv")" -eq "$GENERATIONS" ] || fail "baseline has $(rows "$d/run/stats.csv") generations"
+  say "baseline done: $d/run"
+}
+
+case_matches_mpirun() {
+  use_cluster
+  require_config
+  local d job log
+  d="$(case_dir)"
+  log="$d/job.log"
+  show_log_on_failure "$log"
+  job="$(sbatch --parsable -n "$NTASKS" -o "$log" -D "$d" "$SBATCH_SCRIPT" \
+    "$CONFIG" "$d/run" "${RUN_FLAGS[@]}")"
+  say "submitted job $job"
+  wait_state "$job" 'COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY' 120
+  [ "$(job_field "$job" JobState)" = COMPLETED ] || fail "job $job ended $(job_field "$job" JobState)"
+  [ "$(job_field "$job" ExitCode)" = 0:0 ] || fail "job $job exit code $(job_field "$job" ExitCode)"
+  [ "$(job_field "$job" Restarts)" = 0 ] || fail "job $job restarted"
+  grep -q "run finished ($GENERATIONS generations)" "$log" || fail "log does not say the run finished"
+  same_files "$d/run" "$BASELINE"
+}
+
+case_requeue_resume() {
+  use_cluster
+  require_config
+  local d job log n_signal n_stopped restarts
+  d="$(case_dir)"
+  log="$d/job.log"
+  show_log_on_failure "$log"
+  job="$(sbatch --parsable -n "$NTASKS" -o "$log" -D "$d" "$SBATCH_SCRIPT" \
+    "$CONFIG" "$d/run" "${RUN_FLAGS[@]}")"
+  say "submitted job $job"
+
+  # 1 - Let it get a few generations in, then send what Slurm sends before the time limit.
+  local deadline=$((SECONDS + 90))
+  until [ "$(rows "$d/run/stats.csv")" -ge 2 ]; do
+    [ $SECONDS -lt $deadline ] || fail "no 2 generations after 90 s (state $(job_field "$job" JobState))"
+    sleep 0.1
+  done
+  n_signal="$(rows "$d/run/stats.csv")"
+  [ "$n_signal" -lt "$GENERATIONS" ] || fail "the run finished before the signal"
+  scancel --batch --signal=USR1 "$job"
+  say "USR1 sent after $n_signal generations"
+
+  # 2 - The run checkpoints and exits 75; the job requeues itself and waits (BeginTime).
+  wait_state "$job" 'PENDING' 60
+  restarts="$(job_field "$job" Restarts)"
+  [ "$restarts" -ge 1 ] || fail "job $job pending but Restarts=$restarts"
+  grep -q "got SIGUSR1" "$log" || fail "the trap did not see USR1"
+  n_stopped="$(sed -n 's/.*stopped at a checkpoint (exit 75, \([0-9]*\) generations done).*/\1/p' "$log" | head -n 1)"
+  [ -n "$n_stopped" ] || fail "the run did not stop at a checkpoint with exit 75"
+  [ "$n_stopped" -lt "$GENERATIONS" ] || fail "the run was finished when it stopped ($n_stopped generations)"
+  [ "$(rows "$d/run/stats.csv")" -lt "$GENERATIONS" ] || fail "stats.csv complete before the restart"
+  say "stopped after $n_stopped of $GENERATIONS generations; requeued (Restarts=$restarts)"
+
+  # 3 - Skip the requeue delay (users wait it out) and let it finish.
+  scontrol update JobId="$job" StartTime=now
+  wait_state "$job" 'COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY' 120
+  [ "$(job_field "$job" JobState)" = COMPLETED ] || fail "job $job ended $(job_field "$job" JobState)"
+  restarts="$(job_field "$job" Restarts)"
+  [ "$restarts" -ge 1 ] || fail "Restarts=$restarts after the requeue"
+
+  # 4 - The log has the first start and each restart, in order, and the finish.
+  [ "$(grep -c "job $job start on" "$log")" -eq 1 ] || fail "log should show one first start"
+  local r
+  for r in $(seq "$restarts"); do
+    grep -q "job $job restart $r on .*: resuming" "$log" || fail "log does not show restart $r"
+    grep -q "requeueing job $job (restart $r)" "$log" || fail "log does not show requeue $r"
+  done
+  [ "$(grep -c "job $job restart [0-9]* on" "$log")" -eq "$restarts" ] || fail "restarts in log != Restarts=$restarts"
+  grep -q "run finished ($GENERATIONS generations)" "$log" || fail "log does not say the run finished"
+  say "log shows the start, $restarts restart(s) and the finish"
+  same_files "$d/run" "$BASELINE"
+}
+
+case_bad_config() {
+  use_cluster
+  [ -x "$BIN" ] || fail "$BIN is not built"
+  local d job log msg
+  d="$(case_dir)"
+  log="$d/job.log"
+  show_log_on_failure "$log"
+  printf '[ga]\ncrossover_rate = 1.5\n' >"$d/bad.toml"
+  # The message the run gives for it outside Slurm.
+  set +e
+  "$BIN" evolve --config "$d/bad.toml" --out "$d/direct" "${RUN_FLAGS[@]}" 2>"$d/direct.err"
+  local rc=$?
+  set -e
+  [ "$rc" -eq 2 ] || fail "gaitevo evolve exit $rc on a bad config (wanted 2)"
+  msg="$(grep -m 1 'configuration error' "$d/direct.err")" || fail "no configuration error message"
+  say "the run says: $msg"
+
+  job="$(sbatch --parsable -n "$NTASKS" -o "$log" -D "$d" "$SBATCH_SCRIPT" \
+    "$d/bad.toml" "$d/run" "${RUN_FLAGS[@]}")"
+  say "submitted job $job"
+  wait_state "$job" 'COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY' 60
+  [ "$(job_field "$job" JobState)" = FAILED ] || fail "job $job ended $(job_field "$job" JobState), wanted FAILED"
+  [ "$(job_field "$job" ExitCode)" = 2:0 ] || fail "exit code $(job_field "$job" ExitCode), wanted 2:0"
+  grep -qF "$msg" "$log" || fail "the log lacks the run's message"
+  grep -q "not requeued" "$log" || fail "the log does not say the job is not requeued"
+  # Give a requeue loop the time to show itself: a few scheduler passes.
+  sleep 6
+  [ "$(job_field "$job" JobState)" = FAILED ] || fail "job $job is $(job_field "$job" JobState) after failing"
+  [ "$(job_field "$job" Restarts)" = 0 ] || fail "job $job restarted $(job_field "$job" Restarts) times"
+  [ "$(grep -c "evolve.sbatch: .* job $job \(start\|restart\)" "$log")" -eq 1 ] || fail "the job started more than once"
+  say "FAILED with exit 2 and the run's message, not requeued"
+}
+
+case "$CASE" in
+  baseline | matches_mpirun | requeue_resume | bad_config) "case_$CASE" ;;
+  *) fail "unknown case $CASE" ;;
+esac
+say "ok"

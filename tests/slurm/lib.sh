@@ -1,0 +1,94 @@
+# shellcheck shell=bash disable=SC2034  # variables for the sourcing test
+# Shared by the Slurm tests (sourced): arguments, the small run, and job helpers.
+#   <test>.sh CASE GAITEVO_BIN SOURCE_DIR WORK_DIR STATE_FILE
+# STATE_FILE is written by cluster.sh start (the ctest fixture slurm.cluster_start).
+set -euo pipefail
+
+[ $# -eq 5 ] || { echo "usage: $0 CASE GAITEVO_BIN SOURCE_DIR WORK_DIR STATE_FILE" >&2; exit 1; }
+CASE="$1" BIN="$2" SRC="$3" WORK="$4" STATE="$5"
+export GAITEVO="$BIN"
+if [ "$(id -u)" = 0 ]; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+fi
+
+# The small run every test uses: the paper's configuration with a small population and
+# trials that never stop early, so that a generation takes a predictable fraction of a
+# second and a signal can land mid-run.
+CONFIG="$SRC/jobs/paper.toml"
+POPULATION=12
+GENERATIONS=16
+RUN_SETS=(--set trial.duration=5 --set trial.stop_on_fall=false)
+RUN_FLAGS=(--population "$POPULATION" --generations "$GENERATIONS" "${RUN_SETS[@]}")
+NTASKS=2
+
+say() { echo "[$CASE $(date +%T)] $*" >&2; }
+fail() {
+  echo "FAIL [$CASE]: $*" >&2
+  exit 1
+}
+
+# Loads the cluster started by the fixture; skips (77) when there is none.
+use_cluster() {
+  if [ ! -f "$STATE" ]; then
+    echo "no local Slurm cluster ($STATE missing: slurm.cluster_start skipped or failed)" >&2
+    exit 77
+  fi
+  # shellcheck disable=SC1090
+  . "$STATE"
+}
+
+require_config() {
+  [ -f "$CONFIG" ] || fail "$CONFIG is missing"
+  [ -x "$BIN" ] || fail "$BIN is not built"
+}
+
+# A fresh folder for this case under WORK.
+case_dir() {
+  local d="$WORK/$CASE"
+  rm -rf "$d"
+  mkdir -p "$d"
+  echo "$d"
+}
+
+# One field of a job record (Restarts, JobState, ExitCode...); empty if unknown.
+job_field() {
+  scontrol show job -o "$1" 2>/dev/null | head -n 1 | tr ' ' '\n' | sed -n "s/^$2=//p"
+}
+
+# Data rows in a stats.csv (0 when it does not exist yet).
+rows() {
+  local n=0
+  [ -f "$1" ] && n=$(($(wc -l <"$1") - 1))
+  echo $((n < 0 ? 0 : n))
+}
+
+# Waits until the job's state matches the regex; fails after the timeout (seconds).
+wait_state() {
+  local job="$1" want="$2" timeout="$3" deadline=$((SECONDS + $3)) state=""
+  while :; do
+    state="$(job_field "$job" JobState)"
+    [[ "$state" =~ ^($want)$ ]] && return 0
+    [ $SECONDS -lt $deadline ] || fail "job $job still $state after ${timeout}s (wanted $want)"
+    sleep 0.3
+  done
+}
+
+# Prints the log of a job when a test fails.
+show_log_on_failure() {
+  local log="$1"
+  # shellcheck disable=SC2064,SC2154
+  trap "rc=\$?; if [ \$rc -ne 0 ] && [ \$rc -ne 77 ]; then echo '----- $log' >&2; cat '$log' >&2 2>/dev/null; fi" EXIT
+}
+
+same_files() {
+  local a="$1" b="$2" f
+  for f in stats.csv champion.genome; do
+    [ -f "$a/$f" ] || fail "$a/$f missing"
+    [ -f "$b/$f" ] || fail "$b/$f missing"
+    cmp "$a/$f" "$b/$f" >&2 || fail "$a/$f differs from $b/$f"
+  done
+  say "stats.csv and champion.genome identical to $b"
+}
+
+# The uninterrupted reference run, with plain mpirun (fixture slurm.baseline).
+BASELINE="$WORK/baseline/run"
