@@ -179,7 +179,24 @@ GenomeFile EvolveRun::genome_file(const Genes& genes, const TrialResult& r, int 
 void EvolveRun::prepare_files() {
   fs::create_directories(fs::path(dir_) / "best");
   fs::create_directories(fs::path(dir_) / "checkpoints");
-  write_file_atomic((fs::path(dir_) / "run.toml").string(), cfg_toml_);
+  const std::string run_toml = (fs::path(dir_) / "run.toml").string();
+  std::string old_toml;
+  try {
+    old_toml = read_file(run_toml);
+  } catch (const std::exception&) {
+  }
+  write_file_atomic(run_toml, cfg_toml_);
+  if (start_ && old_toml != cfg_toml_) {
+    // An extended run (larger ga.generations): the hall of fame carries the new
+    // configuration too, as in a run started with that limit.
+    for (int g = 1; g <= start_->generation; ++g) {
+      const std::string path = (fs::path(dir_) / "best" / best_file_name(g)).string();
+      if (!fs::exists(path)) continue;
+      GenomeFile gf = read_genome_file(path);
+      gf.config_toml = cfg_toml_;
+      write_genome_file(path, gf);
+    }
+  }
   const std::string timing_path = (fs::path(dir_) / "timing.csv").string();
   if (start_) {
     // Bring the folder back to the checkpoint's generation: whatever a killed run wrote

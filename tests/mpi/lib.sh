@@ -1,0 +1,88 @@
+# Helpers for the shell-driven evolve tests. Usage: source lib.sh; BIN=path/to/gaitevo.
+# Every test works in its own temporary folder, removed at exit.
+set -euo pipefail
+
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_rmaps_base_oversubscribe=1
+# Quiet, deterministic-enough small runs (population 10, 2 s trials).
+SMALL=(--population 10 --set trial.duration=2)
+# Slower generations (no fall termination) for tests that interrupt a run mid-way.
+SLOW=(--population 12 --set trial.duration=2 --set trial.stop_on_fall=false)
+
+WORK="$(mktemp -d "${TMPDIR:-/tmp}/gaitevo-test.XXXXXX")"
+cleanup() {
+  local rc=$?
+  if [ -n "${BG_PIDS:-}" ]; then
+    for p in $BG_PIDS; do kill -9 "$p" 2>/dev/null || true; done
+  fi
+  if [ $rc -ne 0 ]; then
+    echo "--- test failed (rc $rc); work folder kept: $WORK" >&2
+  else
+    rm -rf "$WORK"
+  fi
+}
+trap cleanup EXIT
+BG_PIDS=""
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+note() { echo "== $*" >&2; }
+
+# mpirun with the options every test needs. In the background use "${MPIRUN[@]}" -np N ...
+# directly, so that $! is mpirun's pid (a backgrounded function would be a subshell).
+MPIRUN=(mpirun --oversubscribe)
+mpi() { local np=$1; shift; "${MPIRUN[@]}" -np "$np" "$@"; }
+
+# Runs a command, expects exit code $1: expect_rc CODE cmd...
+expect_rc() {
+  local want=$1; shift
+  local rc=0
+  "$@" || rc=$?
+  [ "$rc" -eq "$want" ] || fail "expected exit $want, got $rc from: $*"
+}
+
+# Same stats.csv, champion.genome and hall of fame: same_run DIR_A DIR_B
+same_run() {
+  cmp "$1/stats.csv" "$2/stats.csv" || fail "stats.csv differs between $1 and $2"
+  cmp "$1/champion.genome" "$2/champion.genome" || fail "champion.genome differs between $1 and $2"
+  diff -r "$1/best" "$2/best" >/dev/null || fail "best/ differs between $1 and $2"
+  cmp "$1/run.toml" "$2/run.toml" || fail "run.toml differs between $1 and $2"
+}
+
+# A listing with checksums of every file in a folder (to check that nothing changed).
+snapshot() { (cd "$1" && find . -type f -print0 | sort -z | xargs -0 sha256sum); }
+
+# Number of generation rows in DIR/stats.csv (0 when missing).
+rows() { if [ -f "$1/stats.csv" ]; then echo $(( $(wc -l <"$1/stats.csv") - 1 )); else echo 0; fi; }
+
+# Waits until DIR/stats.csv has at least N rows, or the process PID ended; fails after 120 s.
+wait_rows() {
+  local dir=$1 n=$2 pid=$3 t=0
+  while [ "$(rows "$dir")" -lt "$n" ]; do
+    kill -0 "$pid" 2>/dev/null || fail "process $pid ended before generation $n"
+    sleep 0.05
+    t=$((t + 1))
+    [ $t -lt 2400 ] || fail "timeout waiting for generation $n in $dir"
+  done
+}
+
+# The pid of rank R among the children of mpirun MPIRUN_PID.
+rank_pid() {
+  local mp=$1 r=$2 c
+  for c in $(pgrep -P "$mp"); do
+    if tr '\0' '\n' <"/proc/$c/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$r"; then
+      echo "$c"
+      return 0
+    fi
+  done
+  return 1
+}
+
+# Waits (up to 30 s) until mpirun MPIRUN_PID has N rank children.
+wait_ranks() {
+  local mp=$1 n=$2 t=0
+  while [ "$(pgrep -P "$mp" | wc -l)" -lt "$n" ]; do
+    sleep 0.05
+    t=$((t + 1))
+    [ $t -lt 600 ] || fail "mpirun $mp did not start $n ranks"
+  done
+}
