@@ -3,7 +3,7 @@
 // Everything is inlined; the page fetches nothing. Format: docs/REPORT.md.
 import {
   BoxGeometry, BufferAttribute, BufferGeometry, CapsuleGeometry, Color, DirectionalLight,
-  Fog, GridHelper, Group, HemisphereLight, Line, LineBasicMaterial, Mesh, MeshStandardMaterial,
+  Fog, CanvasTexture, RepeatWrapping, HemisphereLight, Line, LineBasicMaterial, Mesh, MeshStandardMaterial,
   PCFShadowMap, PerspectiveCamera, PlaneGeometry, Quaternion, RingGeometry, Scene,
   SphereGeometry, Vector3, WebGLRenderer, MeshBasicMaterial, DoubleSide, SRGBColorSpace,
 } from 'three';
@@ -242,8 +242,8 @@ function initFitness(stats) {
     series,
     scales: { x: { time: false } },
     axes: [
-      { label: 'generation', grid: { stroke: '#eef0f3' } },
-      { label: 'fitness (m)', grid: { stroke: '#eef0f3' } },
+      { label: 'generation', grid: { stroke: '#eef0f3' }, incrs: [1, 2, 5, 10, 20, 25, 50, 100, 200, 250, 500, 1000, 2000, 5000] },
+      { label: 'fitness', grid: { stroke: '#eef0f3' } },
     ],
     cursor: { points: { size: 8 } },
     legend: { live: true },
@@ -380,7 +380,7 @@ function initTraces(d) {
       }
       if (s.out >= 0) {
         plotData.push(cols[s.out].map((v) => (isNum(v) ? v : null)));
-        series.push({ label: `${side} out`, stroke: color, width: 1, dash: [5, 3], scale: 'out', value: (u, v) => fmt(v, 2) });
+        series.push({ label: `${side} out`, stroke: `${color}88`, width: 1, dash: [4, 3], scale: 'out', value: (u, v) => fmt(v, 2) });
       }
     }
     const u = new uPlot({
@@ -484,6 +484,35 @@ function bodyGeometry(b) {
   return g;
 }
 
+// The ground's texture: a 10 m x 10 m tile with a line every metre and a darker one at
+// its border, drawn on a canvas (nothing is loaded).
+function gridTexture(maxAnisotropy) {
+  const px = 1024;
+  const c = document.createElement('canvas');
+  c.width = px;
+  c.height = px;
+  const g = c.getContext('2d');
+  g.fillStyle = '#d8d6cf';
+  g.fillRect(0, 0, px, px);
+  const cell = px / 10;
+  g.fillStyle = '#a9a69d';
+  for (let i = 1; i < 10; i++) {
+    g.fillRect(Math.round(i * cell) - 1, 0, 2, px);
+    g.fillRect(0, Math.round(i * cell) - 1, px, 2);
+  }
+  g.fillStyle = '#84817a';
+  g.fillRect(0, 0, 3, px);
+  g.fillRect(px - 2, 0, 2, px);
+  g.fillRect(0, 0, px, 3);
+  g.fillRect(0, px - 2, px, 2);
+  const t = new CanvasTexture(c);
+  t.wrapS = RepeatWrapping;
+  t.wrapT = RepeatWrapping;
+  t.colorSpace = SRGBColorSpace;
+  t.anisotropy = maxAnisotropy;
+  return t;
+}
+
 function initReplay(tr) {
   const viewport = document.getElementById('viewport');
   checkTrajectory(tr);
@@ -522,15 +551,14 @@ function initReplay(tr) {
   scene.add(sun.target);
   const sunOffset = new Vector3(3, -5, 10);  // from the camera's side: lit faces in view
 
-  // Ground, 1 m grid (10 m lines darker), start line at x = 0.
-  const ground = new Mesh(new PlaneGeometry(400, 400), new MeshStandardMaterial({
-    color: 0xd8d6cf, roughness: 1, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 }));
+  // Ground with a 1 m grid (10 m lines darker), start line at x = 0.
+  const groundSize = 400;
+  const tex = gridTexture(renderer.capabilities.getMaxAnisotropy());
+  tex.repeat.set(groundSize / 10, groundSize / 10);
+  const ground = new Mesh(new PlaneGeometry(groundSize, groundSize),
+    new MeshStandardMaterial({ color: 0xffffff, map: tex, roughness: 1 }));
   ground.receiveShadow = true;
   scene.add(ground);
-  const grid = new GridHelper(200, 200, 0x6f6c64, 0x8f8c84);
-  grid.rotation.x = Math.PI / 2;
-  grid.position.z = 0.001;
-  scene.add(grid);
   const startLine = new Line(
     new BufferGeometry().setFromPoints([new Vector3(0, -3, 0.003), new Vector3(0, 3, 0.003)]),
     new LineBasicMaterial({ color: 0x2b8a3e }),
@@ -640,8 +668,6 @@ function initReplay(tr) {
     camera.lookAt(target);
     sun.position.copy(target).add(sunOffset);
     sun.target.position.copy(target);
-    grid.position.x = Math.round(target.x / 10) * 10;
-    grid.position.y = Math.round(target.y / 10) * 10;
   }
 
   function resize() {
@@ -767,6 +793,8 @@ function initReplay(tr) {
     // World position and quaternion (w x y z) of every body as drawn now.
     poses: () => meshes.map((m) => [m.position.x, m.position.y, m.position.z, m.quaternion.w, m.quaternion.x, m.quaternion.y, m.quaternion.z]),
     renderer,
+    scene,
+    camera,
     duration: t1 - t0,
     frames: frames.length,
     fallTime,
