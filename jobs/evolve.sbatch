@@ -142,6 +142,9 @@ case "$rc" in
 esac
 # 75 is the run's own checkpoint-and-stop; after a USR1 any other ending is one too,
 # since the last per-generation checkpoint stays valid whatever killed the ranks.
+if [ "$stop_signal" = TERM ]; then
+  die "stopped by SIGTERM (scancel, preemption or the time limit; run exit $rc); not requeued (submit the same command again to continue from the last checkpoint)" "$rc"
+fi
 if [ "$rc" -ne 75 ] && [ "$stop_signal" != USR1 ]; then
   die "the run failed (exit $rc); not requeued" "$rc"
 fi

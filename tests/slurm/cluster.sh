@@ -10,19 +10,21 @@
 # and every pid this script started. Everything lives in that temporary folder (generated
 # slurm.conf, a fresh munge key and socket, spool, state and logs); ports are picked free,
 # so the cluster never touches /etc/slurm, /etc/munge or a cluster that is already running.
-# A watchdog stops the cluster after GAITEVO_SLURM_LIFETIME seconds (default 900) in case
-# nobody calls stop. GAITEVO_SLURM_KEEP=1 keeps the folder (logs) after stop.
+# A watchdog stops the cluster in case nobody calls stop: when the process that ran start
+# (ctest, your shell) is gone, or after GAITEVO_SLURM_LIFETIME seconds (default 3600).
+# GAITEVO_SLURM_KEEP=1 keeps the folder (logs) after stop.
 # Exit codes: 0 ok, 77 cannot run here (not root, slurm-wlm or munge missing), 1 failure.
 set -euo pipefail
 
 SELF="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/$(basename "${BASH_SOURCE[0]}")"
 CPUS="${GAITEVO_SLURM_CPUS:-$(nproc)}"          # CPUs the node offers to jobs
-LIFETIME="${GAITEVO_SLURM_LIFETIME:-900}"       # seconds before the watchdog stops all
+LIFETIME="${GAITEVO_SLURM_LIFETIME:-3600}"      # seconds before the watchdog stops all
+OWNER="$PPID"                                   # the cluster lives no longer than it
 
 log() { echo "cluster.sh: $*" >&2; }
 
 usage() {
-  sed -n '2,16p' "$SELF" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,/^set -e/p' "$SELF" | sed '$d; s/^# \{0,1\}//' >&2
   exit 1
 }
 
@@ -237,13 +239,16 @@ EOF
   timeout=60 wait_for node_idle ||
     { log "node $host never became idle: $(sinfo -h -N -o '%N %T %E')"; exit 1; }
 
-  # The watchdog: its own session, so that stop can end it and its sleep as a group.
+  # The watchdog: stops the cluster when its owner is gone (ctest killed, say) or after
+  # LIFETIME seconds. Its own session, so that stop can end it and its sleep as a group.
   # shellcheck disable=SC2016  # expanded by the watchdog's shell
   setsid bash -c '
     export GAITEVO_SLURM_WATCHDOG=$$
-    sleep "$1"
-    echo "cluster.sh: watchdog: cluster still up after $1 s, stopping it" >&2
-    exec "$2" stop "$3"' watchdog "$LIFETIME" "$SELF" "$STATE" </dev/null >>"$DIR/log/watchdog.log" 2>&1 &
+    end=$((SECONDS + $1))
+    while kill -0 "$4" 2>/dev/null && [ $SECONDS -lt $end ]; do sleep 2; done
+    echo "cluster.sh: watchdog: owner $4 gone or $1 s over; stopping the cluster" >&2
+    exec "$2" stop "$3"' watchdog "$LIFETIME" "$SELF" "$STATE" "$OWNER" \
+    </dev/null >>"$DIR/log/watchdog.log" 2>&1 &
   WATCHDOG_PID=$!
   write_state
 
@@ -262,6 +267,7 @@ EOF
 cmd_run() {
   local state
   state="$(mktemp -u "${TMPDIR:-/tmp}/gaitevo-slurm-state.XXXXXX")"
+  OWNER=$$
   cmd_start "$state"
   trap 'cmd_stop "'"$state"'"' EXIT
   # shellcheck disable=SC1090
