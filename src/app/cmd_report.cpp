@@ -26,13 +26,18 @@ void register_report(CLI::App& app, int& exit_code) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
-      "report", "Write a run's HTML report: fitness curve, joint traces and a 3-D replay of the champion");
-  cmd->add_option("RUN_DIR", o->run_dir, "run folder of `gaitevo evolve` (stats.csv, champion.genome)")->required();
+      "report",
+      "Write a run's HTML report: fitness curve, joint traces and a 3-D replay of the champion");
+  cmd->add_option("RUN_DIR", o->run_dir,
+                  "run folder of `gaitevo evolve` (stats.csv, champion.genome)")
+      ->required();
   cmd->add_option("--out", o->out, "the HTML file to write (default RUN_DIR/report.html)");
   cmd->callback([o, &exit_code] {
     namespace fs = std::filesystem;
-    if (!fs::is_directory(o->run_dir)) throw ConfigError("RUN_DIR '" + o->run_dir + "' is not a folder");
-    const std::string out = o->out.empty() ? (fs::path(o->run_dir) / "report.html").string() : o->out;
+    if (!fs::is_directory(o->run_dir))
+      throw ConfigError("RUN_DIR '" + o->run_dir + "' is not a folder");
+    const std::string out =
+        o->out.empty() ? (fs::path(o->run_dir) / "report.html").string() : o->out;
     write_run_report(o->run_dir, out);
     std::cerr << "gaitevo report: wrote " << out << " (" << fs::file_size(out) << " bytes)\n";
     exit_code = kExitOk;

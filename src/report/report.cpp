@@ -34,9 +34,12 @@ json number(double v, int decimals) {
 
 const char* shape_name(Shape s) {
   switch (s) {
-    case Shape::Box: return "box";
-    case Shape::Capsule: return "capsule";
-    case Shape::Sphere: return "sphere";
+    case Shape::Box:
+      return "box";
+    case Shape::Capsule:
+      return "capsule";
+    case Shape::Sphere:
+      return "sphere";
   }
   return "box";
 }
@@ -48,30 +51,46 @@ std::string html_escape(const std::string& s) {
   out.reserve(s.size());
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
 }
 
 json result_json(const TrialResult& r) {
-  return {{"fitness", number(r.fitness, -1)},       {"distance_m", number(r.distance_m, -1)},
-          {"forward_m", number(r.forward_m, -1)},   {"speed_mps", number(r.speed_mps, -1)},
-          {"fell", r.fell},                         {"fall_time_s", r.fell ? number(r.fall_time_s, -1) : json(nullptr)},
-          {"time_s", number(r.time_s, -1)},         {"steps", r.steps},
-          {"diverged", r.diverged},                 {"upright", number(r.upright, -1)},
+  return {{"fitness", number(r.fitness, -1)},
+          {"distance_m", number(r.distance_m, -1)},
+          {"forward_m", number(r.forward_m, -1)},
+          {"speed_mps", number(r.speed_mps, -1)},
+          {"fell", r.fell},
+          {"fall_time_s", r.fell ? number(r.fall_time_s, -1) : json(nullptr)},
+          {"time_s", number(r.time_s, -1)},
+          {"steps", r.steps},
+          {"diverged", r.diverged},
+          {"upright", number(r.upright, -1)},
           {"status", r.status()}};
 }
 
 json gait_json(const GaitSummary& g) {
-  return {{"gait_class", g.gait_class},         {"steps_left", g.steps_left},
-          {"steps_right", g.steps_right},       {"double_support", number(g.double_support, -1)},
-          {"flight", number(g.flight, -1)},     {"max_tilt_deg", number(g.max_tilt_deg, -1)}};
+  return {{"gait_class", g.gait_class},     {"steps_left", g.steps_left},
+          {"steps_right", g.steps_right},   {"double_support", number(g.double_support, -1)},
+          {"flight", number(g.flight, -1)}, {"max_tilt_deg", number(g.max_tilt_deg, -1)}};
 }
 
 std::string fmt_double(double v) {
@@ -106,7 +125,8 @@ json trajectory_json(const RobotSpec& spec, const TrialRecording& rec, const Tri
     const std::vector<double>& row = rec.frames[k];
     if (row.size() != 1 + 7 * n)
       throw std::runtime_error("trajectory: recorded frame " + std::to_string(k) + " has " +
-                               std::to_string(row.size()) + " values, expected " + std::to_string(1 + 7 * n) +
+                               std::to_string(row.size()) + " values, expected " +
+                               std::to_string(1 + 7 * n) +
                                " (time, then x y z qw qx qy qz per body)");
     const double t = row[0];
     const bool last = k + 1 == rec.frames.size();
@@ -127,12 +147,16 @@ json trajectory_json(const RobotSpec& spec, const TrialRecording& rec, const Tri
       poses.push_back(std::move(pose));
     }
     json c = json::array();
-    for (int j = 0; j < 3; ++j) c.push_back(number(total_mass > 0 ? com[j] / total_mass : 0.0, options.decimals));
-    frames.push_back({{"t", number(t, options.decimals < 0 ? -1 : 6)}, {"com", std::move(c)}, {"poses", std::move(poses)}});
+    for (int j = 0; j < 3; ++j)
+      c.push_back(number(total_mass > 0 ? com[j] / total_mass : 0.0, options.decimals));
+    frames.push_back({{"t", number(t, options.decimals < 0 ? -1 : 6)},
+                      {"com", std::move(c)},
+                      {"poses", std::move(poses)}});
   }
   return {{"format", "gaitevo-trajectory"},
           {"version", 1},
-          {"coordinates", "x forward, y left, z up, metres; quaternion w x y z rotates body axes into world axes"},
+          {"coordinates",
+           "x forward, y left, z up, metres; quaternion w x y z rotates body axes into world axes"},
           {"bodies", std::move(bodies)},
           {"torso", spec.torso},
           {"head", spec.head},
@@ -170,17 +194,21 @@ json trial_report_data(const Config& cfg, const GenomeFile& genome, const std::s
   json warnings = json::array();
   const std::string model = model_fingerprint(cfg);
   if (!genome.model_fingerprint.empty() && genome.model_fingerprint != model)
-    warnings.push_back(origin + " was written for model " + genome.model_fingerprint + ", this gaitevo gives model " +
-                       model + ": the replay may differ from the evolved trial");
-  if (genome.fitness && std::abs(*genome.fitness - r.fitness) > 1e-9 * std::max(1.0, std::abs(r.fitness)))
-    warnings.push_back("the replay's fitness " + fmt_double(r.fitness) + " differs from the recorded fitness " +
-                       fmt_double(*genome.fitness));
+    warnings.push_back(origin + " was written for model " + genome.model_fingerprint +
+                       ", this gaitevo gives model " + model +
+                       ": the replay may differ from the evolved trial");
+  if (genome.fitness &&
+      std::abs(*genome.fitness - r.fitness) > 1e-9 * std::max(1.0, std::abs(r.fitness)))
+    warnings.push_back("the replay's fitness " + fmt_double(r.fitness) +
+                       " differs from the recorded fitness " + fmt_double(*genome.fitness));
   if (r.diverged) warnings.push_back("the simulation diverged at " + fmt_double(r.time_s) + " s");
 
   json axes = json::array();
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
   for (const AxisSpec& a : spec.axes)
-    axes.push_back({{"name", a.name}, {"min_deg", a.min_rad * kDeg}, {"max_deg", a.max_rad * kDeg},
+    axes.push_back({{"name", a.name},
+                    {"min_deg", a.min_rad * kDeg},
+                    {"max_deg", a.max_rad * kDeg},
                     {"rest_deg", a.rest_rad * kDeg}});
 
   json g = {{"topology", genome.topology},
@@ -212,13 +240,16 @@ std::string report_template_path() {
   } else {
     std::error_code ec;
     const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (ec) throw std::runtime_error("cannot find this executable's folder (/proc/self/exe): " + ec.message());
+    if (ec)
+      throw std::runtime_error("cannot find this executable's folder (/proc/self/exe): " +
+                               ec.message());
     p = (exe.parent_path() / GAITEVO_DATADIR_REL / "report_template.html").lexically_normal();
   }
   if (!fs::is_regular_file(p))
-    throw std::runtime_error("the report template " + p.string() +
-                             " does not exist; build with -DGAITEVO_VIEWER=ON (needs node and npm) and "
-                             "install, or set GAITEVO_DATA_DIR to the folder that holds report_template.html");
+    throw std::runtime_error(
+        "the report template " + p.string() +
+        " does not exist; build with -DGAITEVO_VIEWER=ON (needs node and npm) and "
+        "install, or set GAITEVO_DATA_DIR to the folder that holds report_template.html");
   return p.string();
 }
 
@@ -226,9 +257,11 @@ std::string fill_report_template(const std::string& template_html, const json& d
   const std::size_t ti = template_html.find(kTitleToken);
   const std::size_t di = template_html.find(kDataToken);
   if (ti == std::string::npos || di == std::string::npos || di < ti)
-    throw std::runtime_error("the report template lacks its @@GAITEVO_TITLE@@ or @@GAITEVO_DATA@@ placeholder");
+    throw std::runtime_error(
+        "the report template lacks its @@GAITEVO_TITLE@@ or @@GAITEVO_DATA@@ placeholder");
   std::string title = "gaitevo report";
-  if (data.is_object() && data.contains("title") && data["title"].is_string()) title = data["title"].get<std::string>();
+  if (data.is_object() && data.contains("title") && data["title"].is_string())
+    title = data["title"].get<std::string>();
 
   // JSON inside <script>: every '<' as \u003c, so no "</script" or "<!--" can occur. A '<'
   // only ever appears inside JSON strings, where the escape means the same character.
@@ -236,8 +269,10 @@ std::string fill_report_template(const std::string& template_html, const json& d
   std::string safe;
   safe.reserve(text.size() + 64);
   for (char c : text) {
-    if (c == '<') safe += "\\u003c";
-    else safe += c;
+    if (c == '<')
+      safe += "\\u003c";
+    else
+      safe += c;
   }
   const std::size_t tl = std::string(kTitleToken).size();
   const std::size_t dl = std::string(kDataToken).size();
@@ -261,7 +296,8 @@ void write_run_report(const std::string& run_dir, const std::string& out_html) {
   json stats = read_stats_csv((dir / "stats.csv").string());
 
   const std::string genome_path = (dir / "champion.genome").string();
-  if (!fs::exists(genome_path)) throw DataError(genome_path + ": missing (the run has no champion yet)");
+  if (!fs::exists(genome_path))
+    throw DataError(genome_path + ": missing (the run has no champion yet)");
   const GenomeFile genome = read_genome_file(genome_path);
   Config cfg;
   try {
@@ -277,7 +313,8 @@ void write_run_report(const std::string& run_dir, const std::string& out_html) {
   }
 
   std::string name = dir.lexically_normal().filename().string();
-  if (name.empty() || name == ".") name = fs::absolute(dir).lexically_normal().parent_path().filename().string();
+  if (name.empty() || name == ".")
+    name = fs::absolute(dir).lexically_normal().parent_path().filename().string();
   json data = trial_report_data(cfg, genome, "gaitevo run " + name, genome_path);
 
   // The champion should be the best of all generations.
@@ -287,8 +324,8 @@ void write_run_report(const std::string& run_dir, const std::string& out_html) {
   double best = -1e300;
   for (const auto& row : stats["rows"]) best = std::max(best, row[best_at].get<double>());
   if (genome.fitness && std::abs(best - *genome.fitness) > 1e-6 * std::max(1.0, std::abs(best)))
-    data["warnings"].push_back("stats.csv's best fitness " + fmt_double(best) + " differs from the champion's " +
-                               fmt_double(*genome.fitness));
+    data["warnings"].push_back("stats.csv's best fitness " + fmt_double(best) +
+                               " differs from the champion's " + fmt_double(*genome.fitness));
   data["stats"] = std::move(stats);
   write_file_atomic(out_html, render_report(data));
 }

@@ -3,9 +3,8 @@
 // traces, the foot contacts and a 3-D replay of a trial. The page is a template built by
 // viewer/ (three.js and uPlot inlined) that these functions fill with JSON data. Formats:
 // docs/REPORT.md.
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "config.hpp"
 #include "genome.hpp"
@@ -26,8 +25,8 @@ TrajectoryOptions report_trajectory_options();
 // The body poses of a recorded trial (rec.want_frames) as the documented trajectory JSON
 // (`gaitevo eval --trajectory`): bodies with shape, size and mass; frames with time, centre
 // of mass and per body position and quaternion (w x y z); the fall time.
-nlohmann::json trajectory_json(const RobotSpec& spec, const TrialRecording& rec, const TrialResult& r,
-                               const TrajectoryOptions& options = {});
+nlohmann::json trajectory_json(const RobotSpec& spec, const TrialRecording& rec,
+                               const TrialResult& r, const TrajectoryOptions& options = {});
 
 // The trace of a recorded trial (rec.want_trace) as {"columns": [...], "rows": [[...]]},
 // values rounded to `decimals` (-1: full precision); non-finite values become null.
@@ -42,8 +41,8 @@ nlohmann::json read_stats_csv(const std::string& path);
 // Everything the page shows about one trial: re-runs `genes` with recording on and returns
 // the page data without stats (title, config, result, gait, genome, axes, trace, trajectory,
 // warnings). Throws DataError when the genome does not fit the configuration's network.
-nlohmann::json trial_report_data(const Config& cfg, const GenomeFile& genome, const std::string& title,
-                                 const std::string& origin);
+nlohmann::json trial_report_data(const Config& cfg, const GenomeFile& genome,
+                                 const std::string& title, const std::string& origin);
 
 // The report template: $GAITEVO_DATA_DIR/report_template.html when that variable is set,
 // else <folder of this executable>/../share/gaitevo/report_template.html (the build tree and

@@ -57,8 +57,8 @@ nlohmann::json read_stats_csv(const std::string& path) {
   std::set<std::string> seen;
   for (std::size_t c = 0; c < columns.size(); ++c) {
     if (columns[c].empty())
-      throw DataError(path + " line " + std::to_string(lines[0].first) + ": column " + std::to_string(c + 1) +
-                      " of the header has no name");
+      throw DataError(path + " line " + std::to_string(lines[0].first) + ": column " +
+                      std::to_string(c + 1) + " of the header has no name");
     if (!seen.insert(columns[c]).second)
       throw DataError(path + " line " + std::to_string(lines[0].first) + ": column '" + columns[c] +
                       "' appears twice in the header");
@@ -69,7 +69,8 @@ nlohmann::json read_stats_csv(const std::string& path) {
     std::size_t c = 0;
     while (c < columns.size() && columns[c] != name) ++c;
     if (c == columns.size())
-      throw DataError(path + ": the header has no '" + name + "' column (it needs generation, best_fitness, " +
+      throw DataError(path + ": the header has no '" + name +
+                      "' column (it needs generation, best_fitness, " +
                       "mean_fitness; found: " + lines[0].second + ")");
     required_at.push_back(c);
   }
@@ -90,16 +91,20 @@ nlohmann::json read_stats_csv(const std::string& path) {
       const bool is_number = parse_number(fields[c], v);
       const bool needed = c == required_at[0] || c == required_at[1] || c == required_at[2];
       if (needed && (!is_number || !std::isfinite(v)))
-        throw DataError(where + ", column " + columns[c] + ": '" + fields[c] + "' is not a finite number");
-      if (is_number) row.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
-      else row.push_back(fields[c]);
+        throw DataError(where + ", column " + columns[c] + ": '" + fields[c] +
+                        "' is not a finite number");
+      if (is_number)
+        row.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
+      else
+        row.push_back(fields[c]);
     }
     const double g = row[required_at[0]].get<double>();
     if (g != std::floor(g) || g < 0)
       throw DataError(where + ", column generation: '" + fields[required_at[0]] +
                       "' is not a whole number >= 0");
     if (g <= previous_generation)
-      throw DataError(where + ": generation " + fields[required_at[0]] + " does not follow generation " +
+      throw DataError(where + ": generation " + fields[required_at[0]] +
+                      " does not follow generation " +
                       std::to_string(static_cast<long long>(previous_generation)));
     previous_generation = g;
     row[required_at[0]] = static_cast<long long>(g);

@@ -1,7 +1,8 @@
 // The report library and `gaitevo report`: stats.csv refused with the problem named, the
 // trajectory format, the template filled safely, run folders turned into pages.
-#include <gtest/gtest.h>
+#include "report.hpp"
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,15 +11,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <set>
-
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "elman.hpp"
 #include "errors.hpp"
 #include "fsutil.hpp"
 #include "genome.hpp"
-#include "report.hpp"
 #include "robot.hpp"
 #include "trial.hpp"
 
@@ -126,8 +125,9 @@ std::string stats_error(const std::string& csv_text) {
 
 TEST(StatsCsv, ReadsEveryColumnAndRow) {
   const std::string dir = temp_dir();
-  write_text(dir + "/stats.csv",
-             "generation,best_fitness,mean_fitness,best_gait\n1,2.5,1.0,walk\r\n2,3.0,1.5,skate\n\n");
+  write_text(
+      dir + "/stats.csv",
+      "generation,best_fitness,mean_fitness,best_gait\n1,2.5,1.0,walk\r\n2,3.0,1.5,skate\n\n");
   const json s = read_stats_csv(dir + "/stats.csv");
   ASSERT_EQ(s["columns"].size(), 4u);
   ASSERT_EQ(s["rows"].size(), 2u);
@@ -142,7 +142,8 @@ TEST(StatsCsv, RefusesAnEmptyFile) {
 }
 
 TEST(StatsCsv, RefusesAHeaderWithoutGenerations) {
-  EXPECT_NE(stats_error("generation,best_fitness,mean_fitness\n").find("no generations"), std::string::npos);
+  EXPECT_NE(stats_error("generation,best_fitness,mean_fitness\n").find("no generations"),
+            std::string::npos);
 }
 
 TEST(StatsCsv, NamesTheLineOfARaggedRow) {
@@ -155,8 +156,9 @@ TEST(StatsCsv, NamesTheColumnAndValueThatIsNotANumber) {
   const std::string e = stats_error("generation,best_fitness,mean_fitness\n1,abc,1\n");
   EXPECT_NE(e.find("best_fitness"), std::string::npos) << e;
   EXPECT_NE(e.find("'abc'"), std::string::npos) << e;
-  EXPECT_NE(stats_error("generation,best_fitness,mean_fitness\n1,nan,1\n").find("not a finite number"),
-            std::string::npos);
+  EXPECT_NE(
+      stats_error("generation,best_fitness,mean_fitness\n1,nan,1\n").find("not a finite number"),
+      std::string::npos);
 }
 
 TEST(StatsCsv, NamesAMissingColumn) {
@@ -167,7 +169,8 @@ TEST(StatsCsv, NamesAMissingColumn) {
 TEST(StatsCsv, RefusesGenerationsOutOfOrder) {
   const std::string e = stats_error("generation,best_fitness,mean_fitness\n2,1,1\n2,1,1\n");
   EXPECT_NE(e.find("does not follow"), std::string::npos) << e;
-  EXPECT_NE(stats_error("generation,best_fitness,mean_fitness\n1.5,1,1\n").find("whole number"), std::string::npos);
+  EXPECT_NE(stats_error("generation,best_fitness,mean_fitness\n1.5,1,1\n").find("whole number"),
+            std::string::npos);
 }
 
 TEST(StatsCsv, AMissingFileIsADataError) {
@@ -181,7 +184,8 @@ TEST(Trajectory, ListsEveryBodyWithItsShapeSizeAndMass) {
   const RobotSpec spec = make_robot_spec(cfg);
   TrialRecording rec;
   rec.want_frames = true;
-  const TrialResult r = run_trial(spec, random_genes(topology_for(spec).gene_count(), 1), cfg, &rec);
+  const TrialResult r =
+      run_trial(spec, random_genes(topology_for(spec).gene_count(), 1), cfg, &rec);
   const json t = trajectory_json(spec, rec, r);
   EXPECT_EQ(t["format"], "gaitevo-trajectory");
   EXPECT_EQ(t["version"], 1);
@@ -203,7 +207,8 @@ TEST(Trajectory, KeepsEveryFrameByDefaultWithUnitQuaternions) {
   const RobotSpec spec = make_robot_spec(cfg);
   TrialRecording rec;
   rec.want_frames = true;
-  const TrialResult r = run_trial(spec, random_genes(topology_for(spec).gene_count(), 2), cfg, &rec);
+  const TrialResult r =
+      run_trial(spec, random_genes(topology_for(spec).gene_count(), 2), cfg, &rec);
   const json t = trajectory_json(spec, rec, r);
   ASSERT_EQ(t["frames"].size(), rec.frames.size());
   double previous = -1;
@@ -229,7 +234,8 @@ TEST(Trajectory, CentreOfMassIsTheMassWeightedMean) {
   TrialRecording rec;
   for (int k = 0; k < 2; ++k) {
     std::vector<double> row{0.01 * (k + 1)};
-    for (const BodySpec& b : spec.bodies) row.insert(row.end(), {b.pos[0] + k, b.pos[1], b.pos[2], 1, 0, 0, 0});
+    for (const BodySpec& b : spec.bodies)
+      row.insert(row.end(), {b.pos[0] + k, b.pos[1], b.pos[2], 1, 0, 0, 0});
     rec.frames.push_back(row);
   }
   TrialResult r;
@@ -240,7 +246,8 @@ TEST(Trajectory, CentreOfMassIsTheMassWeightedMean) {
   }
   const json t = trajectory_json(spec, rec, r);
   EXPECT_NEAR(t["frames"][1]["com"][2].get<double>(), z / m, 1e-12);
-  EXPECT_NEAR(t["frames"][1]["com"][0].get<double>() - t["frames"][0]["com"][0].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(t["frames"][1]["com"][0].get<double>() - t["frames"][0]["com"][0].get<double>(), 1.0,
+              1e-12);
   EXPECT_TRUE(t["fall_time_s"].is_null());
   EXPECT_EQ(t["fell"], false);
 }
@@ -257,7 +264,8 @@ TEST(Trajectory, ReportOptionsThinTo50FpsAndKeepTheLastAndFallFrames) {
   const RobotSpec spec = make_robot_spec(cfg);
   TrialRecording rec;
   rec.want_frames = true;
-  const TrialResult r = run_trial(spec, random_genes(topology_for(spec).gene_count(), 3), cfg, &rec);
+  const TrialResult r =
+      run_trial(spec, random_genes(topology_for(spec).gene_count(), 3), cfg, &rec);
   ASSERT_TRUE(r.fell) << "this seed is expected to fall";
   const json t = trajectory_json(spec, rec, r, report_trajectory_options());
   const auto& f = t["frames"];
@@ -268,20 +276,24 @@ TEST(Trajectory, ReportOptionsThinTo50FpsAndKeepTheLastAndFallFrames) {
   for (const json& fr : f) has_fall |= std::abs(fr["t"].get<double>() - r.fall_time_s) < 1e-6;
   EXPECT_TRUE(has_fall);
   EXPECT_NEAR(t["fall_time_s"].get<double>(), r.fall_time_s, 1e-12);
-  for (std::size_t k = 1; k < f.size(); ++k) EXPECT_GT(f[k]["t"].get<double>(), f[k - 1]["t"].get<double>());
+  for (std::size_t k = 1; k < f.size(); ++k)
+    EXPECT_GT(f[k]["t"].get<double>(), f[k - 1]["t"].get<double>());
 }
 
 // ---- the template -------------------------------------------------------------------
 
 TEST(Template, FillsBothPlaceholdersAndEscapesScriptEnds) {
   const std::string tpl =
-      "<title>@@GAITEVO_TITLE@@</title><script type=\"application/json\" id=\"gaitevo-data\">@@GAITEVO_DATA@@"
+      "<title>@@GAITEVO_TITLE@@</title><script type=\"application/json\" "
+      "id=\"gaitevo-data\">@@GAITEVO_DATA@@"
       "</script>";
   const json data = {{"title", "<b>run & \"x\"</b>"},
                      {"config", "</script><script>alert(1)</script><!-- x"},
                      {"n", 1.5}};
   const std::string html = fill_report_template(tpl, data);
-  EXPECT_NE(html.find("<title>&lt;b&gt;run &amp; &quot;x&quot;&lt;/b&gt;</title>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<title>&lt;b&gt;run &amp; &quot;x&quot;&lt;/b&gt;</title>"),
+            std::string::npos)
+      << html;
   EXPECT_EQ(html.find("alert(1)</script>"), std::string::npos);
   EXPECT_EQ(html.find("<!--"), std::string::npos);
   EXPECT_EQ(page_data(html), data);
@@ -321,7 +333,8 @@ TEST(ReportData, HoldsEveryPartThePageShows) {
   g.genes = random_genes(topology_for(spec).gene_count(), 4);
   g.topology = topology_for(spec).fingerprint();
   const json d = trial_report_data(cfg, g, "t", "test genome");
-  for (const char* k : {"title", "config", "result", "gait", "genome", "axes", "trace", "trajectory", "warnings"})
+  for (const char* k :
+       {"title", "config", "result", "gait", "genome", "axes", "trace", "trajectory", "warnings"})
     EXPECT_TRUE(d.contains(k)) << k;
   EXPECT_EQ(d["axes"].size(), spec.axes.size());
   EXPECT_EQ(d["trace"]["columns"].size(), d["trace"]["rows"][0].size());
