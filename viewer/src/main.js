@@ -828,8 +828,16 @@ if (data) {
   safely('Header', null, () => initHeader(data));
   safely('Warnings', null, () => initWarnings(data.warnings));
   safely('3-D replay', document.getElementById('viewport'), () => { replay = initReplay(data.trajectory); });
+  if (!replay) {
+    // No replay: no empty canvas, no controls that do nothing.
+    document.getElementById('viewport').classList.add('failed');
+    for (const el of document.querySelectorAll('#replay-section .controls input, #replay-section .controls select, #replay-section .controls button')) el.disabled = true;
+  }
   safely('Fitness curve', document.getElementById('fitness-plot'), () => initFitness(data.stats));
   safely('Joint traces', document.getElementById('trace-plots'), () => initTraces(data));
+  if (!api.contacts && !document.querySelector('#contact-plot .section-error')) {
+    sectionError(document.getElementById('contact-plot'), 'No foot contacts: the trace is missing or unusable.');
+  }
   safely('Summary', null, () => initSummary(data));
 }
 api.ready = true;
