@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
+#include <set>
 #include <sstream>
 
 #include <fcntl.h>
@@ -13,8 +15,29 @@
 
 namespace gaitevo {
 
-RunLock::RunLock(const std::string& dir) {
+namespace {
+// POSIX record locks belong to the process: a second lock of the same file from this
+// process would succeed, and closing it would drop the first. So this process also keeps
+// the list of the folders it holds.
+std::mutex g_held_mutex;
+std::set<std::string> g_held;
+
+std::string lock_key(const std::string& dir) {
+  std::error_code ec;
+  const auto p = std::filesystem::weakly_canonical(dir, ec);
+  return ec ? dir : p.string();
+}
+}  // namespace
+
+RunLock::RunLock(const std::string& dir) : key_(lock_key(dir)) {
   const std::string path = (std::filesystem::path(dir) / kLockFile).string();
+  {
+    std::lock_guard<std::mutex> lk(g_held_mutex);
+    if (g_held.count(key_)) {
+      throw ConfigError("output folder " + dir + " is in use by another running gaitevo evolve (pid " +
+                        std::to_string(::getpid()) + ", this process)");
+    }
+  }
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) {
     throw ConfigError("output folder " + dir + " is not writable: cannot create " + path + ": " +
@@ -42,10 +65,15 @@ RunLock::RunLock(const std::string& dir) {
     }
     throw ConfigError("cannot lock " + path + ": " + std::strerror(err));
   }
+  std::lock_guard<std::mutex> lk(g_held_mutex);
+  g_held.insert(key_);
 }
 
 RunLock::~RunLock() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ < 0) return;
+  ::close(fd_);
+  std::lock_guard<std::mutex> lk(g_held_mutex);
+  g_held.erase(key_);
 }
 
 bool holds_run(const std::string& dir) {

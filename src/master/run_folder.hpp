@@ -20,6 +20,7 @@ class RunLock {
   RunLock& operator=(const RunLock&) = delete;
 
  private:
+  std::string key_;  // canonical folder path
   int fd_ = -1;
 };
 

@@ -1,0 +1,223 @@
+// Checkpoint format (src/master/checkpoint.hpp): round trip, verification before
+// deserialising, atomic save with pruning, fallback to the previous one.
+#include "checkpoint.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "errors.hpp"
+#include "fsutil.hpp"
+
+namespace gaitevo {
+namespace fs = std::filesystem;
+namespace {
+
+class Fitness : public Evaluator {
+ public:
+  std::vector<TrialResult> evaluate(const std::vector<Genes>& genomes) override {
+    std::vector<TrialResult> out;
+    for (const Genes& g : genomes) {
+      TrialResult r;
+      r.fitness = g[0] + g[1];
+      r.distance_m = r.fitness;
+      r.forward_m = -0.25;
+      r.speed_mps = 0.1;
+      r.fell = g[2] > 0.5;
+      r.fall_time_s = 1.25;
+      r.time_s = 2.0;
+      r.steps = 400;
+      r.upright = 0.875;
+      r.gait.gait_class = "walk";
+      r.gait.steps_left = 3;
+      r.gait.steps_right = 4;
+      out.push_back(r);
+    }
+    return out;
+  }
+};
+
+Checkpoint sample(int generations = 3, std::uint64_t seed = 4) {
+  GaConfig ga;
+  ga.population = 10;
+  ga.seed = seed;
+  GeneticAlgorithm alg(ga, 6);
+  Fitness ev;
+  for (int g = 0; g < generations; ++g) alg.step(ev);
+  Checkpoint c;
+  c.config_toml = "[ga]\npopulation = 10\n";
+  c.model_fingerprint = "0123456789abcdef";
+  c.topology = "elman-i2-h1-o2";
+  c.gene_count = 6;
+  c.state = alg.state();
+  return c;
+}
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    char tmpl[] = "/tmp/gaitevo-ckpt-test-XXXXXX";
+    path = mkdtemp(tmpl);
+  }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+void expect_same(const Checkpoint& a, const Checkpoint& b) {
+  EXPECT_EQ(a.config_toml, b.config_toml);
+  EXPECT_EQ(a.model_fingerprint, b.model_fingerprint);
+  EXPECT_EQ(a.topology, b.topology);
+  EXPECT_EQ(a.gene_count, b.gene_count);
+  EXPECT_EQ(a.state.generation, b.state.generation);
+  EXPECT_EQ(a.state.population, b.state.population);
+  EXPECT_EQ(a.state.engine, b.state.engine);
+  EXPECT_EQ(a.state.evaluations_total, b.state.evaluations_total);
+  ASSERT_EQ(a.state.results.size(), b.state.results.size());
+  for (std::size_t i = 0; i < a.state.results.size(); ++i) {
+    EXPECT_EQ(pack(a.state.results[i]), pack(b.state.results[i]));
+  }
+  ASSERT_EQ(a.state.history.size(), b.state.history.size());
+  for (std::size_t i = 0; i < a.state.history.size(); ++i) {
+    const auto &x = a.state.history[i], &y = b.state.history[i];
+    EXPECT_EQ(x.generation, y.generation);
+    EXPECT_EQ(x.best_fitness, y.best_fitness);
+    EXPECT_EQ(x.mean_fitness, y.mean_fitness);
+    EXPECT_EQ(x.std_fitness, y.std_fitness);
+    EXPECT_EQ(x.evaluations_total, y.evaluations_total);
+    EXPECT_EQ(x.best_gait, y.best_gait);
+    EXPECT_EQ(x.champion_generation, y.champion_generation);
+  }
+  EXPECT_EQ(a.state.champion.genes, b.state.champion.genes);
+  EXPECT_EQ(a.state.champion.generation, b.state.champion.generation);
+  EXPECT_EQ(a.state.champion.index, b.state.champion.index);
+  EXPECT_EQ(pack(a.state.champion.result), pack(b.state.champion.result));
+}
+
+TEST(Checkpoint, RoundTripsBitForBit) {
+  const Checkpoint c = sample();
+  const std::string bytes = encode_checkpoint(c);
+  const Checkpoint d = decode_checkpoint(bytes, "test");
+  expect_same(c, d);
+  EXPECT_EQ(encode_checkpoint(d), bytes);
+}
+
+TEST(Checkpoint, ResumedGaContinuesIdentically) {
+  GaConfig ga;
+  ga.population = 10;
+  ga.seed = 4;
+  Fitness ev;
+  GeneticAlgorithm whole(ga, 6);
+  for (int g = 0; g < 6; ++g) whole.step(ev);
+  const Checkpoint c = decode_checkpoint(encode_checkpoint(sample(3)), "test");
+  GeneticAlgorithm resumed(ga, 6, c.state);
+  for (int g = 0; g < 3; ++g) resumed.step(ev);
+  EXPECT_EQ(resumed.state().population, whole.state().population);
+  EXPECT_EQ(resumed.state().engine, whole.state().engine);
+}
+
+TEST(Checkpoint, EveryCorruptByteIsDetected) {
+  const std::string bytes = encode_checkpoint(sample());
+  // Header bytes and a spread of payload bytes.
+  for (std::size_t i = 0; i < bytes.size(); i += (i < 40 ? 1 : 97)) {
+    std::string bad = bytes;
+    bad[i] = static_cast<char>(bad[i] ^ 0x5a);
+    EXPECT_THROW(decode_checkpoint(bad, "corrupt"), DataError) << "byte " << i;
+  }
+}
+
+TEST(Checkpoint, ExplainsWhatIsWrong) {
+  const std::string bytes = encode_checkpoint(sample());
+  auto message = [](const std::string& b) {
+    try {
+      decode_checkpoint(b, "f.ckpt");
+    } catch (const DataError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(bytes.substr(0, 10)).find("too short"), std::string::npos);
+  EXPECT_NE(message(bytes.substr(0, bytes.size() - 5)).find("truncated"), std::string::npos);
+  EXPECT_NE(message("XXXXXXXX" + bytes.substr(8)).find("bad magic"), std::string::npos);
+  std::string v = bytes;
+  v[8] = 9;
+  EXPECT_NE(message(v).find("format 9"), std::string::npos);
+  std::string p = bytes;
+  p[bytes.size() - 3] ^= 1;
+  EXPECT_NE(message(p).find("checksum"), std::string::npos);
+  EXPECT_NE(message(p).find("f.ckpt"), std::string::npos);
+}
+
+TEST(Checkpoint, SaveKeepsTheNewestK) {
+  TempDir d;
+  Checkpoint c = sample(1);
+  for (int g = 1; g <= 6; ++g) {
+    c.state.generation = g;
+    save_checkpoint(d.path.string(), c, 3);
+  }
+  const auto all = list_checkpoints(d.path.string());
+  ASSERT_EQ(all.size(), 3u);
+  EXPECT_EQ(all[0].first, 4);
+  EXPECT_EQ(all[2].first, 6);
+  // Writing an earlier generation (a resume from a fallback) drops the later ones.
+  c.state.generation = 5;
+  save_checkpoint(d.path.string(), c, 1);
+  const auto after = list_checkpoints(d.path.string());
+  ASSERT_EQ(after.size(), 1u);
+  EXPECT_EQ(after[0].first, 5);
+}
+
+TEST(Checkpoint, ListIgnoresOtherFiles) {
+  TempDir d;
+  for (const char* name : {"gen-000001.ckpt", "gen-000002.ckpt.tmp", "gen-3.ckpt", "notes.txt",
+                           ".gen-000004.ckpt.XXXX"}) {
+    std::ofstream(d.path / name) << "x";
+  }
+  const auto all = list_checkpoints(d.path.string());
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_EQ(all[0].first, 1);
+  EXPECT_TRUE(list_checkpoints((d.path / "missing").string()).empty());
+}
+
+TEST(Checkpoint, LoadFallsBackToThePreviousOne) {
+  TempDir d;
+  const std::string dir = d.path.string();
+  EXPECT_FALSE(load_latest_checkpoint(dir).has_value());  // none yet: a fresh start
+  Checkpoint c2 = sample(2), c3 = sample(3);
+  save_checkpoint(dir, c2, 3);
+  const std::string newest = save_checkpoint(dir, c3, 3);
+  std::string bytes = read_file(newest);
+  bytes[bytes.size() / 2] ^= 0x01;
+  write_file_atomic(newest, bytes);
+  const auto loaded = load_latest_checkpoint(dir);
+  ASSERT_TRUE(loaded.has_value());
+  EXPECT_EQ(loaded->checkpoint.state.generation, 2);
+  ASSERT_EQ(loaded->rejected.size(), 1u);
+  EXPECT_NE(loaded->rejected[0].find("gen-000003.ckpt"), std::string::npos);
+  expect_same(loaded->checkpoint, c2);
+}
+
+TEST(Checkpoint, OnlyInvalidOnesAreRefused) {
+  TempDir d;
+  const std::string dir = d.path.string();
+  std::ofstream(d.path / "gen-000001.ckpt") << "garbage";
+  std::ofstream(d.path / "gen-000002.ckpt") << "";
+  try {
+    load_latest_checkpoint(dir);
+    FAIL() << "expected DataError";
+  } catch (const DataError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("no valid checkpoint"), std::string::npos);
+    EXPECT_NE(m.find("gen-000001.ckpt"), std::string::npos);
+    EXPECT_NE(m.find("gen-000002.ckpt"), std::string::npos);
+  }
+}
+
+TEST(Checkpoint, FileNameMustMatchItsGeneration) {
+  TempDir d;
+  const Checkpoint c = sample(2);
+  write_file_atomic((d.path / "gen-000007.ckpt").string(), encode_checkpoint(c));
+  EXPECT_THROW(load_latest_checkpoint(d.path.string()), DataError);
+}
+
+}  // namespace
+}  // namespace gaitevo

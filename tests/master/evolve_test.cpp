@@ -1,0 +1,156 @@
+// The evolve driver (src/master/evolve.hpp) in-process with a fast fake evaluator: an
+// interrupted run resumes to the files of an uninterrupted one; the refusals; the report hook.
+#include "evolve.hpp"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "errors.hpp"
+#include "fsutil.hpp"
+#include "report_hook.hpp"
+
+namespace gaitevo {
+namespace fs = std::filesystem;
+namespace {
+
+class Fake : public Evaluator {
+ public:
+  std::vector<TrialResult> evaluate(const std::vector<Genes>& genomes) override {
+    std::vector<TrialResult> out;
+    for (const Genes& g : genomes) {
+      TrialResult r;
+      double s = 0;
+      for (std::size_t i = 0; i < g.size(); i += 7) s += g[i];
+      r.fitness = s;
+      r.distance_m = s;
+      r.speed_mps = s / 10;
+      r.fell = g[1] < 0.3;
+      out.push_back(r);
+    }
+    return out;
+  }
+};
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    char tmpl[] = "/tmp/gaitevo-evolve-test-XXXXXX";
+    path = mkdtemp(tmpl);
+  }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+EvolveRequest request(const fs::path& out, int generations, bool resume = false) {
+  EvolveRequest r;
+  r.out_dir = out.string();
+  r.resume = resume;
+  r.config.ga.population = 12;
+  r.config.ga.generations = generations;
+  r.config.run.report_every = 3;
+  r.config_given = true;
+  return r;
+}
+
+TEST(Evolve, InterruptedRunResumesToIdenticalFiles) {
+  TempDir d;
+  Fake ev;
+  {
+    EvolveRun whole(request(d.path / "whole", 7));
+    EXPECT_EQ(whole.run(ev, {}), kExitOk);
+  }
+  for (int stop_after = 1; stop_after < 7; stop_after += 2) {
+    const fs::path out = d.path / ("part" + std::to_string(stop_after));
+    int generations_seen = 0;
+    {
+      EvolveRun part(request(out, 7));
+      // Stops after `stop_after` generations, as a signal would.
+      auto stop = [&] { return generations_seen++ >= stop_after; };
+      EXPECT_EQ(part.run(ev, stop), kExitInterrupted);
+    }
+    EvolveRequest again = request(out, 7, true);
+    again.config_given = false;  // the run's own configuration
+    again.config = Config{};
+    EvolveRun rest(again);
+    EXPECT_EQ(rest.start_generation(), stop_after);
+    EXPECT_EQ(rest.run(ev, {}), kExitOk);
+    for (const char* f : {"stats.csv", "champion.genome", "run.toml", "best/gen-0007.genome"}) {
+      EXPECT_EQ(read_file((out / f).string()), read_file((d.path / "whole" / f).string()))
+          << f << " after a stop at " << stop_after;
+    }
+  }
+}
+
+TEST(Evolve, ExtendingAFinishedRunEqualsALongerRun) {
+  TempDir d;
+  Fake ev;
+  EvolveRun(request(d.path / "long", 6)).run(ev, {});
+  EvolveRun(request(d.path / "ext", 4)).run(ev, {});
+  {
+    EvolveRun ext(request(d.path / "ext", 6, true));  // same config, larger limit
+    EXPECT_FALSE(ext.nothing_to_do());
+    EXPECT_EQ(ext.run(ev, {}), kExitOk);
+  }
+  for (const char* f : {"stats.csv", "champion.genome", "run.toml", "best/gen-0002.genome"}) {
+    EXPECT_EQ(read_file((d.path / "ext" / f).string()), read_file((d.path / "long" / f).string())) << f;
+  }
+  EvolveRequest same = request(d.path / "ext", 6, true);
+  EXPECT_TRUE(EvolveRun(same).nothing_to_do());
+}
+
+TEST(Evolve, Refusals) {
+  TempDir d;
+  Fake ev;
+  EvolveRun(request(d.path / "run", 3)).run(ev, {});
+  EXPECT_THROW(EvolveRun(request(d.path / "run", 3)), ConfigError);  // holds a run
+  EvolveRequest other = request(d.path / "run", 3, true);
+  other.config.ga.mutation_sigma = 0.2;
+  try {
+    EvolveRun r(other);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("ga.mutation_sigma"), std::string::npos) << e.what();
+  }
+  // The lock: a second run on a folder in use.
+  EvolveRun holder(request(d.path / "busy", 3));
+  EXPECT_THROW(EvolveRun(request(d.path / "busy", 3, true)), ConfigError);
+}
+
+TEST(Evolve, ResumeWithoutCheckpointStartsAfresh) {
+  TempDir d;
+  Fake ev;
+  fs::create_directories(d.path / "empty");
+  EvolveRun r(request(d.path / "empty", 2, true));
+  EXPECT_EQ(r.start_generation(), 0);
+  EXPECT_EQ(r.run(ev, {}), kExitOk);
+}
+
+TEST(Evolve, ReportHookAfterEveryKthGenerationAndAtTheEnd) {
+  TempDir d;
+  Fake ev;
+  int calls = 0;
+  std::string seen;
+  set_report_hook([&](const std::string& dir) {
+    ++calls;
+    seen = dir;
+  });
+  EvolveRun(request(d.path / "rep", 7)).run(ev, {});  // report_every = 3: 3, 6, end (7)
+  set_report_hook({});
+  EXPECT_EQ(calls, 3);
+  EXPECT_EQ(seen, (d.path / "rep").string());
+}
+
+TEST(Evolve, StatsCsvHasTheDocumentedColumns) {
+  TempDir d;
+  Fake ev;
+  EvolveRun(request(d.path / "s", 2)).run(ev, {});
+  const std::string csv = read_file((d.path / "s" / "stats.csv").string());
+  EXPECT_EQ(csv.rfind("generation,best_fitness,mean_fitness,std_fitness,best_distance_m,"
+                      "best_speed_mps,evaluations,fell_fraction,diverged,",
+                      0),
+            0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
+}
+
+}  // namespace
+}  // namespace gaitevo

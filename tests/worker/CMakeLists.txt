@@ -1,0 +1,1 @@
+gaitevo_add_test(protocol_test protocol_test.cpp LIBS gaitevo_worker)

@@ -1,0 +1,58 @@
+// The master/worker messages (src/worker/protocol.hpp) and the launcher detection.
+#include "protocol.hpp"
+
+#include <cstdlib>
+
+#include <gtest/gtest.h>
+
+#include "mpi_session.hpp"
+
+namespace gaitevo {
+namespace {
+
+TEST(Protocol, GenomeMessageCarriesIndexThenGenes) {
+  const std::vector<double> genes{0.0, 0.25, 1.0, 0.123456789012345678};
+  const std::vector<double> msg = mpi::genome_message(97, genes);
+  ASSERT_EQ(msg.size(), genes.size() + 1);
+  EXPECT_EQ(msg[0], 97.0);
+  EXPECT_EQ(std::vector<double>(msg.begin() + 1, msg.end()), genes);
+}
+
+TEST(Protocol, ResultMessageRoundTrips) {
+  TrialResult r;
+  r.distance_m = 3.25;
+  r.forward_m = -1.5;
+  r.speed_mps = 0.325;
+  r.fell = true;
+  r.fall_time_s = 4.5;
+  r.time_s = 4.5;
+  r.steps = 900;
+  r.diverged = false;
+  r.fitness = 3.25;
+  r.upright = 0.75;
+  r.gait.gait_class = "walk";
+  r.gait.steps_left = 5;
+  r.gait.steps_right = 6;
+  r.gait.double_support = 0.125;
+  r.gait.flight = 0.0625;
+  r.gait.max_tilt_deg = 33.0;
+  const auto msg = mpi::result_message(41, r);
+  EXPECT_EQ(msg[0], 41.0);
+  const TrialResult back = mpi::result_from_message(msg);
+  EXPECT_EQ(pack(back), pack(r));
+  EXPECT_EQ(back.gait.gait_class, "walk");
+}
+
+TEST(Protocol, LauncherDetection) {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) unsetenv(v);
+  EXPECT_FALSE(mpi::launched_by_mpi());
+  setenv("OMPI_COMM_WORLD_SIZE", "2", 1);
+  EXPECT_TRUE(mpi::launched_by_mpi());
+  unsetenv("OMPI_COMM_WORLD_SIZE");
+  setenv("PMIX_RANK", "0", 1);
+  EXPECT_TRUE(mpi::launched_by_mpi());
+  unsetenv("PMIX_RANK");
+}
+
+}  // namespace
+}  // namespace gaitevo
