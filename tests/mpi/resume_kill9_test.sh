@@ -23,6 +23,8 @@ kill_all() {  # mpirun and each of its ranks, at once
 first=1
 for round in 1 2; do
   k=$((first + RANDOM % 3))
+  [ $k -lt $GENS ] || k=$((GENS - 1))
+  [ $first -lt $GENS ] || break
   note "round $round: mpirun -np 3, kill -9 of every rank after generation $k"
   "${MPIRUN[@]}" -np 3 "$BIN" evolve --out "$WORK/a" --resume "${SLOW[@]}" --generations $GENS 2>>"$WORK/a.err" &
   pid=$!; BG_PIDS="$pid"
