@@ -122,7 +122,9 @@ std::vector<TrialResult> MpiEvaluator::evaluate(const std::vector<Genes>& genome
   for (int w = 1; w < size_; ++w) top_up(w);
 
   // 2 - Collect results, refill whoever answered, until every genome is back.
-  mpi::Backoff backoff;
+  // The master answers within 200 us, well inside one trial, so a worker's queued genome
+  // is replaced before it runs out.
+  mpi::Backoff backoff(200);
   std::array<double, mpi::kResultMessageSize> msg{};
   for (;;) {
     bool progress = false;

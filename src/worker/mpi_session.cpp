@@ -42,7 +42,7 @@ void Session::abort(int code) const {
 void Backoff::wait() {
   timespec ts{0, pause_us_ * 1000};
   nanosleep(&ts, nullptr);
-  if (pause_us_ < 1000) pause_us_ = pause_us_ * 2 > 1000 ? 1000 : pause_us_ * 2;
+  pause_us_ = pause_us_ * 2 > max_us_ ? max_us_ : pause_us_ * 2;
 }
 
 }  // namespace gaitevo::mpi

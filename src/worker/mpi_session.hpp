@@ -29,15 +29,17 @@ class Session {
   int size_ = 1;
 };
 
-// Sleeps with a growing pause (50 us to 1 ms) between MPI_Iprobe calls, so that a
+// Sleeps with a growing pause (20 us up to max_us) between MPI_Iprobe calls, so that a
 // waiting rank does not keep a core busy the way a blocking MPI_Recv does in OpenMPI.
 class Backoff {
  public:
-  void reset() { pause_us_ = 50; }
+  explicit Backoff(long max_us = 1000) : max_us_(max_us) {}
+  void reset() { pause_us_ = 20; }
   void wait();
 
  private:
-  long pause_us_ = 50;
+  long max_us_;
+  long pause_us_ = 20;
 };
 
 }  // namespace gaitevo::mpi
