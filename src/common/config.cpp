@@ -132,6 +132,7 @@ std::vector<Key> build_keys() {
   boolean("controller.tilt_inputs", "torso pitch and roll as inputs", R(controller.tilt_inputs));
   boolean("controller.clock_inputs", "sin and cos of a clock phase as inputs", R(controller.clock_inputs));
   real("controller.clock_hz", "Hz", 0.01, 100, "frequency of the clock inputs", R(controller.clock_hz));
+  real("controller.output_tau", "s", 0, 10, "low-pass time constant on the outputs (0: none)", R(controller.output_tau));
   choice("controller.output_mapping", {"range", "rest"}, "how outputs map to target angles", R(controller.output_mapping));
   // trial
   real("trial.duration", "s", 0.01, 3600, "simulated time of a trial", R(trial.duration));
@@ -150,6 +151,8 @@ std::vector<Key> build_keys() {
   real("fitness.survival_power", "", 0, 10, "distance x (time survived / duration)^power", R(fitness.survival_power));
   real("fitness.fallen_factor", "", 0, 1, "multiplies the fitness of a fallen robot", R(fitness.fallen_factor));
   real("fitness.upright_weight", "", 0, 1, "share of fitness scaled by mean uprightness", R(fitness.upright_weight));
+  real("fitness.tilt_limit_deg", "deg", 0, 180, "torso tilt tolerated by the tilt penalty", R(fitness.tilt_limit_deg));
+  real("fitness.tilt_weight", "1/rad", 0, 1000, "fitness x exp(-weight x mean tilt beyond the limit)", R(fitness.tilt_weight));
   // ga
   integer("ga.population", "genomes", 2, 100000, "population size (Table 2: 100)", R(ga.population));
   integer("ga.generations", "", 1, 1000000, "generation limit (Table 2: up to 200)", R(ga.generations));

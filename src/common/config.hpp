@@ -69,6 +69,8 @@ struct ControllerConfig {
   bool tilt_inputs = false;         // add torso pitch and roll as inputs
   bool clock_inputs = false;        // add sin and cos of a clock phase as inputs
   double clock_hz = 1.0;            // Hz, frequency of the clock inputs
+  double output_tau = 0.0;          // s: time constant of a first-order low-pass on the outputs
+                                    // (the neuron time constant of equation 1; 0 = plain Elman)
   std::string output_mapping = "range";  // "range": -1..1 -> joint min..max; "rest":
                                          // 0 -> standing pose, +-1 -> the joint's limits
 };
@@ -95,6 +97,8 @@ struct FitnessConfig {
   double survival_power = 0.0;      // distance x (time survived / duration)^power (0 = paper)
   double fallen_factor = 1.0;       // multiplies the fitness of a robot that fell (1 = paper)
   double upright_weight = 0.0;      // 0..1: share of the fitness scaled by mean uprightness
+  double tilt_limit_deg = 30.0;     // degrees of torso tilt tolerated by the tilt penalty
+  double tilt_weight = 0.0;         // fitness x exp(-weight x mean excess tilt in rad) (0 = off)
 };
 
 struct GaConfig {

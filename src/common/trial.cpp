@@ -324,7 +324,8 @@ std::array<double, kPackedResultSize> pack(const TrialResult& r) {
           double(r.gait.steps_right),
           r.gait.double_support,
           r.gait.flight,
-          r.gait.max_tilt_deg};
+          r.gait.max_tilt_deg,
+          r.excess_tilt};
 }
 
 TrialResult unpack(const std::array<double, kPackedResultSize>& a) {
@@ -346,6 +347,7 @@ TrialResult unpack(const std::array<double, kPackedResultSize>& a) {
   r.gait.double_support = a[13];
   r.gait.flight = a[14];
   r.gait.max_tilt_deg = a[15];
+  r.excess_tilt = a[16];
   return r;
 }
 
@@ -371,6 +373,9 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
   const double vel_scale = 1.0 / cfg.controller.angular_velocity_scale;
   const double gain = cfg.robot.servo_gain, vmax = cfg.robot.max_joint_speed;
   const double fall_tilt = tc.fall_tilt_deg * std::numbers::pi / 180.0;
+  // Output low-pass (equation 1's time constant), exact for a constant input over a step.
+  const double tau = cfg.controller.output_tau;
+  const double smooth = tau > 0 ? 1.0 - std::exp(-tc.dt * double(std::max(1L, std::lround(tc.control_dt / tc.dt))) / tau) : 1.0;
 
   Eigen::VectorXd input(topo.inputs);
   std::vector<double> target(n_axes), output(n_axes, 0.0), speed(n_axes, 0.0);
@@ -398,7 +403,8 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
   double off_since[2] = {0, 0};
   int steps_of[2] = {0, 0};
   long ctrl_samples = 0, both_down = 0, none_down = 0;
-  double upright_sum = 0, max_tilt = 0;
+  double upright_sum = 0, max_tilt = 0, excess_sum = 0;
+  const double tilt_limit = cfg.fitness.tilt_limit_deg * std::numbers::pi / 180.0;
   std::vector<std::array<double, 2>> com_history;  // horizontal CoM per control step
   bool other_contact = false;
 
@@ -436,8 +442,9 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
       const Eigen::VectorXd& out = net->step(input);
       for (std::size_t i = 0; i < n_axes; ++i) {
         const AxisSpec& a = spec.axes[i];
-        const double o = out(Eigen::Index(i));
-        output[i] = o;
+        if (tau > 0) output[i] += smooth * (out(Eigen::Index(i)) - output[i]);
+        else output[i] = out(Eigen::Index(i));
+        const double o = output[i];
         if (range_mapping) target[i] = a.min_rad + 0.5 * (o + 1) * (a.max_rad - a.min_rad);
         else target[i] = a.rest_rad + (o >= 0 ? o * (a.max_rad - a.rest_rad) : o * (a.rest_rad - a.min_rad));
       }
@@ -464,8 +471,9 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
     if (replay) continue;
 
     // 5 - Bookkeeping at the control rate: divergence, fall, gait, recording.
+    // (at the end of each control period, so a trial of T seconds has T / control_dt rows)
     const bool last = step + 1 == total_steps;
-    if (!control && !last) continue;
+    if ((step + 1) % ctrl_every != 0 && !last) continue;
     if (sim.diverged(tc.diverge_speed)) {
       res.diverged = true;
       break;
@@ -476,6 +484,7 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
     com_end = c;
     ++ctrl_samples;
     upright_sum += std::cos(tilt);
+    excess_sum += std::max(0.0, tilt - tilt_limit);
     max_tilt = std::max(max_tilt, tilt);
     com_history.push_back({c[0], c[1]});
     const bool feet[2] = {touch.left, touch.right};
@@ -522,6 +531,7 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
   res.forward_m = dx;
   res.speed_mps = res.distance_m / tc.duration;
   res.upright = ctrl_samples > 0 ? upright_sum / double(ctrl_samples) : 0.0;
+  res.excess_tilt = ctrl_samples > 0 ? excess_sum / double(ctrl_samples) : 0.0;
 
   GaitSummary& g = res.gait;
   g.steps_left = steps_of[0];
@@ -556,6 +566,7 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
     if (fc.survival_power > 0) f *= std::pow(std::clamp(alive / tc.duration, 0.0, 1.0), fc.survival_power);
     f += fc.survival_weight * alive;
     f *= 1.0 - fc.upright_weight + fc.upright_weight * res.upright;
+    if (fc.tilt_weight > 0) f *= std::exp(-fc.tilt_weight * res.excess_tilt);
     if (res.fell) f *= fc.fallen_factor;
     res.fitness = std::isfinite(f) ? f : 0.0;
   } else {

@@ -31,13 +31,14 @@ struct TrialResult {
   bool diverged = false;      // status "diverged": NaN or an exploding body
   double fitness = 0.0;       // what the GA maximises (0 when diverged)
   double upright = 0.0;       // mean of cos(torso tilt) over the trial, 0..1
+  double excess_tilt = 0.0;   // mean tilt beyond fitness.tilt_limit_deg over the trial, rad
   GaitSummary gait;
 
   std::string status() const { return diverged ? "diverged" : "ok"; }
 };
 
 // TrialResult as a fixed array of doubles for MPI transport (gait class as its index).
-inline constexpr int kPackedResultSize = 16;
+inline constexpr int kPackedResultSize = 17;
 std::array<double, kPackedResultSize> pack(const TrialResult& r);
 TrialResult unpack(const std::array<double, kPackedResultSize>& a);
 

@@ -157,3 +157,58 @@ TEST(Trial, PackRoundTrips) {
   EXPECT_TRUE(same(unpack(pack(r)), r));
   EXPECT_EQ(unpack(pack(r)).gait.gait_class, r.gait.gait_class);
 }
+
+TEST(Trial, FitnessOptionsShapeTheDistanceAsDocumented) {
+  Config paper;
+  const RobotSpec s = make_robot_spec(paper);
+  const Genes g = genes_for(paper, 21);
+  const TrialResult base = run_trial(s, g, paper);
+  ASSERT_TRUE(base.fell);
+  EXPECT_EQ(base.fitness, base.distance_m);  // the paper: distance to the fall
+
+  Config c = paper;
+  c.fitness.survival_power = 1;
+  const TrialResult r1 = run_trial(s, g, c);
+  EXPECT_DOUBLE_EQ(r1.fitness, base.distance_m * (base.fall_time_s / c.trial.duration));
+
+  c = paper;
+  c.fitness.measure = "forward";
+  EXPECT_DOUBLE_EQ(run_trial(s, g, c).fitness, std::max(0.0, base.forward_m));
+
+  c = paper;
+  c.fitness.tilt_weight = 4;
+  c.fitness.tilt_limit_deg = 5;
+  const TrialResult rt = run_trial(s, g, c);
+  EXPECT_GT(rt.excess_tilt, 0.0);
+  EXPECT_DOUBLE_EQ(rt.fitness, base.distance_m * std::exp(-4 * rt.excess_tilt));
+
+  c = paper;
+  c.fitness.fallen_factor = 0.5;
+  EXPECT_DOUBLE_EQ(run_trial(s, g, c).fitness, 0.5 * base.distance_m);
+
+  c = paper;
+  c.fitness.survival_weight = 0.3;
+  EXPECT_DOUBLE_EQ(run_trial(s, g, c).fitness, base.distance_m + 0.3 * base.fall_time_s);
+}
+
+TEST(Trial, OutputTimeConstantSmoothsButZeroIsThePlainNetwork) {
+  Config c;
+  c.trial.duration = 2;
+  c.trial.stop_on_fall = false;
+  const RobotSpec s = make_robot_spec(c);
+  const Genes g = genes_for(c, 4);
+  TrialRecording plain, smooth;
+  plain.want_trace = smooth.want_trace = true;
+  run_trial(s, g, c, &plain);
+  Config t = c;
+  t.controller.output_tau = 0.2;
+  run_trial(s, g, t, &smooth);
+  // total variation of the first output: smaller with the low-pass
+  const std::size_t col = 1 + s.axes.size();
+  auto variation = [&](const TrialRecording& r) {
+    double v = 0;
+    for (std::size_t i = 1; i < r.trace.size(); ++i) v += std::fabs(r.trace[i][col] - r.trace[i - 1][col]);
+    return v;
+  };
+  EXPECT_LT(variation(smooth), variation(plain));
+}
