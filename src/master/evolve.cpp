@@ -179,6 +179,17 @@ GenomeFile EvolveRun::genome_file(const Genes& genes, const TrialResult& r, int 
 void EvolveRun::prepare_files() {
   fs::create_directories(fs::path(dir_) / "best");
   fs::create_directories(fs::path(dir_) / "checkpoints");
+  // Temporary files of atomic writes that a killed run left behind (we hold the lock, so
+  // nobody else is writing here).
+  for (const fs::path sub : {fs::path(dir_), fs::path(dir_) / "best", fs::path(dir_) / "checkpoints"}) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(sub, ec)) {
+      const std::string name = e.path().filename().string();
+      if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos) {
+        fs::remove(e.path(), ec);
+      }
+    }
+  }
   const std::string run_toml = (fs::path(dir_) / "run.toml").string();
   std::string old_toml;
   try {
