@@ -12,7 +12,8 @@
 # so the cluster never touches /etc/slurm, /etc/munge or a cluster that is already running.
 # A watchdog stops the cluster in case nobody calls stop: when the process that ran start
 # (ctest, your shell) is gone, or after GAITEVO_SLURM_LIFETIME seconds (default 3600).
-# GAITEVO_SLURM_KEEP=1 keeps the folder (logs) after stop.
+# stop copies the daemons' logs to STATE's name without extension plus "-logs";
+# GAITEVO_SLURM_KEEP=1 keeps the whole folder.
 # Exit codes: 0 ok, 77 cannot run here (not root, slurm-wlm or munge missing), 1 failure.
 set -euo pipefail
 
@@ -96,6 +97,31 @@ show_logs() {
   done
 }
 
+# Step daemons of this cluster that outlived slurmd (slurmstepd working in $DIR), with all
+# their descendants (the job scripts, mpirun, the ranks).
+stray_pids() {
+  local d p stat rest ppid
+  local -A children=()
+  local queue=()
+  for d in /proc/[0-9]*; do
+    p="${d#/proc/}"
+    stat="$(cat "$d/stat" 2>/dev/null)" || continue
+    rest="${stat##*) }"     # the fields after "pid (comm) "
+    ppid="${rest#* }" ppid="${ppid%% *}"
+    children[$ppid]+=" $p"
+    if [ "$(cat "$d/comm" 2>/dev/null)" = slurmstepd ]; then
+      case "$(readlink "$d/cwd" 2>/dev/null)" in "$DIR"/*) queue+=("$p") ;; esac
+    fi
+  done
+  while [ ${#queue[@]} -gt 0 ]; do
+    p="${queue[0]}"
+    queue=("${queue[@]:1}")
+    echo "$p"
+    # shellcheck disable=SC2206  # a list of pids
+    queue+=(${children[$p]:-})
+  done
+}
+
 cmd_stop() {
   STATE="$1"
   [ -f "$STATE" ] || return 0
@@ -118,13 +144,16 @@ cmd_stop() {
     fi
   fi
   stop_pids "slurmd=${SLURMD_PID:-}" "slurmctld=${SLURMCTLD_PID:-}" "munged=${MUNGED_PID:-}"
-  # Step daemons of this cluster that outlived slurmd (they carry our SLURM_CONF).
-  local p
-  for p in $(pgrep -x slurmstepd 2>/dev/null || true); do
-    if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qxF "GAITEVO_SLURM_DIR=$DIR"; then
-      stop_pids "slurmstepd=$p"
-    fi
-  done
+  local p strays=()
+  for p in $(stray_pids); do strays+=("stray=$p"); done
+  if [ ${#strays[@]} -gt 0 ]; then
+    log "stopping ${#strays[@]} processes left by slurmd: ${strays[*]}"
+    stop_pids "${strays[@]}"
+  fi
+  # The daemons' logs outlive the cluster, next to STATE, for the post-mortem.
+  local keep_logs="${STATE%.*}-logs"
+  rm -rf "$keep_logs"
+  cp -r "$DIR/log" "$keep_logs" 2>/dev/null || true
   if [ "${GAITEVO_SLURM_KEEP:-0}" = 1 ]; then
     log "stopped; kept $DIR"
   else

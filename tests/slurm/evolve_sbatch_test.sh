@@ -29,6 +29,7 @@ case_matches_mpirun() {
   show_log_on_failure "$log"
   job="$(sbatch --parsable -n "$NTASKS" -o "$log" -D "$d" "$SBATCH_SCRIPT" \
     "$CONFIG" "$d/run" "${RUN_FLAGS[@]}")"
+  JOB="$job"
   say "submitted job $job"
   wait_state "$job" 'COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY' 120
   [ "$(job_field "$job" JobState)" = COMPLETED ] || fail "job $job ended $(job_field "$job" JobState)"
@@ -47,6 +48,7 @@ case_requeue_resume() {
   show_log_on_failure "$log"
   job="$(sbatch --parsable -n "$NTASKS" -o "$log" -D "$d" "$SBATCH_SCRIPT" \
     "$CONFIG" "$d/run" "${RUN_FLAGS[@]}")"
+  JOB="$job"
   say "submitted job $job"
 
   # 1 - Let it get a few generations in, then send what Slurm sends before the time limit.
@@ -71,8 +73,15 @@ case_requeue_resume() {
   [ "$(rows "$d/run/stats.csv")" -lt "$GENERATIONS" ] || fail "stats.csv complete before the restart"
   say "stopped after $n_stopped of $GENERATIONS generations; requeued (Restarts=$restarts)"
 
-  # 3 - Skip the requeue delay (users wait it out) and let it finish.
-  scontrol update JobId="$job" StartTime=now
+  # 3 - Shorten the requeue delay (users wait it out) once Slurm holds the job for it, and
+  # let it finish. Not to zero: slurmd refuses a start within a second or so of the requeue
+  # ("Job credential revoked") and the job ends FAILED; measured here 2 in 6 with now.
+  deadline=$((SECONDS + 30))
+  until [ "$(job_field "$job" JobState)" = PENDING ] && [ "$(job_field "$job" Reason)" = BeginTime ]; do
+    [ $SECONDS -lt $deadline ] || fail "job $job not held for its begin time: $(job_field "$job" JobState) $(job_field "$job" Reason)"
+    sleep 0.3
+  done
+  scontrol update JobId="$job" StartTime=now+3
   wait_state "$job" 'COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY' 120
   [ "$(job_field "$job" JobState)" = COMPLETED ] || fail "job $job ended $(job_field "$job" JobState)"
   restarts="$(job_field "$job" Restarts)"
@@ -110,6 +119,7 @@ case_bad_config() {
 
   job="$(sbatch --parsable -n "$NTASKS" -o "$log" -D "$d" "$SBATCH_SCRIPT" \
     "$d/bad.toml" "$d/run" "${RUN_FLAGS[@]}")"
+  JOB="$job"
   say "submitted job $job"
   wait_state "$job" 'COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY' 60
   [ "$(job_field "$job" JobState)" = FAILED ] || fail "job $job ended $(job_field "$job" JobState), wanted FAILED"

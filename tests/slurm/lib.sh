@@ -73,11 +73,29 @@ wait_state() {
   done
 }
 
-# Prints the log of a job when a test fails.
+# On failure (exit neither 0 nor 77): the job's log and what slurmctld and slurmd said
+# about the job ($JOB, set by the test after submitting).
+JOB=""
+on_failure_show() {
+  local rc=$? log="$1"
+  [ $rc -eq 0 ] || [ $rc -eq 77 ] || {
+    echo "----- $log" >&2
+    cat "$log" >&2 2>/dev/null || true
+    if [ -n "$JOB" ] && [ -n "${GAITEVO_SLURM_DIR:-}" ]; then
+      echo "----- scontrol show job $JOB" >&2
+      scontrol show job "$JOB" >&2 2>/dev/null || true
+      local f
+      for f in slurmctld slurmd; do
+        echo "----- $f.log on job $JOB" >&2
+        grep -E "(JobId=|job |job_id=|StepId=)$JOB([^0-9]|$)" "$GAITEVO_SLURM_DIR/log/$f.log" >&2 || true
+      done
+    fi
+  }
+  return $rc
+}
 show_log_on_failure() {
-  local log="$1"
-  # shellcheck disable=SC2064,SC2154
-  trap "rc=\$?; if [ \$rc -ne 0 ] && [ \$rc -ne 77 ]; then echo '----- $log' >&2; cat '$log' >&2 2>/dev/null; fi" EXIT
+  # shellcheck disable=SC2064
+  trap "on_failure_show '$1'" EXIT
 }
 
 same_files() {
