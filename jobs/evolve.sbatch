@@ -140,8 +140,9 @@ fi
 case "$rc" in
   2 | 3) die "the run failed (exit $rc: $([ "$rc" = 2 ] && echo configuration error || echo bad data)); not requeued" "$rc" ;;
 esac
-# 75 is the run's own checkpoint-and-stop; after a USR1 any other ending is one too,
-# since the last per-generation checkpoint stays valid whatever killed the ranks.
+# 75 is the run's own checkpoint-and-stop (after our USR1, or a signal from elsewhere);
+# after a USR1 any other ending is one too, since the last per-generation checkpoint stays
+# valid whatever killed the ranks. USR2 and SIGTERM mean: stop, do not requeue.
 if [ "$stop_signal" = TERM ]; then
   die "stopped by SIGTERM (scancel, preemption or the time limit; run exit $rc); not requeued (submit the same command again to continue from the last checkpoint)" "$rc"
 fi
@@ -149,8 +150,8 @@ if [ "$rc" -ne 75 ] && [ "$stop_signal" != USR1 ]; then
   die "the run failed (exit $rc); not requeued" "$rc"
 fi
 note "the run stopped at a checkpoint (exit $rc, $done_after generations done)"
-if [ "$stop_signal" != USR1 ]; then
-  die "stopped on SIG${stop_signal:-?}; not requeued (submit the same command again to continue)" 75
+if [ "$stop_signal" = USR2 ]; then
+  die "stopped on SIGUSR2; not requeued (submit the same command again to continue)" 75
 fi
 if [ -z "${SLURM_JOB_ID:-}" ]; then
   die "not in a Slurm job; run the same command again to continue" 75
