@@ -130,6 +130,8 @@ std::vector<Key> build_keys() {
   real("controller.sigmoid_alpha", "", 0.001, 100, "slope a of the bipolar sigmoid", R(controller.sigmoid_alpha));
   real("controller.angular_velocity_scale", "rad/s", 0.001, 1000, "angular speed that maps to input 1", R(controller.angular_velocity_scale));
   boolean("controller.tilt_inputs", "torso pitch and roll as inputs", R(controller.tilt_inputs));
+  real("controller.tilt_scale_deg", "deg", 1, 180, "torso tilt that maps to input 1", R(controller.tilt_scale_deg));
+  boolean("controller.gyro_inputs", "torso pitch and roll rates as inputs", R(controller.gyro_inputs));
   boolean("controller.clock_inputs", "sin and cos of a clock phase as inputs", R(controller.clock_inputs));
   real("controller.clock_hz", "Hz", 0.01, 100, "frequency of the clock inputs", R(controller.clock_hz));
   real("controller.output_tau", "s", 0, 10, "low-pass time constant on the outputs (0: none)", R(controller.output_tau));

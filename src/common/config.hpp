@@ -67,6 +67,8 @@ struct ControllerConfig {
   double sigmoid_alpha = 1.0;       // slope a of s(c) = 2/(1+exp(-a c)) - 1
   double angular_velocity_scale = 5.0;  // rad/s that maps to input 1 (clamped to [-1,1])
   bool tilt_inputs = false;         // add torso pitch and roll as inputs
+  double tilt_scale_deg = 90.0;     // degrees of torso tilt that map to input 1 (clamped)
+  bool gyro_inputs = false;         // add torso pitch and roll rates as inputs
   bool clock_inputs = false;        // add sin and cos of a clock phase as inputs
   double clock_hz = 1.0;            // Hz, frequency of the clock inputs
   double output_tau = 0.0;          // s: time constant of a first-order low-pass on the outputs

@@ -108,6 +108,10 @@ RobotSpec make_robot_spec(const Config& cfg) {
     s.input_names.push_back("torso_pitch");
     s.input_names.push_back("torso_roll");
   }
+  if (cfg.controller.gyro_inputs) {
+    s.input_names.push_back("torso_pitch_rate");
+    s.input_names.push_back("torso_roll_rate");
+  }
   if (cfg.controller.clock_inputs) {
     s.input_names.push_back("clock_sin");
     s.input_names.push_back("clock_cos");

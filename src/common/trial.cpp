@@ -210,6 +210,7 @@ class Sim {
     return c;
   }
   const dReal* torso_rotation() const { return dBodyGetRotation(bodies_[std::size_t(spec_.torso)]); }
+  const dReal* torso_angular_velocity() const { return dBodyGetAngularVel(bodies_[std::size_t(spec_.torso)]); }
   double torso_height() const { return dBodyGetPosition(bodies_[std::size_t(spec_.torso)])[2]; }
 
   // NaN, a body flying off, or a joint coming apart.
@@ -371,6 +372,7 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
   const bool range_mapping = cfg.controller.output_mapping == "range";
   const double two_pi_f = 2 * std::numbers::pi * cfg.controller.clock_hz;
   const double vel_scale = 1.0 / cfg.controller.angular_velocity_scale;
+  const double tilt_gain = 180.0 / (std::numbers::pi * cfg.controller.tilt_scale_deg);
   const double gain = cfg.robot.servo_gain, vmax = cfg.robot.max_joint_speed;
   const double fall_tilt = tc.fall_tilt_deg * std::numbers::pi / 180.0;
   // Output low-pass (equation 1's time constant), exact for a constant input over a step.
@@ -432,8 +434,14 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
       input(k++) = std::sin(yaw);
       input(k++) = std::cos(yaw);
       if (cfg.controller.tilt_inputs) {
-        input(k++) = clamp1(std::atan2(R[2], R[10]) / (std::numbers::pi / 2));
-        input(k++) = clamp1(std::atan2(-R[6], R[10]) / (std::numbers::pi / 2));
+        input(k++) = clamp1(std::atan2(R[2], R[10]) * tilt_gain);
+        input(k++) = clamp1(std::atan2(-R[6], R[10]) * tilt_gain);
+      }
+      if (cfg.controller.gyro_inputs) {
+        // torso angular velocity about its own lateral (pitch) and forward (roll) axes
+        const dReal* w = sim.torso_angular_velocity();
+        input(k++) = clamp1((R[1] * w[0] + R[5] * w[1] + R[9] * w[2]) * vel_scale);
+        input(k++) = clamp1((R[0] * w[0] + R[4] * w[1] + R[8] * w[2]) * vel_scale);
       }
       if (cfg.controller.clock_inputs) {
         input(k++) = std::sin(two_pi_f * t);
