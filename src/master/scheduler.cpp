@@ -1,5 +1,6 @@
 #include "scheduler.hpp"
 
+#include <algorithm>
 #include <array>
 #include <csignal>
 #include <list>
@@ -58,7 +59,11 @@ void MpiEvaluator::local_loop() {
         if (halt_.load()) break;
         const int i = next_.fetch_add(1);
         if (i >= batch_size_) break;
+        const auto t0 = std::chrono::steady_clock::now();
         (*results_)[static_cast<std::size_t>(i)] = trial_(cfg_, (*genomes_)[static_cast<std::size_t>(i)]);
+        local_trial_ns_.fetch_add(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                      std::chrono::steady_clock::now() - t0).count());
+        local_trials_.fetch_add(1);
         ++count;
       }
     } catch (...) {
@@ -122,9 +127,17 @@ std::vector<TrialResult> MpiEvaluator::evaluate(const std::vector<Genes>& genome
   for (int w = 1; w < size_; ++w) top_up(w);
 
   // 2 - Collect results, refill whoever answered, until every genome is back.
-  // The master answers within 200 us, well inside one trial, so a worker's queued genome
-  // is replaced before it runs out.
-  mpi::Backoff backoff(200);
+  // The master sleeps between polls, up to a twentieth of a trial (0.2 to 5 ms): well inside
+  // one trial, so a worker's queued genome is replaced before it runs out, yet rarely
+  // enough that the polling costs rank 0's evaluating thread (on the same core) nothing.
+  mpi::Backoff backoff(1000);
+  auto adapt_backoff = [&] {
+    const long trials = local_trials_.load();
+    if (trials == 0) return;
+    const long long us = local_trial_ns_.load() / trials / 1000 / 20;
+    backoff.set_max(static_cast<long>(std::clamp<long long>(us, 200, 5000)));
+  };
+  adapt_backoff();
   std::array<double, mpi::kResultMessageSize> msg{};
   for (;;) {
     bool progress = false;
@@ -147,6 +160,7 @@ std::vector<TrialResult> MpiEvaluator::evaluate(const std::vector<Genes>& genome
       ++remote_done;
       progress = true;
       top_up(w);
+      adapt_backoff();
     }
     for (auto it = sends.begin(); it != sends.end();) {
       int done = 0;

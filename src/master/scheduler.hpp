@@ -4,6 +4,7 @@
 // simulating. Only the thread that constructed the evaluator calls MPI (MPI_THREAD_FUNNELED);
 // the local thread only runs trials, one at a time (ODE's random seed is process-wide).
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
@@ -58,6 +59,8 @@ class MpiEvaluator : public Evaluator {
   const std::vector<Genes>* genomes_ = nullptr;
   std::vector<TrialResult>* results_ = nullptr;
   long local_count_ = 0;
+  std::atomic<long long> local_trial_ns_{0};  // wall time of every local trial so far
+  std::atomic<long> local_trials_{0};
   std::exception_ptr local_error_;
   std::thread thread_;
 };

@@ -9,6 +9,7 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "checkpoint.hpp"
@@ -17,6 +18,7 @@
 #include "fsutil.hpp"
 #include "ga.hpp"
 #include "mpi_session.hpp"
+#include "protocol.hpp"
 #include "robot.hpp"
 #include "scheduler.hpp"
 #include "signals.hpp"
@@ -37,7 +39,15 @@ long proc_status_kb(const std::string& field) {
   return -1;
 }
 
-int bench_master(const Config& base, int generations, Evaluator& evaluator) {
+// CPU seconds (user + system) of this process so far, every thread included.
+double cpu_seconds() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
+nlohmann::ordered_json bench_master(const Config& base, int generations, Evaluator& evaluator) {
   Config cfg = base;
   cfg.trial.stop_on_fall = false;
   const ElmanTopology topo = topology_for(make_robot_spec(cfg));
@@ -87,8 +97,7 @@ int bench_master(const Config& base, int generations, Evaluator& evaluator) {
   j["master_rss_kb"] = proc_status_kb("VmRSS");
   j["master_hwm_kb"] = proc_status_kb("VmHWM");
   j["best_fitness"] = ga.state().champion.result.fitness;
-  std::cout << j.dump() << std::endl;
-  return kExitOk;
+  return j;
 }
 
 }  // namespace
@@ -98,30 +107,50 @@ int scheduler_bench(const Config& base, int generations) {
   cfg.trial.stop_on_fall = false;
   if (!mpi::launched_by_mpi()) {
     InProcessEvaluator ev(cfg);
-    return bench_master(cfg, generations, ev);
+    nlohmann::ordered_json j = bench_master(cfg, generations, ev);
+    j["cpu_s_per_rank"] = std::vector<double>{cpu_seconds()};
+    std::cout << j.dump() << std::endl;
+    return kExitOk;
   }
   mpi::Session session;
+  const int tag = static_cast<int>(mpi::Tag::Usage);
   if (session.rank() != 0) {
     try {
-      return run_worker(session.comm());
+      double wait_s = 0.0;
+      run_worker(session.comm(), {}, &wait_s);
+      double usage[2] = {cpu_seconds(), wait_s};
+      MPI_Send(usage, 2, MPI_DOUBLE, mpi::kMasterRank, tag, session.comm());
+      return kExitOk;
     } catch (const std::exception& e) {
       std::cerr << "gaitevo: worker rank " << session.rank() << ": " << e.what() << "\n";
       session.abort(kExitFailure);
     }
   }
   ignore_forwarded_signals();
+  nlohmann::ordered_json j;
   try {
-    int code = kExitOk;
-    {
-      MpiEvaluator ev(session.comm(), cfg);
-      code = bench_master(cfg, generations, ev);
-    }
-    stop_workers(session.comm());
-    return code;
+    MpiEvaluator ev(session.comm(), cfg);
+    j = bench_master(cfg, generations, ev);
   } catch (...) {
     stop_workers(session.comm());
     throw;
   }
+  stop_workers(session.comm());
+  // Where the time went: CPU seconds of every rank (rank 0: both threads) and the seconds
+  // each worker waited for a genome. Under CPU contention from other processes the
+  // throughput drops while the wait stays small: the scheduler is not the bottleneck.
+  std::vector<double> cpu{cpu_seconds()};
+  std::vector<double> wait;
+  for (int w = 1; w < session.size(); ++w) {
+    double usage[2] = {0, 0};
+    MPI_Recv(usage, 2, MPI_DOUBLE, w, tag, session.comm(), MPI_STATUS_IGNORE);
+    cpu.push_back(usage[0]);
+    wait.push_back(usage[1]);
+  }
+  j["cpu_s_per_rank"] = cpu;
+  j["worker_wait_s"] = wait;
+  std::cout << j.dump() << std::endl;
+  return kExitOk;
 }
 
 }  // namespace gaitevo

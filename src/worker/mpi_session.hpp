@@ -35,6 +35,7 @@ class Backoff {
  public:
   explicit Backoff(long max_us = 1000) : max_us_(max_us) {}
   void reset() { pause_us_ = 20; }
+  void set_max(long max_us) { max_us_ = max_us; }
   void wait();
 
  private:

@@ -6,6 +6,8 @@
 //   master -> worker  Tag::Genome  double[]  job index, then the genes
 //   worker -> master  Tag::Result  double[]  job index, then pack(TrialResult)
 //   master -> worker  Tag::Stop    (empty)   the worker leaves its loop and exits 0
+//   worker -> master  Tag::Usage   double[2] after Stop, `bench --scheduler` only: the
+//                                            worker's CPU seconds and seconds spent waiting
 //
 // A worker may receive Stop at any time, also before any Config. Messages from one sender
 // arrive in the order sent, so a Stop is handled after every genome sent before it.
@@ -17,7 +19,7 @@
 
 namespace gaitevo::mpi {
 
-enum class Tag : int { Config = 1, Genome = 2, Result = 3, Stop = 4 };
+enum class Tag : int { Config = 1, Genome = 2, Result = 3, Stop = 4, Usage = 5 };
 
 inline constexpr int kMasterRank = 0;
 inline constexpr int kResultMessageSize = 1 + kPackedResultSize;  // doubles

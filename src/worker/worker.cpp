@@ -1,5 +1,6 @@
 #include "worker.hpp"
 
+#include <chrono>
 #include <csignal>
 #include <optional>
 #include <stdexcept>
@@ -16,7 +17,7 @@ void ignore_forwarded_signals() {
   std::signal(SIGUSR2, SIG_IGN);
 }
 
-int run_worker(MPI_Comm comm, const TrialFunction& trial) {
+int run_worker(MPI_Comm comm, const TrialFunction& trial, double* wait_s) {
   using mpi::Tag;
   ignore_forwarded_signals();
   const TrialFunction run = trial ? trial : TrialFunction(&evaluate_genes);
@@ -27,12 +28,14 @@ int run_worker(MPI_Comm comm, const TrialFunction& trial) {
     // 1 - Wait for the master's next message without spinning.
     MPI_Status status;
     int flag = 0;
+    const auto t0 = std::chrono::steady_clock::now();
     for (;;) {
       MPI_Iprobe(mpi::kMasterRank, MPI_ANY_TAG, comm, &flag, &status);
       if (flag) break;
       backoff.wait();
     }
     backoff.reset();
+    if (wait_s) *wait_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // 2 - Handle it.
     switch (static_cast<Tag>(status.MPI_TAG)) {
       case Tag::Config: {

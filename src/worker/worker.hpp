@@ -17,7 +17,8 @@ using TrialFunction = std::function<TrialResult(const Config&, std::span<const d
 // Runs until the master sends Tag::Stop, then returns 0. SIGUSR1 and SIGUSR2 (which
 // OpenMPI's mpirun forwards to every rank) are ignored here: the master decides when the
 // run stops and tells the worker. Throws std::runtime_error on a protocol violation.
-int run_worker(MPI_Comm comm, const TrialFunction& trial = {});
+// `wait_s`, when given, receives the wall seconds spent waiting for the master's messages.
+int run_worker(MPI_Comm comm, const TrialFunction& trial = {}, double* wait_s = nullptr);
 
 // Makes this process ignore the signals mpirun forwards (SIGUSR1, SIGUSR2).
 void ignore_forwarded_signals();
