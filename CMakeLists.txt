@@ -30,7 +30,7 @@ find_package(Threads REQUIRED)
 
 include(GNUInstallDirs)
 # Where the installed binary finds its data (report template, jobs), relative to bin/.
-set(GAITEVO_DATADIR_REL "../${CMAKE_INSTALL_DATADIR}/gaitevo")
+file(RELATIVE_PATH GAITEVO_DATADIR_REL "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${CMAKE_INSTALL_DATADIR}/gaitevo")
 
 add_subdirectory(src/common)
 add_subdirectory(src/worker)
@@ -40,7 +40,13 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/report/CMakeLists.txt)
 endif()
 add_subdirectory(src/app)
 if(GAITEVO_VIEWER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/CMakeLists.txt)
-  add_subdirectory(viewer)
+  find_program(GAITEVO_NPM_PROBE NAMES npm)
+  if(GAITEVO_NPM_PROBE)
+    add_subdirectory(viewer)
+  else()
+    message(WARNING "gaitevo: npm not found, building without the HTML report template "
+                    "(apt-get install nodejs npm, or -DGAITEVO_VIEWER=OFF to silence this)")
+  endif()
 endif()
 
 if(GAITEVO_TESTS)

@@ -45,10 +45,16 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
   if (from_file) {
     genome = read_genome_file(o.genome_path);
     if (genome.config_toml) {
-      const Config embedded = parse_config(*genome.config_toml, o.genome_path + " (embedded config)");
+      Config embedded;
+      try {
+        embedded = parse_config(*genome.config_toml, o.genome_path + " (embedded config)");
+      } catch (const ConfigError& e) {
+        throw DataError(e.what());
+      }
       cfg = embedded;
       if (!o.config.config_path.empty()) cfg = load_config(o.config.config_path);
       for (auto& s : o.config.overrides) apply_override(cfg, s);
+      validate(cfg);
       auto diff = differing_keys(embedded, cfg, true);
       if (!diff.empty()) {
         std::string keys;
@@ -62,7 +68,12 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
   } else {
     cfg = build_config(o.config);
   }
-  if (cmd.count("--duration")) apply_override(cfg, "trial.duration=" + std::to_string(o.duration));
+  if (cmd.count("--duration")) {
+    if (!(o.duration >= 0.01 && o.duration <= 3600))
+      throw ConfigError("--duration " + std::to_string(o.duration) + " is invalid; valid: [0.01, 3600] s");
+    cfg.trial.duration = o.duration;
+  }
+  validate(cfg);
 
   const RobotSpec spec = make_robot_spec(cfg);
   const ElmanTopology topo = topology_for(spec);
@@ -101,7 +112,7 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
 void register_eval(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<EvalOptions>();
   CLI::App* cmd = app.add_subcommand("eval", "Evaluate one genome in one trial; prints one line of JSON");
-  auto* g = cmd->add_option("--genome", o->genome_path, "genome file (JSON, docs/FORMATS.md)")->check(CLI::ExistingFile);
+  auto* g = cmd->add_option("--genome", o->genome_path, "genome file (JSON, docs/FORMATS.md)");
   auto* r = cmd->add_option("--random-genome", o->random_seed, "evaluate a random genome drawn from SEED");
   g->excludes(r);
   add_config_options(*cmd, o->config);

@@ -335,7 +335,8 @@ void apply_override(Config& cfg, const std::string& assignment) {
     bad_value(*k, value, "--set", "not a valid " + k->info.type);
   }
   set_from_node(*k, cfg, *tbl[sec][name].node(), "--set");
-  validate(cfg);
+  // Cross-field rules are checked by validate() once every override is applied, so that
+  // related keys can be given in any order.
 }
 
 void validate(const Config& c) {
@@ -355,21 +356,19 @@ void validate(const Config& c) {
   ranges("ankle", c.robot.ankle);
   ranges("shoulder", c.robot.shoulder);
   ranges("elbow", c.robot.elbow);
-  if (c.robot.hip_rotation.min_deg <= -80 || c.robot.hip_rotation.max_deg >= 80)
-    fail("robot.hip_rotation", "must stay inside (-80, 80) degrees (Euler singularity of the hip motor)");
   double ratio = c.trial.control_dt / c.trial.dt;
   if (std::fabs(ratio - std::round(ratio)) > 1e-9 || std::round(ratio) < 1)
-    fail("trial.control_dt", "= " + fmt_double(c.trial.control_dt) + " must be a whole multiple of trial.dt = " +
-                                 fmt_double(c.trial.dt));
+    fail("trial.control_dt", fmt_double(c.trial.control_dt) + " s must be a whole multiple of trial.dt = " +
+                                 fmt_double(c.trial.dt) + " s");
   if (c.trial.duration < c.trial.dt)
-    fail("trial.duration", "= " + fmt_double(c.trial.duration) + " is shorter than one step (trial.dt)");
+    fail("trial.duration", fmt_double(c.trial.duration) + " s is shorter than one step (trial.dt)");
   if (c.robot.leg_radius * 2 >= std::min(c.robot.thigh_length, c.robot.shank_length))
-    fail("robot.leg_radius", "= " + fmt_double(c.robot.leg_radius) + " must be below half the thigh and shank length");
+    fail("robot.leg_radius", fmt_double(c.robot.leg_radius) + " m must be below half the thigh and shank length");
   if (c.robot.arm_radius * 2 >= c.robot.arm_length)
-    fail("robot.arm_radius", "= " + fmt_double(c.robot.arm_radius) + " must be below half robot.arm_length");
+    fail("robot.arm_radius", fmt_double(c.robot.arm_radius) + " m must be below half robot.arm_length");
   int elite = int(std::floor(c.ga.elitism * c.ga.population + 1e-9));
   if (elite >= c.ga.population)
-    fail("ga.elitism", "= " + fmt_double(c.ga.elitism) + " keeps the whole population; valid: below 1 - 1/population");
+    fail("ga.elitism", fmt_double(c.ga.elitism) + " keeps the whole population; valid: below 1 - 1/population");
 }
 
 std::string to_toml(const Config& cfg) { return emit(cfg, false); }

@@ -1,6 +1,7 @@
 #include "genome.hpp"
 
 #include <cmath>
+#include <regex>
 
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/uniform_01.hpp>
@@ -37,15 +38,30 @@ std::string genome_to_json(const GenomeFile& g) {
 
 void write_genome_file(const std::string& path, const GenomeFile& g) { write_file_atomic(path, genome_to_json(g)); }
 
+namespace {
+GenomeFile genome_from_json_checked(const std::string& text, const std::string& origin);
+}
+
 GenomeFile genome_from_json(const std::string& text, const std::string& origin) {
+  try {
+    return genome_from_json_checked(text, origin);
+  } catch (const nlohmann::json::exception& e) {
+    throw DataError(origin + ": not a genome file (" + e.what() + ")");
+  }
+}
+
+namespace {
+GenomeFile genome_from_json_checked(const std::string& text, const std::string& origin) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    for (const char* bad : {"NaN", "nan", "Infinity", "inf"})
-      if (text.find(bad) != std::string::npos)
-        throw DataError(origin + ": genes must be finite numbers in [0, 1]; found '" + bad + "'");
-    throw DataError(origin + ": not a genome file (JSON syntax error: " + e.what() + ")");
+  } catch (const json::exception& e) {
+    // JSON has no NaN or Infinity; name them when a gene list holds one.
+    static const std::regex non_finite(R"([\[,]\s*[-+]?(NaN|nan|Infinity|inf)\s*[,\]])");
+    std::smatch m;
+    if (std::regex_search(text, m, non_finite))
+      throw DataError(origin + ": genes must be finite numbers in [0, 1]; found '" + m[1].str() + "'");
+    throw DataError(origin + ": not a genome file (JSON error: " + e.what() + ")");
   }
   auto need = [&](const char* key) -> const json& {
     if (!j.is_object() || !j.contains(key)) throw DataError(origin + ": genome file has no '" + key + "'");
@@ -95,6 +111,7 @@ GenomeFile genome_from_json(const std::string& text, const std::string& origin) 
   }
   return g;
 }
+}  // namespace
 
 GenomeFile read_genome_file(const std::string& path) { return genome_from_json(read_file(path), path); }
 

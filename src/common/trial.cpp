@@ -5,10 +5,17 @@
 #include <cstring>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
 
 #include <ode/ode.h>
 
 #include "elman.hpp"
+
+// Always-on check of an internal invariant (cannot happen for specs made by make_robot_spec).
+#define GAITEVO_CHECK(cond, msg) \
+  do {                           \
+    if (!(cond)) throw std::logic_error(msg); \
+  } while (0)
 
 namespace gaitevo {
 namespace {
@@ -447,6 +454,7 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
         input(k++) = std::sin(two_pi_f * t);
         input(k++) = std::cos(two_pi_f * t);
       }
+      GAITEVO_CHECK(k == topo.inputs, "run_trial: the RobotSpec's inputs do not match cfg.controller");
       const Eigen::VectorXd& out = net->step(input);
       for (std::size_t i = 0; i < n_axes; ++i) {
         const AxisSpec& a = spec.axes[i];
@@ -484,6 +492,7 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
     if ((step + 1) % ctrl_every != 0 && !last) continue;
     if (sim.diverged(tc.diverge_speed)) {
       res.diverged = true;
+      ++step;  // this step was taken
       break;
     }
     const dReal* R = sim.torso_rotation();

@@ -105,6 +105,63 @@ TEST(Cli, BadGenomeFilesExitThree) {
   EXPECT_EQ(r.exit_code, 3);
 }
 
+TEST(Cli, GenomeFileRefusalsNameTheProblemAndExitThree) {
+  const std::string dir = test::temp_dir();
+  auto write = [&](const std::string& name, const std::string& genes, const std::string& topo, int count) {
+    std::ofstream(dir + "/" + name) << R"({"format":"gaitevo-genome","format_version":1,"gene_count":)" << count
+                                    << R"(,"topology":")" << topo << R"(","genes":)" << genes << "}";
+  };
+  write("nan.genome", "[0.5, NaN]", "elman-i18-h20-o14", 2);
+  auto r = run_gaitevo("eval --genome " + dir + "/nan.genome");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("NaN"), std::string::npos) << r.err;
+  write("topo.genome", "[0.5]", "elman-i1-h1-o1", 1);
+  r = run_gaitevo("eval --genome " + dir + "/topo.genome");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("topology"), std::string::npos) << r.err;
+  write("huge.genome", "[1e400]", "elman-i1-h1-o1", 1);
+  r = run_gaitevo("eval --genome " + dir + "/huge.genome");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  write("range.genome", "[0.5, 1.5]", "elman-i18-h20-o14", 2);
+  r = run_gaitevo("eval --genome " + dir + "/range.genome");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("outside [0, 1]"), std::string::npos) << r.err;
+  r = run_gaitevo("eval --genome " + dir + "/missing.genome");
+  EXPECT_EQ(r.exit_code, 3);
+}
+
+TEST(Cli, AModelFingerprintMismatchIsWarnedAbout) {
+  Config cfg;
+  cfg.trial.duration = 1;
+  const RobotSpec s = make_robot_spec(cfg);
+  GenomeFile g;
+  g.genes = random_genes(topology_for(s).gene_count(), 5);
+  g.topology = topology_for(s).fingerprint();
+  g.model_fingerprint = "0123456789abcdef";
+  g.config_toml = to_toml(cfg);
+  const std::string dir = test::temp_dir();
+  write_genome_file(dir + "/g.genome", g);
+  auto r = run_gaitevo("eval --genome " + dir + "/g.genome");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.err.find("0123456789abcdef"), std::string::npos) << r.err;
+}
+
+TEST(Cli, AConfigErrorWritesNothing) {
+  const std::string dir = test::temp_dir();
+  auto r = run_gaitevo("eval --random-genome 1 --trace " + dir + "/t.csv --set trial.dt=9");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(std::ifstream(dir + "/t.csv").good());
+}
+
+TEST(Cli, TheTrialBenchRunsAndReportsBitIdenticalPhysics) {
+  auto r = run_gaitevo("bench --trials 1 --rounds 1 --set trial.duration=0.5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["bit_identical"].get<bool>());
+  EXPECT_GT(j["trials_per_s"].get<double>(), 0.0);
+  EXPECT_GT(j["ratio"].get<double>(), 0.0);
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
   for (const char* sub : {"", "eval", "info", "config", "bench", "evolve", "report", "summary"}) {
     auto r = run_gaitevo(std::string(sub) + " --help");

@@ -86,6 +86,27 @@ TEST(Config, OverridesUseTheSameChecks) {
   EXPECT_FALSE(error_of([&] { apply_override(c, "ga.nokey=1"); }).empty());
 }
 
+TEST(Config, RelatedOverridesMayComeInAnyOrder) {
+  for (bool dt_first : {true, false}) {
+    Config c;
+    if (dt_first) {
+      apply_override(c, "trial.dt=0.004");
+      apply_override(c, "trial.control_dt=0.008");
+    } else {
+      apply_override(c, "trial.control_dt=0.008");
+      apply_override(c, "trial.dt=0.004");
+    }
+    EXPECT_NO_THROW(validate(c));
+    EXPECT_DOUBLE_EQ(c.trial.control_dt, 0.008);
+  }
+  Config c;
+  apply_override(c, "robot.knee_min_deg=110");
+  apply_override(c, "robot.knee_max_deg=150");
+  EXPECT_NO_THROW(validate(c));
+  apply_override(c, "trial.control_dt=0.007");
+  EXPECT_THROW(validate(c), ConfigError);
+}
+
 TEST(Config, CrossFieldRulesAreChecked) {
   EXPECT_NE(error_of([] { parse_config("[trial]\ncontrol_dt = 0.007\n", "f"); }).find("trial.control_dt"),
             std::string::npos);
@@ -114,9 +135,9 @@ TEST(Config, ModelFingerprintIgnoresGaSettings) {
 TEST(Config, ShippedJobConfigsLoad) {
   for (const char* f : {"/jobs/paper.toml", "/jobs/flat.toml"}) {
     const std::string path = std::string(GAITEVO_SOURCE_DIR) + f;
-    if (FILE* probe = fopen(path.c_str(), "r")) {
-      fclose(probe);
-      EXPECT_NO_THROW(load_config(path)) << path;
-    }
+    EXPECT_NO_THROW(load_config(path)) << path;
   }
+  const Config paper = load_config(std::string(GAITEVO_SOURCE_DIR) + "/jobs/paper.toml");
+  EXPECT_EQ(paper.ga.population, 100);
+  EXPECT_EQ(paper.fitness.measure, "euclidean");
 }

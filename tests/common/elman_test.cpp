@@ -27,7 +27,13 @@ TEST(Elman, GenesDecodeLinearlyToTheWeightRange) {
   ElmanTopology t{1, 1, 1};  // genes: w_in, w_ctx, b_h, w_out, b_o
   std::vector<double> g{0.0, 0.5, 1.0, 0.75, 0.25};
   ElmanNet net(t, g, 4.0, 1.0);
-  EXPECT_DOUBLE_EQ(net.w_in()(0, 0), -4.0);
+  EXPECT_DOUBLE_EQ(net.w_in()(0, 0), -4.0);  // gene 0 -> -range
+  // With one input, hidden and output, the output is s(w_out s(w_in x + w_ctx c + b_h) + b_o):
+  // w_ctx = 0 (gene 0.5), b_h = +4 (gene 1), w_out = +2 (gene 0.75), b_o = -2 (gene 0.25).
+  Eigen::VectorXd x(1);
+  x << 0.5;
+  const double h = bipolar_sigmoid(-4.0 * 0.5 + 0.0 + 4.0, 1.0);
+  EXPECT_NEAR(net.step(x)(0), bipolar_sigmoid(2.0 * h - 2.0, 1.0), 1e-15);
 }
 
 TEST(Elman, MatchesHandComputedValuesOverTwoSteps) {

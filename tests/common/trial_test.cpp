@@ -78,12 +78,12 @@ TEST(Trial, SameResultTwiceAndInAnyOrder) {
   Config cfg;
   const RobotSpec s = make_robot_spec(cfg);
   const Genes a = genes_for(cfg, 11), b = genes_for(cfg, 12);
+  const TrialResult b0 = run_trial(s, b, cfg);  // b first, then a, b, a
   const TrialResult a1 = run_trial(s, a, cfg);
   const TrialResult b1 = run_trial(s, b, cfg);
   const TrialResult a2 = run_trial(s, a, cfg);
-  const TrialResult b2 = run_trial(s, b, cfg);
   EXPECT_TRUE(same(a1, a2));
-  EXPECT_TRUE(same(b1, b2));
+  EXPECT_TRUE(same(b0, b1));
 }
 
 TEST(Trial, GoldenHashOfAllBodyPoses) {
