@@ -18,4 +18,12 @@ for np in 1 2 3 4; do
 done
 # With two or more ranks, the workers did evaluate.
 tail -1 "$WORK/np2/timing.csv" | cut -d, -f7 | grep -Eq '^[0-9]+;[1-9]' || fail "rank 1 evaluated nothing with -np 2"
+# The champion file alone reproduces its fitness (it carries the run's configuration).
+"$BIN" eval --genome "$WORK/np2/champion.genome" >"$WORK/eval.json" 2>/dev/null || fail "eval of the champion"
+python3 - "$WORK/np2/champion.genome" "$WORK/eval.json" <<'PY' || fail "eval of champion.genome does not reproduce its fitness"
+import json, sys
+g = json.load(open(sys.argv[1]))
+e = json.loads(open(sys.argv[2]).read().splitlines()[-1])
+assert g["fitness"] == e["fitness"], (g["fitness"], e["fitness"])
+PY
 echo "PASS: identical results for in-process and -np 1..4"
