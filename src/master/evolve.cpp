@@ -181,7 +181,7 @@ void EvolveRun::prepare_files() {
   fs::create_directories(fs::path(dir_) / "checkpoints");
   // Temporary files of atomic writes that a killed run left behind (we hold the lock, so
   // nobody else is writing here).
-  for (const fs::path sub : {fs::path(dir_), fs::path(dir_) / "best", fs::path(dir_) / "checkpoints"}) {
+  for (const fs::path& sub : {fs::path(dir_), fs::path(dir_) / "best", fs::path(dir_) / "checkpoints"}) {
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(sub, ec)) {
       const std::string name = e.path().filename().string();
