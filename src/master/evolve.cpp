@@ -262,7 +262,10 @@ int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
   const int limit = cfg_.ga.generations;
   const int first = ga.generation();
   const auto session_start = Clock::now();
+  bool reported_last = false;
   auto interrupted = [&] {
+    // The checkpoint of the last complete generation is written; refresh the report too.
+    if (ga.generation() > 0 && !reported_last) call_report_hook(dir_);
     std::cerr << "gaitevo: stopped by " << signal_name(stop_signal()) << " after generation "
               << ga.generation() << "/" << limit;
     if (ga.generation() > 0) {
@@ -271,7 +274,6 @@ int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
     std::cerr << "; continue with: gaitevo evolve --out " << dir_ << " --resume\n";
     return kExitInterrupted;
   };
-  bool reported_last = false;
   while (ga.generation() < limit) {
     if (stop && stop()) return interrupted();
     const auto t0 = Clock::now();
