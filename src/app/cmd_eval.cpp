@@ -94,7 +94,7 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
   TrialRecording rec;
   rec.want_trace = !o.trace_path.empty() || !o.replay_path.empty();
   rec.want_frames = !o.trajectory_path.empty() || !o.replay_path.empty();
-  const TrialResult r = run_trial(spec, genome.genes, cfg, rec.want_trace || rec.want_frames ? &rec : nullptr);
+  const TrialResult r = evaluate(spec, genome.genes, cfg, rec.want_trace || rec.want_frames ? &rec : nullptr);
   if (!o.trace_path.empty()) write_file_atomic(o.trace_path, trace_csv(rec));
 #ifdef GAITEVO_HAVE_REPORT
   if (!o.trajectory_path.empty()) write_file_atomic(o.trajectory_path, trajectory_json(spec, rec, r).dump() + "\n");

@@ -1,5 +1,6 @@
 // gaitevo evolve: the GA on rank 0, workers on the other ranks (or everything in-process
 // without mpirun). Only the role is decided here; src/master and src/worker do the work.
+#include <csignal>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -54,6 +55,10 @@ int evolve_in_process(const EvolveOptions& o) {
 }
 
 int evolve_mpi(const EvolveOptions& o) {
+  // A Slurm warning (USR1) that arrives during start-up must not kill a rank: ignore the
+  // stop signals until each role installs its own handling.
+  std::signal(SIGUSR1, SIG_IGN);
+  std::signal(SIGUSR2, SIG_IGN);
   mpi::Session session;
   if (session.rank() != 0) {
     try {

@@ -70,7 +70,7 @@ nlohmann::ordered_json summarise(const std::string& dir, const SummaryOptions& o
   if (!champ.config_toml) throw DataError(dir + "/champion.genome carries no configuration");
   Config cfg = parse_config(*champ.config_toml, dir + "/champion.genome");
   const RobotSpec spec = make_robot_spec(cfg);
-  const TrialResult r = run_trial(spec, champ.genes, cfg);
+  const TrialResult r = evaluate(spec, champ.genes, cfg);
   Config long_cfg = cfg;
   long_cfg.trial.duration = o.long_duration;
   const TrialResult r30 = run_trial(spec, champ.genes, long_cfg);

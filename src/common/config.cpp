@@ -155,6 +155,8 @@ std::vector<Key> build_keys() {
   real("fitness.upright_weight", "", 0, 1, "share of fitness scaled by mean uprightness", R(fitness.upright_weight));
   real("fitness.tilt_limit_deg", "deg", 0, 180, "torso tilt tolerated by the tilt penalty", R(fitness.tilt_limit_deg));
   real("fitness.tilt_weight", "1/rad", 0, 1000, "fitness x exp(-weight x mean tilt beyond the limit)", R(fitness.tilt_weight));
+  integer("fitness.robust_trials", "", 1, 9, "trials per evaluation (plain + pushed); fitness = the smallest", R(fitness.robust_trials));
+  real("fitness.robust_push", "m/s", 0, 10, "start velocity of the pushed trials (lateral, then forward/back)", R(fitness.robust_push));
   // ga
   integer("ga.population", "genomes", 2, 100000, "population size (Table 2: 100)", R(ga.population));
   integer("ga.generations", "", 1, 1000000, "generation limit (Table 2: up to 200)", R(ga.generations));

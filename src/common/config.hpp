@@ -15,7 +15,7 @@ struct JointRange {
 };
 
 struct RobotConfig {
-  // Masses of Table 1's bodies (the paper gives none; about 72 kg in all).
+  // Masses of Table 1's bodies (the paper gives none; 71 kg in all).
   double torso_mass = 30.0;      // kg
   double head_mass = 5.0;        // kg
   double upper_arm_mass = 2.5;   // kg, each
@@ -101,6 +101,9 @@ struct FitnessConfig {
   double upright_weight = 0.0;      // 0..1: share of the fitness scaled by mean uprightness
   double tilt_limit_deg = 30.0;     // degrees of torso tilt tolerated by the tilt penalty
   double tilt_weight = 0.0;         // fitness x exp(-weight x mean excess tilt in rad) (0 = off)
+  int robust_trials = 1;            // trials per evaluation: the plain one, then pushed ones;
+                                    // the fitness is the smallest (1 = the paper's one trial)
+  double robust_push = 0.3;         // m/s given to every body at the start of a pushed trial
 };
 
 struct GaConfig {

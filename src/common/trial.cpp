@@ -592,9 +592,23 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
   return res;
 }
 
+TrialResult evaluate(const RobotSpec& spec, std::span<const double> genes, const Config& cfg,
+                     TrialRecording* recording) {
+  TrialResult r = run_trial(spec, genes, cfg, recording);
+  const double p = cfg.fitness.robust_push;
+  const std::array<std::array<double, 3>, 8> pushes{{{0, p, 0}, {0, -p, 0}, {p, 0, 0}, {-p, 0, 0},
+                                                      {p, p, 0}, {p, -p, 0}, {-p, p, 0}, {-p, -p, 0}}};
+  for (int k = 1; k < cfg.fitness.robust_trials; ++k) {
+    TrialOptions push;
+    push.push_velocity = pushes[std::size_t(k - 1)];
+    r.fitness = std::min(r.fitness, run_trial(spec, genes, cfg, nullptr, push).fitness);
+  }
+  return r;
+}
+
 TrialResult evaluate_genes(const Config& cfg, std::span<const double> genes) {
   const RobotSpec spec = make_robot_spec(cfg);
-  return run_trial(spec, genes, cfg);
+  return evaluate(spec, genes, cfg);
 }
 
 }  // namespace gaitevo

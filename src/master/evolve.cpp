@@ -117,6 +117,8 @@ EvolveRun::EvolveRun(const EvolveRequest& req) : dir_(req.out_dir) {
       Config want = run_cfg;
       if (req.config_given) {
         want = req.config;
+        // Only --generations may extend a run; a config file's own limit does not.
+        if (!req.generations) want.ga.generations = run_cfg.ga.generations;
         check_same_run(run_cfg, want, dir_, "--config/--set/--population/--seed");
       } else if (req.generations) {
         want.ga.generations = *req.generations;

@@ -189,7 +189,7 @@ json trial_report_data(const Config& cfg, const GenomeFile& genome, const std::s
   TrialRecording rec;
   rec.want_trace = true;
   rec.want_frames = true;
-  const TrialResult r = run_trial(spec, genome.genes, cfg, &rec);
+  const TrialResult r = evaluate(spec, genome.genes, cfg, &rec);
 
   json warnings = json::array();
   const std::string model = model_fingerprint(cfg);

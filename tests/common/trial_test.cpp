@@ -212,3 +212,23 @@ TEST(Trial, OutputTimeConstantSmoothsButZeroIsThePlainNetwork) {
   };
   EXPECT_LT(variation(smooth), variation(plain));
 }
+
+TEST(Trial, RobustFitnessIsTheSmallestOverThePushedTrials) {
+  Config c;
+  const RobotSpec s = make_robot_spec(c);
+  const Genes g = genes_for(c, 9);
+  const TrialResult plain = evaluate(s, g, c);
+  EXPECT_TRUE(same(plain, run_trial(s, g, c)));  // one trial: exactly run_trial
+  c.fitness.robust_trials = 3;
+  c.fitness.robust_push = 0.5;
+  const TrialResult robust = evaluate(s, g, c);
+  double smallest = run_trial(s, g, c).fitness;
+  for (double vy : {0.5, -0.5}) {
+    TrialOptions o;
+    o.push_velocity = {0, vy, 0};
+    smallest = std::min(smallest, run_trial(s, g, c, nullptr, o).fitness);
+  }
+  EXPECT_EQ(robust.fitness, smallest);
+  EXPECT_EQ(robust.distance_m, run_trial(s, g, c).distance_m);  // the plain trial's result
+  EXPECT_TRUE(same(evaluate_genes(c, g), robust));
+}

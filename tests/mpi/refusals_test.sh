@@ -27,6 +27,10 @@ expect_rc 0 "$BIN" evolve --out "$WORK/run" --resume 2>"$WORK/e"
 grep -q "finished run" "$WORK/e" || fail "no message: $(cat "$WORK/e")"
 expect_rc 0 mpi 2 "$BIN" evolve --out "$WORK/run" --resume "${SMALL[@]}" --generations 3 2>"$WORK/e"
 expect_rc 0 "$BIN" evolve --out "$WORK/run" --resume --generations 2 2>"$WORK/e"
+# the run's own settings given again, without --generations: still nothing to do (the
+# config's default limit of 200 must not extend the run)
+expect_rc 0 "$BIN" evolve --out "$WORK/run" --resume "${SMALL[@]}" 2>"$WORK/e"
+grep -q "finished run" "$WORK/e" || fail "config flags without --generations extended the run: $(cat "$WORK/e")"
 unchanged "a resume of a finished run"
 
 note "a smaller generation limit on an unfinished run: exit 2"
