@@ -87,7 +87,9 @@ TEST(Evolve, ExtendingAFinishedRunEqualsALongerRun) {
   EvolveRun(request(d.path / "long", 6)).run(ev, {});
   EvolveRun(request(d.path / "ext", 4)).run(ev, {});
   {
-    EvolveRun ext(request(d.path / "ext", 6, true));  // same config, larger limit
+    EvolveRequest more = request(d.path / "ext", 6, true);  // same config, --generations 6
+    more.generations = 6;
+    EvolveRun ext(more);
     EXPECT_FALSE(ext.nothing_to_do());
     EXPECT_EQ(ext.run(ev, {}), kExitOk);
   }
@@ -96,6 +98,10 @@ TEST(Evolve, ExtendingAFinishedRunEqualsALongerRun) {
   }
   EvolveRequest same = request(d.path / "ext", 6, true);
   EXPECT_TRUE(EvolveRun(same).nothing_to_do());
+  // A configuration whose own limit is larger does not extend a finished run: only
+  // --generations does (issue 3).
+  EvolveRequest config_only = request(d.path / "ext", 9, true);
+  EXPECT_TRUE(EvolveRun(config_only).nothing_to_do());
 }
 
 TEST(Evolve, Refusals) {
