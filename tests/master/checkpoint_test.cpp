@@ -8,33 +8,31 @@
 #include <gtest/gtest.h>
 
 #include "errors.hpp"
+#include "fake_evaluator.hpp"
 #include "fsutil.hpp"
 
 namespace gaitevo {
 namespace fs = std::filesystem;
 namespace {
 
-class Fitness : public Evaluator {
- public:
-  std::vector<TrialResult> evaluate(const std::vector<Genes>& genomes) override {
-    std::vector<TrialResult> out;
-    for (const Genes& g : genomes) {
-      TrialResult r;
-      r.fitness = g[0] + g[1];
-      r.distance_m = r.fitness;
-      r.forward_m = -0.25;
-      r.speed_mps = 0.1;
-      r.fell = g[2] > 0.5;
-      r.fall_time_s = 1.25;
-      r.time_s = 2.0;
-      r.steps = 400;
-      r.upright = 0.875;
-      r.gait.gait_class = "walk";
-      r.gait.steps_left = 3;
-      r.gait.steps_right = 4;
-      out.push_back(r);
-    }
-    return out;
+// Every field of the result set, so that the round trip checks them all.
+class Fitness : public test::PerGenomeEvaluator {
+ protected:
+  TrialResult score(const Genes& g) const override {
+    TrialResult r;
+    r.fitness = g[0] + g[1];
+    r.distance_m = r.fitness;
+    r.forward_m = -0.25;
+    r.speed_mps = 0.1;
+    r.fell = g[2] > 0.5;
+    r.fall_time_s = 1.25;
+    r.time_s = 2.0;
+    r.steps = 400;
+    r.upright = 0.875;
+    r.gait.gait_class = "walk";
+    r.gait.steps_left = 3;
+    r.gait.steps_right = 4;
+    return r;
   }
 };
 

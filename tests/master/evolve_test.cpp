@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "errors.hpp"
+#include "fake_evaluator.hpp"
 #include "fsutil.hpp"
 #include "report_hook.hpp"
 
@@ -14,21 +15,17 @@ namespace gaitevo {
 namespace fs = std::filesystem;
 namespace {
 
-class Fake : public Evaluator {
- public:
-  std::vector<TrialResult> evaluate(const std::vector<Genes>& genomes) override {
-    std::vector<TrialResult> out;
-    for (const Genes& g : genomes) {
-      TrialResult r;
-      double s = 0;
-      for (std::size_t i = 0; i < g.size(); i += 7) s += g[i];
-      r.fitness = s;
-      r.distance_m = s;
-      r.speed_mps = s / 10;
-      r.fell = g[1] < 0.3;
-      out.push_back(r);
-    }
-    return out;
+class Fake : public test::PerGenomeEvaluator {
+ protected:
+  TrialResult score(const Genes& g) const override {
+    TrialResult r;
+    double s = 0;
+    for (std::size_t i = 0; i < g.size(); i += 7) s += g[i];
+    r.fitness = s;
+    r.distance_m = s;
+    r.speed_mps = s / 10;
+    r.fell = g[1] < 0.3;
+    return r;
   }
 };
 

@@ -8,28 +8,24 @@
 
 #include <gtest/gtest.h>
 
+#include "fake_evaluator.hpp"
+
 namespace gaitevo {
 namespace {
 
 // Fitness = a smooth function of the genes, so that selection has something to find.
-class SumEvaluator : public Evaluator {
- public:
-  std::vector<TrialResult> evaluate(const std::vector<Genes>& genomes) override {
-    std::vector<TrialResult> out;
-    for (const Genes& g : genomes) {
-      TrialResult r;
-      double s = 0;
-      for (std::size_t i = 0; i < g.size(); ++i) s += g[i] * (i % 3 == 0 ? 1.0 : -0.5);
-      r.fitness = std::max(0.0, s + 2.0);
-      r.distance_m = r.fitness;
-      r.speed_mps = r.fitness / 10.0;
-      r.fell = g[0] < 0.5;
-      out.push_back(r);
-      ++calls;
-    }
-    return out;
+class SumEvaluator : public test::PerGenomeEvaluator {
+ protected:
+  TrialResult score(const Genes& g) const override {
+    TrialResult r;
+    double s = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) s += g[i] * (i % 3 == 0 ? 1.0 : -0.5);
+    r.fitness = std::max(0.0, s + 2.0);
+    r.distance_m = r.fitness;
+    r.speed_mps = r.fitness / 10.0;
+    r.fell = g[0] < 0.5;
+    return r;
   }
-  long calls = 0;
 };
 
 // Throws after `limit` genomes, as an interrupted evaluator does.
