@@ -134,6 +134,7 @@ std::vector<Key> build_keys() {
   boolean("controller.gyro_inputs", "torso pitch and roll rates as inputs", R(controller.gyro_inputs));
   boolean("controller.clock_inputs", "sin and cos of a clock phase as inputs", R(controller.clock_inputs));
   real("controller.clock_hz", "Hz", 0.01, 100, "frequency of the clock inputs", R(controller.clock_hz));
+  boolean("controller.mirrored", "one network per side, shared weights, mirrored inputs", R(controller.mirrored));
   real("controller.output_tau", "s", 0, 10, "low-pass time constant on the outputs (0: none)", R(controller.output_tau));
   choice("controller.output_mapping", {"range", "rest"}, "how outputs map to target angles", R(controller.output_mapping));
   // trial

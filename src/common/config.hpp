@@ -71,6 +71,8 @@ struct ControllerConfig {
   bool gyro_inputs = false;         // add torso pitch and roll rates as inputs
   bool clock_inputs = false;        // add sin and cos of a clock phase as inputs
   double clock_hz = 1.0;            // Hz, frequency of the clock inputs
+  bool mirrored = false;            // one network per side with shared weights: the right side's
+                                    // copy reads mirrored inputs and a clock half a period later
   double output_tau = 0.0;          // s: time constant of a first-order low-pass on the outputs
                                     // (the neuron time constant of equation 1; 0 = plain Elman)
   std::string output_mapping = "range";  // "range": -1..1 -> joint min..max; "rest":

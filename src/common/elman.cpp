@@ -8,7 +8,8 @@
 namespace gaitevo {
 
 std::string ElmanTopology::fingerprint() const {
-  return "elman-i" + std::to_string(inputs) + "-h" + std::to_string(hidden) + "-o" + std::to_string(outputs);
+  return "elman-i" + std::to_string(inputs) + "-h" + std::to_string(hidden) + "-o" + std::to_string(outputs) +
+         (mirrored ? "-mirrored" : "");
 }
 
 double bipolar_sigmoid(double c, double alpha) { return 2.0 / (1.0 + std::exp(-alpha * c)) - 1.0; }
@@ -55,7 +56,8 @@ const Eigen::VectorXd& ElmanNet::step(const Eigen::VectorXd& input) {
 }
 
 ElmanTopology topology_for(const RobotSpec& spec) {
-  return {int(spec.input_names.size()), spec.controller.hidden, int(spec.axes.size())};
+  const bool m = spec.controller.mirrored;
+  return {int(spec.input_names.size()), spec.controller.hidden, int(spec.axes.size()) / (m ? 2 : 1), m};
 }
 
 }  // namespace gaitevo

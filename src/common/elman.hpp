@@ -12,11 +12,12 @@ struct ElmanTopology {
   int inputs = 0;
   int hidden = 0;   // the context layer has as many neurons
   int outputs = 0;
+  bool mirrored = false;  // one copy per side (outputs are one side's axes)
 
   // Genes: hidden x (inputs + hidden) weights, hidden biases, outputs x hidden weights,
   // output biases.
   int gene_count() const { return hidden * (inputs + hidden) + hidden + outputs * hidden + outputs; }
-  std::string fingerprint() const;  // "elman-i18-h20-o14"
+  std::string fingerprint() const;  // "elman-i18-h20-o14", "elman-i22-h20-o7-mirrored"
 };
 
 // s(c) = 2/(1+exp(-a c)) - 1, in (-1, 1).

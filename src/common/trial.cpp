@@ -367,9 +367,40 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
   const TrialConfig& tc = cfg.trial;
   const ElmanTopology topo = topology_for(spec);
   const bool replay = options.replay_commands != nullptr;
-  std::unique_ptr<ElmanNet> net;
-  if (!replay)
+  std::unique_ptr<ElmanNet> net, net_right;
+  if (!replay) {
     net = std::make_unique<ElmanNet>(topo, genes, cfg.controller.weight_range, cfg.controller.sigmoid_alpha);
+    if (topo.mirrored)
+      net_right = std::make_unique<ElmanNet>(topo, genes, cfg.controller.weight_range, cfg.controller.sigmoid_alpha);
+  }
+  // Mirrored control: which axis each network output drives, and how the right side's
+  // copy sees the inputs (left and right swapped; lateral quantities and the clock negated).
+  std::vector<std::size_t> axis_of_left, axis_of_right, mirror_src;
+  std::vector<double> mirror_sign;
+  if (topo.mirrored) {
+    auto index_of = [](const std::vector<std::string>& names, const std::string& n) {
+      for (std::size_t i = 0; i < names.size(); ++i)
+        if (names[i] == n) return i;
+      throw std::logic_error("mirrored controller: no counterpart named " + n);
+    };
+    std::vector<std::string> axis_names;
+    for (auto& a : spec.axes) axis_names.push_back(a.name);
+    for (auto& n : axis_names)
+      if (n.rfind("l_", 0) == 0) {
+        axis_of_left.push_back(index_of(axis_names, n));
+        axis_of_right.push_back(index_of(axis_names, "r_" + n.substr(2)));
+      }
+    for (auto& n : spec.input_names) {
+      std::string other = n;
+      if (n.rfind("l_", 0) == 0) other = "r_" + n.substr(2);
+      else if (n.rfind("r_", 0) == 0) other = "l_" + n.substr(2);
+      mirror_src.push_back(index_of(spec.input_names, other));
+      const bool flip = n == "heading_sin" || n == "torso_roll" || n == "torso_roll_rate" ||
+                        n == "clock_sin" || n == "clock_cos";
+      mirror_sign.push_back(flip ? -1.0 : 1.0);
+    }
+  }
+  Eigen::VectorXd input_right(topo.inputs);
 
   Sim sim(spec, cfg);
   sim.push(options.push_velocity);
@@ -387,7 +418,7 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
   const double smooth = tau > 0 ? 1.0 - std::exp(-tc.dt * double(std::max(1L, std::lround(tc.control_dt / tc.dt))) / tau) : 1.0;
 
   Eigen::VectorXd input(topo.inputs);
-  std::vector<double> target(n_axes), output(n_axes, 0.0), speed(n_axes, 0.0);
+  std::vector<double> target(n_axes), output(n_axes, 0.0), speed(n_axes, 0.0), raw(n_axes, 0.0);
   for (std::size_t i = 0; i < n_axes; ++i) target[i] = spec.axes[i].rest_rad;
 
   if (rec) {
@@ -456,10 +487,21 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
       }
       GAITEVO_CHECK(k == topo.inputs, "run_trial: the RobotSpec's inputs do not match cfg.controller");
       const Eigen::VectorXd& out = net->step(input);
+      if (topo.mirrored) {
+        for (Eigen::Index i = 0; i < topo.inputs; ++i)
+          input_right(i) = mirror_sign[std::size_t(i)] * input(Eigen::Index(mirror_src[std::size_t(i)]));
+        const Eigen::VectorXd& out_r = net_right->step(input_right);
+        for (std::size_t j = 0; j < axis_of_left.size(); ++j) {
+          raw[axis_of_left[j]] = out(Eigen::Index(j));
+          raw[axis_of_right[j]] = out_r(Eigen::Index(j));
+        }
+      } else {
+        for (std::size_t i = 0; i < n_axes; ++i) raw[i] = out(Eigen::Index(i));
+      }
       for (std::size_t i = 0; i < n_axes; ++i) {
         const AxisSpec& a = spec.axes[i];
-        if (tau > 0) output[i] += smooth * (out(Eigen::Index(i)) - output[i]);
-        else output[i] = out(Eigen::Index(i));
+        if (tau > 0) output[i] += smooth * (raw[i] - output[i]);
+        else output[i] = raw[i];
         const double o = output[i];
         if (range_mapping) target[i] = a.min_rad + 0.5 * (o + 1) * (a.max_rad - a.min_rad);
         else target[i] = a.rest_rad + (o >= 0 ? o * (a.max_rad - a.rest_rad) : o * (a.rest_rad - a.min_rad));

@@ -232,3 +232,36 @@ TEST(Trial, RobustFitnessIsTheSmallestOverThePushedTrials) {
   EXPECT_EQ(robust.distance_m, run_trial(s, g, c).distance_m);  // the plain trial's result
   EXPECT_TRUE(same(evaluate_genes(c, g), robust));
 }
+
+TEST(Trial, MirroredControllerDrivesBothSidesFromOneSideOfGenes) {
+  Config c;
+  c.controller.mirrored = true;
+  c.trial.duration = 0.5;
+  c.trial.stop_on_fall = false;
+  const RobotSpec s = make_robot_spec(c);
+  const ElmanTopology t = topology_for(s);
+  EXPECT_EQ(t.outputs, 7);
+  EXPECT_EQ(t.fingerprint(), "elman-i18-h20-o7-mirrored");
+  const Genes g = genes_for(c, 13);
+  TrialRecording rec;
+  rec.want_trace = true;
+  run_trial(s, g, c, &rec);
+  // The robot starts mirror-symmetric, so without a clock both copies see the same
+  // (mirrored) inputs at the first control step and give the same outputs.
+  const std::size_t first_output = 1 + s.axes.size();
+  auto output_of = [&](const TrialRecording& r, const std::string& axis) {
+    for (std::size_t i = 0; i < s.axes.size(); ++i)
+      if (s.axes[i].name == axis) return r.trace.front()[first_output + i];
+    ADD_FAILURE() << axis;
+    return 0.0;
+  };
+  for (const char* a : {"hip_flexion", "hip_abduction", "knee", "ankle", "shoulder"})
+    EXPECT_EQ(output_of(rec, std::string("l_") + a), output_of(rec, std::string("r_") + a)) << a;
+  // With the clock, the right side runs half a period later: the outputs differ.
+  c.controller.clock_inputs = true;
+  const RobotSpec sc = make_robot_spec(c);
+  TrialRecording rc;
+  rc.want_trace = true;
+  run_trial(sc, genes_for(c, 13), c, &rc);
+  EXPECT_NE(output_of(rc, "l_hip_flexion"), output_of(rc, "r_hip_flexion"));
+}
