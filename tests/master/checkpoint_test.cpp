@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "errors.hpp"
-#include "fake_evaluator.hpp"
+#include "test_support.hpp"
 #include "fsutil.hpp"
 
 namespace gaitevo {
@@ -52,13 +52,8 @@ Checkpoint sample(int generations = 3, std::uint64_t seed = 4) {
   return c;
 }
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    char tmpl[] = "/tmp/gaitevo-ckpt-test-XXXXXX";
-    path = mkdtemp(tmpl);
-  }
-  ~TempDir() { fs::remove_all(path); }
+struct TempDir : test::TempDir {
+  TempDir() : test::TempDir("gaitevo-ckpt-test") {}
 };
 
 void expect_same(const Checkpoint& a, const Checkpoint& b) {

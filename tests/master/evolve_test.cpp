@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "errors.hpp"
-#include "fake_evaluator.hpp"
+#include "test_support.hpp"
 #include "fsutil.hpp"
 #include "report_hook.hpp"
 
@@ -29,13 +29,8 @@ class Fake : public test::PerGenomeEvaluator {
   }
 };
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    char tmpl[] = "/tmp/gaitevo-evolve-test-XXXXXX";
-    path = mkdtemp(tmpl);
-  }
-  ~TempDir() { fs::remove_all(path); }
+struct TempDir : test::TempDir {
+  TempDir() : test::TempDir("gaitevo-evolve-test") {}
 };
 
 EvolveRequest request(const fs::path& out, int generations, bool resume = false) {

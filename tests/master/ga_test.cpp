@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "fake_evaluator.hpp"
+#include "test_support.hpp"
 
 namespace gaitevo {
 namespace {

@@ -86,3 +86,12 @@ wait_ranks() {
     [ $t -lt 600 ] || fail "mpirun $mp did not start $n ranks"
   done
 }
+
+# The resume tests' start: seed bash's RANDOM (from GAITEVO_TEST_SEED, else at random, and
+# say which), then the uninterrupted reference run of $GENS generations in $WORK/ref.
+seed_random_and_run_reference() {
+  local seed=${GAITEVO_TEST_SEED:-$RANDOM}
+  RANDOM=$seed
+  note "random seed of this test: $seed (GAITEVO_TEST_SEED=$seed to repeat)"
+  "$BIN" evolve --out "$WORK/ref" "${SLOW[@]}" --generations "$GENS" 2>"$WORK/ref.err" || fail "reference run"
+}

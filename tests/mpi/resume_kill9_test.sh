@@ -5,11 +5,7 @@
 BIN=$1
 source "$(dirname "$0")/lib.sh"
 GENS=8
-seed=${GAITEVO_TEST_SEED:-$RANDOM}
-RANDOM=$seed
-note "random seed of this test: $seed (GAITEVO_TEST_SEED=$seed to repeat)"
-
-"$BIN" evolve --out "$WORK/ref" "${SLOW[@]}" --generations $GENS 2>"$WORK/ref.err" || fail "reference run"
+seed_random_and_run_reference
 
 kill_all() {  # mpirun and each of its ranks, at once
   local mp=$1
