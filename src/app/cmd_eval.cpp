@@ -91,6 +91,11 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
     genome.config_toml = to_toml(cfg);
   }
 
+#ifndef GAITEVO_HAVE_REPORT
+  // Refused before anything is simulated or written.
+  if (!o.trajectory_path.empty() || !o.replay_path.empty())
+    throw std::runtime_error("this gaitevo was built without the report library (GAITEVO_VIEWER=OFF)");
+#endif
   TrialRecording rec;
   rec.want_trace = !o.trace_path.empty() || !o.replay_path.empty();
   rec.want_frames = !o.trajectory_path.empty() || !o.replay_path.empty();
@@ -99,9 +104,6 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
 #ifdef GAITEVO_HAVE_REPORT
   if (!o.trajectory_path.empty()) write_file_atomic(o.trajectory_path, trajectory_json(spec, rec, r).dump() + "\n");
   if (!o.replay_path.empty()) write_genome_report(cfg, genome, o.replay_path);
-#else
-  if (!o.trajectory_path.empty() || !o.replay_path.empty())
-    throw std::runtime_error("this gaitevo was built without the report library (GAITEVO_VIEWER=OFF)");
 #endif
   std::cout << result_json(r).dump() << std::endl;
   return kExitOk;
@@ -113,7 +115,8 @@ void register_eval(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<EvalOptions>();
   CLI::App* cmd = app.add_subcommand("eval", "Evaluate one genome in one trial; prints one line of JSON");
   auto* g = cmd->add_option("--genome", o->genome_path, "genome file (JSON, docs/FORMATS.md)");
-  auto* r = cmd->add_option("--random-genome", o->random_seed, "evaluate a random genome drawn from SEED");
+  auto* r = cmd->add_option("--random-genome", o->random_seed, "evaluate a random genome drawn from SEED")
+               ->check(CLI::NonNegativeNumber);
   g->excludes(r);
   add_config_options(*cmd, o->config);
   cmd->add_option("--duration", o->duration, "simulated seconds (overrides trial.duration)");

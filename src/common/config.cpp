@@ -137,6 +137,9 @@ std::vector<Key> build_keys() {
   boolean("controller.mirrored", "one network per side, shared weights, mirrored inputs", R(controller.mirrored));
   real("controller.output_tau", "s", 0, 10, "low-pass time constant on the outputs (0: none)", R(controller.output_tau));
   choice("controller.output_mapping", {"range", "rest"}, "how outputs map to target angles", R(controller.output_mapping));
+  real("controller.posture_kp", "rad/rad", 0, 10, "balance reflex: stance hips counter torso tilt (0: off)", R(controller.posture_kp));
+  real("controller.posture_kd", "s", 0, 10, "balance reflex: stance hips counter torso tilt rate (0: off)", R(controller.posture_kd));
+  real("controller.step_kv", "rad s/m", 0, 10, "balance reflex: swing hips step along the CoM velocity (0: off)", R(controller.step_kv));
   // trial
   real("trial.duration", "s", 0.01, 3600, "simulated time of a trial", R(trial.duration));
   real("trial.dt", "s", 1e-5, 0.05, "physics time step", R(trial.dt));
@@ -158,6 +161,7 @@ std::vector<Key> build_keys() {
   real("fitness.tilt_weight", "1/rad", 0, 1000, "fitness x exp(-weight x mean tilt beyond the limit)", R(fitness.tilt_weight));
   integer("fitness.robust_trials", "", 1, 9, "trials per evaluation (plain + pushed); fitness = the smallest", R(fitness.robust_trials));
   real("fitness.robust_push", "m/s", 0, 10, "start velocity of the pushed trials (lateral, then forward/back)", R(fitness.robust_push));
+  real("fitness.hold_s", "s", 0, 3600, "simulated after the trial; a fall in it lowers the survival fraction (0: off)", R(fitness.hold_s));
   // ga
   integer("ga.population", "genomes", 2, 100000, "population size (Table 2: 100)", R(ga.population));
   integer("ga.generations", "", 1, 1000000, "generation limit (Table 2: up to 200)", R(ga.generations));
@@ -258,11 +262,18 @@ std::string value_text(const Key& k, Config& cfg) {
   return "\"" + *std::get<std::string*>(ref) + "\"";
 }
 
+// Keys added after the model text of kModelVersion was fixed, whose default leaves the model
+// as it was: at their default they are left out of the fingerprint, so genomes and runs made
+// before the key existed keep their fingerprint.
+bool added_off_by_default(const std::string& key) { return key == "fitness.hold_s"; }
+
 std::string emit(const Config& cfg_in, bool model_only) {
   Config cfg = cfg_in;
+  Config defaults;
   std::string out, section;
   for (auto& k : keys()) {
     if (model_only && !k.info.fitness_relevant) continue;
+    if (model_only && added_off_by_default(k.info.key) && value_text(k, cfg) == value_text(k, defaults)) continue;
     auto dot = k.info.key.find('.');
     std::string sec = k.info.key.substr(0, dot);
     if (sec != section) {

@@ -77,6 +77,14 @@ struct ControllerConfig {
                                     // (the neuron time constant of equation 1; 0 = plain Elman)
   std::string output_mapping = "range";  // "range": -1..1 -> joint min..max; "rest":
                                          // 0 -> standing pose, +-1 -> the joint's limits
+  // Balance reflex added to the network's hip targets (a fixed low-level controller under the
+  // evolved one; 0 = off, the paper's set-up). A hip whose foot is on the ground counters torso
+  // tilt: target -= posture_kp x tilt + posture_kd x tilt rate (pitch on flexion, roll on
+  // abduction). A hip whose foot is in the air places the step: target += step_kv x CoM
+  // velocity (forward on flexion, sideways on abduction).
+  double posture_kp = 0.0;          // rad of hip target per rad of torso tilt
+  double posture_kd = 0.0;          // rad of hip target per rad/s of torso tilt rate (s)
+  double step_kv = 0.0;             // rad of swing-hip target per m/s of CoM velocity (s/m)
 };
 
 struct TrialConfig {
@@ -106,6 +114,9 @@ struct FitnessConfig {
   int robust_trials = 1;            // trials per evaluation: the plain one, then pushed ones;
                                     // the fitness is the smallest (1 = the paper's one trial)
   double robust_push = 0.3;         // m/s given to every body at the start of a pushed trial
+  double hold_s = 0.0;              // s simulated after the trial: distance, gait and the fall
+                                    // are the trial's, but the survival fraction counts a fall
+                                    // in the hold too (0 = the paper's trial only)
 };
 
 struct GaConfig {

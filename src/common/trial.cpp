@@ -216,6 +216,15 @@ class Sim {
     for (auto& v : c) v *= inv_mass_;
     return c;
   }
+  std::array<double, 3> com_velocity() const {
+    std::array<double, 3> v{0, 0, 0};
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      const dReal* b = dBodyGetLinearVel(bodies_[i]);
+      for (int k = 0; k < 3; ++k) v[std::size_t(k)] += spec_.bodies[i].mass * b[k];
+    }
+    for (auto& x : v) x *= inv_mass_;
+    return v;
+  }
   const dReal* torso_rotation() const { return dBodyGetRotation(bodies_[std::size_t(spec_.torso)]); }
   const dReal* torso_angular_velocity() const { return dBodyGetAngularVel(bodies_[std::size_t(spec_.torso)]); }
   double torso_height() const { return dBodyGetPosition(bodies_[std::size_t(spec_.torso)])[2]; }
@@ -405,7 +414,9 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
   Sim sim(spec, cfg);
   sim.push(options.push_velocity);
   const std::size_t n_axes = spec.axes.size();
-  const long total_steps = std::lround(tc.duration / tc.dt);
+  const long trial_steps = std::lround(tc.duration / tc.dt);
+  // fitness.hold_s: the trial goes on unrecorded; only a fall (or divergence) in it counts.
+  const long total_steps = trial_steps + std::lround(cfg.fitness.hold_s / tc.dt);
   const long ctrl_every = std::max(1L, std::lround(tc.control_dt / tc.dt));
   const bool range_mapping = cfg.controller.output_mapping == "range";
   const double two_pi_f = 2 * std::numbers::pi * cfg.controller.clock_hz;
@@ -416,6 +427,19 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
   // Output low-pass (equation 1's time constant), exact for a constant input over a step.
   const double tau = cfg.controller.output_tau;
   const double smooth = tau > 0 ? 1.0 - std::exp(-tc.dt * double(std::max(1L, std::lround(tc.control_dt / tc.dt))) / tau) : 1.0;
+
+  // Balance reflex (controller.posture_*, step_kv): the hip axes it acts on, per side.
+  const ControllerConfig& cc = cfg.controller;
+  const bool reflex = cc.posture_kp != 0 || cc.posture_kd != 0 || cc.step_kv != 0;
+  std::array<std::size_t, 2> hip_flex{n_axes, n_axes}, hip_abd{n_axes, n_axes};
+  for (std::size_t i = 0; i < n_axes; ++i) {
+    const std::string& n = spec.axes[i].name;
+    const std::size_t side = n.rfind("l_", 0) == 0 ? 0 : 1;
+    if (n.ends_with("hip_flexion")) hip_flex[side] = i;
+    if (n.ends_with("hip_abduction")) hip_abd[side] = i;
+  }
+  GAITEVO_CHECK(!reflex || (hip_flex[0] < n_axes && hip_flex[1] < n_axes && hip_abd[0] < n_axes && hip_abd[1] < n_axes),
+                "run_trial: the balance reflex needs both hips' flexion and abduction axes");
 
   Eigen::VectorXd input(topo.inputs);
   std::vector<double> target(n_axes), output(n_axes, 0.0), speed(n_axes, 0.0), raw(n_axes, 0.0);
@@ -506,6 +530,36 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
         if (range_mapping) target[i] = a.min_rad + 0.5 * (o + 1) * (a.max_rad - a.min_rad);
         else target[i] = a.rest_rad + (o >= 0 ? o * (a.max_rad - a.rest_rad) : o * (a.rest_rad - a.min_rad));
       }
+      if (reflex) {
+        // Torso pitch (+ leaning forward) and roll (+ leaning right), and their rates about the
+        // torso's own lateral and forward axes; the CoM velocity in the world frame.
+        const dReal* R = sim.torso_rotation();
+        const dReal* w = sim.torso_angular_velocity();
+        const double pitch = std::atan2(R[2], R[10]), roll = std::atan2(-R[6], R[10]);
+        const double pitch_rate = R[1] * w[0] + R[5] * w[1] + R[9] * w[2];
+        const double roll_rate = R[0] * w[0] + R[4] * w[1] + R[8] * w[2];
+        const auto v = sim.com_velocity();
+        const bool on_ground[2] = {touch.left, touch.right};
+        for (std::size_t side = 0; side < 2; ++side) {
+          // A leaning torso turns about the stance hip: less flexion brings it back, and more
+          // abduction on the side it leans away from (left: +roll; right: -roll).
+          const double away = side == 0 ? 1.0 : -1.0;
+          double df, da;
+          if (on_ground[side]) {
+            df = -(cc.posture_kp * pitch + cc.posture_kd * pitch_rate);
+            da = away * (cc.posture_kp * roll + cc.posture_kd * roll_rate);
+          } else {
+            // The swing foot lands further along the CoM's motion: forward with v_x, outward
+            // (left: +y, right: -y) with v_y.
+            df = cc.step_kv * v[0];
+            da = away * cc.step_kv * v[1];
+          }
+          for (auto [i, d] : {std::pair{hip_flex[side], df}, std::pair{hip_abd[side], da}}) {
+            const AxisSpec& a = spec.axes[i];
+            target[i] = std::clamp(target[i] + d, a.min_rad, a.max_rad);
+          }
+        }
+      }
     }
 
     // 3 - Servos: joint speed towards the target (or the recorded command).
@@ -530,8 +584,18 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
 
     // 5 - Bookkeeping at the control rate: divergence, fall, gait, recording.
     // (at the end of each control period, so a trial of T seconds has T / control_dt rows)
-    const bool last = step + 1 == total_steps;
+    const bool last = step + 1 == trial_steps;
     if ((step + 1) % ctrl_every != 0 && !last) continue;
+    if (step + 1 > trial_steps) {  // the hold
+      const bool down = sim.diverged(tc.diverge_speed) || sim.torso_height() < tc.fall_height_fraction * torso_z0 ||
+                        tilt_of(sim.torso_rotation()) > fall_tilt || (tc.fall_on_body_contact && other_contact);
+      other_contact = false;
+      if (down) {
+        ++step;
+        break;
+      }
+      continue;
+    }
     if (sim.diverged(tc.diverge_speed)) {
       res.diverged = true;
       ++step;  // this step was taken
@@ -621,8 +685,10 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
   if (!res.diverged) {
     const FitnessConfig& fc = cfg.fitness;
     double f = fc.measure == "forward" ? std::max(0.0, res.forward_m) : res.distance_m;
+    // Survived: to the fall, else to where the simulation ended (a fall in the hold ends it).
+    const double span = tc.duration + fc.hold_s;
     const double alive = res.fell ? res.fall_time_s : res.time_s;
-    if (fc.survival_power > 0) f *= std::pow(std::clamp(alive / tc.duration, 0.0, 1.0), fc.survival_power);
+    if (fc.survival_power > 0) f *= std::pow(std::clamp(alive / span, 0.0, 1.0), fc.survival_power);
     f += fc.survival_weight * alive;
     f *= 1.0 - fc.upright_weight + fc.upright_weight * res.upright;
     if (fc.tilt_weight > 0) f *= std::exp(-fc.tilt_weight * res.excess_tilt);

@@ -1,7 +1,9 @@
 // The trial: no NaN, falls detected, deterministic to the bit in any order and process.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <iostream>
 
 #include "genome.hpp"
 #include "test_util.hpp"
@@ -43,6 +45,22 @@ TEST(Trial, ZeroOutputsGiveNoNanOverAFullTrial) {
 TEST(Trial, TheStandingPoseHoldsForTheWholeTrial) {
   Config cfg;
   cfg.controller.output_mapping = "rest";
+  const RobotSpec s = make_robot_spec(cfg);
+  const TrialResult r = run_trial(s, Genes(std::size_t(topology_for(s).gene_count()), 0.5), cfg);
+  EXPECT_FALSE(r.fell);
+  EXPECT_NEAR(r.time_s, 10.0, 1e-9);
+  EXPECT_LT(r.distance_m, 0.05);
+  EXPECT_EQ(r.gait.gait_class, "stand");
+}
+
+// The balance reflex is feedback around the network's pose, not a gait of its own: with zero
+// outputs the robot still stands still for the whole trial.
+TEST(Trial, TheBalanceReflexAloneOnlyStands) {
+  Config cfg;
+  cfg.controller.output_mapping = "rest";
+  cfg.controller.posture_kp = 2.0;
+  cfg.controller.posture_kd = 0.3;
+  cfg.controller.step_kv = 0.3;
   const RobotSpec s = make_robot_spec(cfg);
   const TrialResult r = run_trial(s, Genes(std::size_t(topology_for(s).gene_count()), 0.5), cfg);
   EXPECT_FALSE(r.fell);
@@ -264,4 +282,56 @@ TEST(Trial, MirroredControllerDrivesBothSidesFromOneSideOfGenes) {
   rc.want_trace = true;
   run_trial(sc, genes_for(c, 13), c, &rc);
   EXPECT_NE(output_of(rc, "l_hip_flexion"), output_of(rc, "r_hip_flexion"));
+}
+
+// The balance reflex counters tilt in the right direction: pushed forward, backward or to either
+// side, a robot standing on the reflex leans less than the same robot without it.
+TEST(Trial, BalanceReflexReducesTheTiltOfAPushedRobot) {
+  for (const std::array<double, 3> v : {std::array<double, 3>{0.6, 0, 0}, {-0.3, 0, 0}, {0, 0.8, 0}, {0, -0.8, 0}}) {
+    Config cfg;
+    cfg.controller.output_mapping = "rest";
+    cfg.trial.duration = 3.0;
+    cfg.trial.stop_on_fall = false;
+    const RobotSpec s = make_robot_spec(cfg);
+    const Genes neutral(std::size_t(topology_for(s).gene_count()), 0.5);
+    TrialOptions push;
+    push.push_velocity = v;
+    const TrialResult off = run_trial(s, neutral, cfg, nullptr, push);
+    cfg.controller.posture_kp = 1.0;
+    cfg.controller.posture_kd = 0.2;
+    const TrialResult on = run_trial(make_robot_spec(cfg), neutral, cfg, nullptr, push);
+    EXPECT_LT(on.gait.max_tilt_deg, off.gait.max_tilt_deg) << "push " << v[0] << "," << v[1];
+    EXPECT_GT(off.gait.max_tilt_deg, 1.0) << "the push must tilt the robot for the test to mean anything";
+    std::cout << "push (" << v[0] << ", " << v[1] << "): max tilt " << off.gait.max_tilt_deg << " deg without, "
+              << on.gait.max_tilt_deg << " with the reflex; fell " << off.fell << "/" << on.fell << "\n";
+  }
+}
+
+// fitness.hold_s simulates past the trial: what the trial measured stays, but a fall in the
+// hold shortens the survival fraction; a robot that stands through the hold keeps its fitness.
+TEST(Trial, AFallInTheHoldLowersTheFitnessAndNothingElse) {
+  Config cfg;
+  cfg.controller.output_mapping = "rest";
+  cfg.trial.duration = 0.5;
+  cfg.fitness.survival_power = 1.0;
+  const RobotSpec s = make_robot_spec(cfg);
+  const Genes neutral(std::size_t(topology_for(s).gene_count()), 0.5);
+  TrialOptions push;
+  push.push_velocity = {0, 3.0, 0};  // falls sideways within about a second
+  const TrialResult plain = run_trial(s, neutral, cfg, nullptr, push);
+  ASSERT_FALSE(plain.fell) << "the push must not topple the robot within the trial itself";
+  cfg.fitness.hold_s = 5.0;
+  const TrialResult held = run_trial(s, neutral, cfg, nullptr, push);
+  EXPECT_FALSE(held.fell);  // the trial's own fall criterion did not fire
+  EXPECT_EQ(held.distance_m, plain.distance_m);
+  EXPECT_EQ(held.gait.max_tilt_deg, plain.gait.max_tilt_deg);
+  EXPECT_GT(held.time_s, 0.5);
+  EXPECT_LT(held.time_s, 5.5);  // the hold ended at the fall
+  EXPECT_NEAR(held.fitness, plain.fitness * held.time_s / 5.5, 1e-12);
+
+  // Standing through the hold: the full span survived, the same fitness as without it.
+  const TrialResult stand0 = run_trial(s, neutral, cfg);
+  EXPECT_NEAR(stand0.time_s, 5.5, 1e-9);
+  cfg.fitness.hold_s = 0.0;
+  EXPECT_NEAR(run_trial(s, neutral, cfg).fitness, stand0.fitness, 1e-12);
 }
