@@ -207,24 +207,18 @@ class Sim {
     dJointGroupEmpty(contacts_.get());
   }
 
-  std::array<double, 3> com() const {
+  // Mass-weighted mean over the bodies of a per-body vector (position, velocity).
+  std::array<double, 3> mass_mean(const dReal* (*of)(dBodyID)) const {
     std::array<double, 3> c{0, 0, 0};
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
-      const dReal* p = dBodyGetPosition(bodies_[i]);
+      const dReal* p = of(bodies_[i]);
       for (int k = 0; k < 3; ++k) c[std::size_t(k)] += spec_.bodies[i].mass * p[k];
     }
     for (auto& v : c) v *= inv_mass_;
     return c;
   }
-  std::array<double, 3> com_velocity() const {
-    std::array<double, 3> v{0, 0, 0};
-    for (std::size_t i = 0; i < bodies_.size(); ++i) {
-      const dReal* b = dBodyGetLinearVel(bodies_[i]);
-      for (int k = 0; k < 3; ++k) v[std::size_t(k)] += spec_.bodies[i].mass * b[k];
-    }
-    for (auto& x : v) x *= inv_mass_;
-    return v;
-  }
+  std::array<double, 3> com() const { return mass_mean(dBodyGetPosition); }
+  std::array<double, 3> com_velocity() const { return mass_mean(dBodyGetLinearVel); }
   const dReal* torso_rotation() const { return dBodyGetRotation(bodies_[std::size_t(spec_.torso)]); }
   const dReal* torso_angular_velocity() const { return dBodyGetAngularVel(bodies_[std::size_t(spec_.torso)]); }
   double torso_height() const { return dBodyGetPosition(bodies_[std::size_t(spec_.torso)])[2]; }

@@ -42,31 +42,24 @@ TEST(Trial, ZeroOutputsGiveNoNanOverAFullTrial) {
   }
 }
 
+// With zero outputs the robot stands still for the whole trial, with or without the balance
+// reflex: the reflex is feedback around the network's pose, not a gait of its own.
 TEST(Trial, TheStandingPoseHoldsForTheWholeTrial) {
-  Config cfg;
-  cfg.controller.output_mapping = "rest";
-  const RobotSpec s = make_robot_spec(cfg);
-  const TrialResult r = run_trial(s, Genes(std::size_t(topology_for(s).gene_count()), 0.5), cfg);
-  EXPECT_FALSE(r.fell);
-  EXPECT_NEAR(r.time_s, 10.0, 1e-9);
-  EXPECT_LT(r.distance_m, 0.05);
-  EXPECT_EQ(r.gait.gait_class, "stand");
-}
-
-// The balance reflex is feedback around the network's pose, not a gait of its own: with zero
-// outputs the robot still stands still for the whole trial.
-TEST(Trial, TheBalanceReflexAloneOnlyStands) {
-  Config cfg;
-  cfg.controller.output_mapping = "rest";
-  cfg.controller.posture_kp = 2.0;
-  cfg.controller.posture_kd = 0.3;
-  cfg.controller.step_kv = 0.3;
-  const RobotSpec s = make_robot_spec(cfg);
-  const TrialResult r = run_trial(s, Genes(std::size_t(topology_for(s).gene_count()), 0.5), cfg);
-  EXPECT_FALSE(r.fell);
-  EXPECT_NEAR(r.time_s, 10.0, 1e-9);
-  EXPECT_LT(r.distance_m, 0.05);
-  EXPECT_EQ(r.gait.gait_class, "stand");
+  for (const bool reflex : {false, true}) {
+    Config cfg;
+    cfg.controller.output_mapping = "rest";
+    if (reflex) {
+      cfg.controller.posture_kp = 2.0;
+      cfg.controller.posture_kd = 0.3;
+      cfg.controller.step_kv = 0.3;
+    }
+    const RobotSpec s = make_robot_spec(cfg);
+    const TrialResult r = run_trial(s, Genes(std::size_t(topology_for(s).gene_count()), 0.5), cfg);
+    EXPECT_FALSE(r.fell) << "reflex " << reflex;
+    EXPECT_NEAR(r.time_s, 10.0, 1e-9);
+    EXPECT_LT(r.distance_m, 0.05);
+    EXPECT_EQ(r.gait.gait_class, "stand");
+  }
 }
 
 TEST(Trial, ARobotPushedOverIsDetectedAsFallen) {
