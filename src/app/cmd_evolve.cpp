@@ -102,7 +102,8 @@ void register_evolve(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(1, 1000000));
   cmd->add_option("--population", o->population, "genomes per generation (ga.population)")
       ->check(CLI::Range(1, 1000000));
-  cmd->add_option("--seed", o->seed, "seed of every random stream (ga.seed)");
+  cmd->add_option("--seed", o->seed, "seed of every random stream (ga.seed)")
+      ->check(CLI::Range(0.0, 9.2e18));  // ga.seed's range; CLI11 would wrap -1 to 2^64 - 1
   cmd->add_flag("--resume", o->resume,
                 "continue the run in --out from its newest valid checkpoint (a fresh start when "
                 "there is none yet)");

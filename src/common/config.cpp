@@ -265,7 +265,10 @@ std::string value_text(const Key& k, Config& cfg) {
 // Keys added after the model text of kModelVersion was fixed, whose default leaves the model
 // as it was: at their default they are left out of the fingerprint, so genomes and runs made
 // before the key existed keep their fingerprint.
-bool added_off_by_default(const std::string& key) { return key == "fitness.hold_s"; }
+bool added_off_by_default(const std::string& key) {
+  return key == "fitness.hold_s" || key == "controller.posture_kp" || key == "controller.posture_kd" ||
+         key == "controller.step_kv";
+}
 
 std::string emit(const Config& cfg_in, bool model_only) {
   Config cfg = cfg_in;
@@ -374,6 +377,10 @@ void validate(const Config& c) {
   if (std::fabs(ratio - std::round(ratio)) > 1e-9 || std::round(ratio) < 1)
     fail("trial.control_dt", fmt_double(c.trial.control_dt) + " s must be a whole multiple of trial.dt = " +
                                  fmt_double(c.trial.dt) + " s");
+  const double hold_ratio = c.fitness.hold_s / c.trial.control_dt;
+  if (std::fabs(hold_ratio - std::round(hold_ratio)) > 1e-9)
+    fail("fitness.hold_s", fmt_double(c.fitness.hold_s) + " s must be a whole multiple of trial.control_dt = " +
+                               fmt_double(c.trial.control_dt) + " s");
   if (c.trial.duration < c.trial.dt)
     fail("trial.duration", fmt_double(c.trial.duration) + " s is shorter than one step (trial.dt)");
   if (c.robot.leg_radius * 2 >= std::min(c.robot.thigh_length, c.robot.shank_length))

@@ -78,13 +78,14 @@ struct ControllerConfig {
   std::string output_mapping = "range";  // "range": -1..1 -> joint min..max; "rest":
                                          // 0 -> standing pose, +-1 -> the joint's limits
   // Balance reflex added to the network's hip targets (a fixed low-level controller under the
-  // evolved one; 0 = off, the paper's set-up). A hip whose foot is on the ground counters torso
-  // tilt: target -= posture_kp x tilt + posture_kd x tilt rate (pitch on flexion, roll on
-  // abduction). A hip whose foot is in the air places the step: target += step_kv x CoM
-  // velocity (forward on flexion, sideways on abduction).
+  // evolved one; 0 = off, the paper's set-up; docs/MODEL.md has the signs per side). A hip
+  // whose foot is on the ground counters torso tilt in proportion to posture_kp x tilt +
+  // posture_kd x tilt rate (pitch on flexion, roll on abduction). A hip whose foot is in the
+  // air places the step in proportion to step_kv x CoM velocity (forward on flexion, sideways
+  // on abduction).
   double posture_kp = 0.0;          // rad of hip target per rad of torso tilt
   double posture_kd = 0.0;          // rad of hip target per rad/s of torso tilt rate (s)
-  double step_kv = 0.0;             // rad of swing-hip target per m/s of CoM velocity (s/m)
+  double step_kv = 0.0;             // rad of swing-hip target per m/s of CoM velocity (rad s/m)
 };
 
 struct TrialConfig {

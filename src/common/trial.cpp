@@ -578,7 +578,7 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
 
     // 5 - Bookkeeping at the control rate: divergence, fall, gait, recording.
     // (at the end of each control period, so a trial of T seconds has T / control_dt rows)
-    const bool last = step + 1 == trial_steps;
+    const bool last = step + 1 == trial_steps || step + 1 == total_steps;
     if ((step + 1) % ctrl_every != 0 && !last) continue;
     if (step + 1 > trial_steps) {  // the hold
       const bool down = sim.diverged(tc.diverge_speed) || sim.torso_height() < tc.fall_height_fraction * torso_z0 ||

@@ -26,7 +26,7 @@ struct TrialResult {
   double speed_mps = 0.0;     // distance_m / duration
   bool fell = false;          // the fall criterion fired
   double fall_time_s = 0.0;   // simulated time of the fall (0 when it did not fall)
-  double time_s = 0.0;        // simulated time the trial ran
+  double time_s = 0.0;        // simulated time the trial ran, the hold (fitness.hold_s) included
   int steps = 0;              // physics steps taken
   bool diverged = false;      // status "diverged": NaN or an exploding body
   double fitness = 0.0;       // what the GA maximises (0 when diverged)

@@ -163,7 +163,7 @@ json trajectory_json(const RobotSpec& spec, const TrialRecording& rec, const Tri
           {"left_foot", spec.left_foot},
           {"right_foot", spec.right_foot},
           {"max_fps", options.max_fps > 0 ? json(options.max_fps) : json(nullptr)},
-          {"duration_s", number(r.time_s, -1)},
+          {"duration_s", number(rec.frames.empty() ? r.time_s : rec.frames.back()[0], -1)},  // not the hold
           {"fell", r.fell},
           {"fall_time_s", r.fell ? number(r.fall_time_s, -1) : json(nullptr)},
           {"status", r.status()},

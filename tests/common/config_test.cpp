@@ -132,6 +132,37 @@ TEST(Config, ModelFingerprintIgnoresGaSettings) {
   EXPECT_NE(model_fingerprint(a), model_fingerprint(b));
 }
 
+// Keys added after the model text was fixed (the balance reflex, the hold) are left out of it at
+// their off default, so runs and genomes made before they existed keep their fingerprint; set,
+// they are part of the model like any other key.
+TEST(Config, LaterKeysAtTheirDefaultLeaveTheFingerprintAlone) {
+  const Config def;
+  for (const char* key : {"hold_s", "posture_kp", "posture_kd", "step_kv"})
+    EXPECT_EQ(model_toml(def).find(std::string(key) + " ="), std::string::npos) << key;
+  Config held = def;
+  held.fitness.hold_s = 5.0;
+  EXPECT_NE(model_toml(held).find("hold_s = 5.0"), std::string::npos);
+  EXPECT_NE(model_fingerprint(held), model_fingerprint(def));
+  Config reflex = def;
+  reflex.controller.step_kv = 0.3;
+  EXPECT_NE(model_fingerprint(reflex), model_fingerprint(def));
+  // The full configuration text (run.toml, genome files) still lists every key.
+  EXPECT_NE(to_toml(def).find("hold_s = 0.0"), std::string::npos);
+}
+
+TEST(Config, HoldMustBeAWholeNumberOfControlPeriods) {
+  Config c;
+  c.fitness.hold_s = 0.013;
+  try {
+    validate(c);
+    FAIL() << "fitness.hold_s 0.013 with control_dt 0.01 was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("fitness.hold_s"), std::string::npos) << e.what();
+  }
+  c.fitness.hold_s = 5.0;
+  EXPECT_NO_THROW(validate(c));
+}
+
 TEST(Config, ShippedJobConfigsLoad) {
   for (const char* f : {"/jobs/paper.toml", "/jobs/flat.toml"}) {
     const std::string path = std::string(GAITEVO_SOURCE_DIR) + f;

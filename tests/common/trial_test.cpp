@@ -294,6 +294,12 @@ TEST(Trial, BalanceReflexReducesTheTiltOfAPushedRobot) {
     cfg.controller.posture_kd = 0.2;
     const TrialResult on = run_trial(make_robot_spec(cfg), neutral, cfg, nullptr, push);
     EXPECT_LT(on.gait.max_tilt_deg, off.gait.max_tilt_deg) << "push " << v[0] << "," << v[1];
+    // The same gains with the signs reversed (outside the keys' valid range) push the torso
+    // further over: the direction, not just the stiffening, is what helps.
+    cfg.controller.posture_kp = -1.0;
+    cfg.controller.posture_kd = -0.2;
+    const TrialResult reversed = run_trial(make_robot_spec(cfg), neutral, cfg, nullptr, push);
+    EXPECT_GT(reversed.gait.max_tilt_deg, off.gait.max_tilt_deg) << "push " << v[0] << "," << v[1];
     EXPECT_GT(off.gait.max_tilt_deg, 1.0) << "the push must tilt the robot for the test to mean anything";
     std::cout << "push (" << v[0] << ", " << v[1] << "): max tilt " << off.gait.max_tilt_deg << " deg without, "
               << on.gait.max_tilt_deg << " with the reflex; fell " << off.fell << "/" << on.fell << "\n";
