@@ -88,6 +88,9 @@ TEST(Cli, ConfigErrorsExitTwoAndNameKeyValueRange) {
   r = run_gaitevo("eval --random-genome -1");  // a seed, not a count that wraps to 2^64 - 1
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--random-genome"), std::string::npos) << r.err;
+  r = run_gaitevo("evolve --out " + test::temp_dir() + "/run --seed -1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--seed"), std::string::npos) << r.err;
   const std::string dir = test::temp_dir();
   std::ofstream(dir + "/bad.toml") << "[trial]\nduration = -3\n";
   r = run_gaitevo("eval --random-genome 1 --config " + dir + "/bad.toml");
