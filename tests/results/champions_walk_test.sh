@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Regression guard for the committed champions (results/flat-seed<N>.genome, docs/RESULTS.md):
+# Regression guard for the committed champions (results/flat-seed<N>.genome, and
+# results/hold-seed<N>.genome from jobs/flat.toml with fitness.hold_s = 10; docs/RESULTS.md):
 # each one's recorded fitness reproduces bit for bit under the current model, and each one
 # listed in results/WALKING still walks by issue 5's criteria (gait class walk, >= 6 steps per
 # foot, torso within 30 degrees of upright, no fall in the 10-s trial, >= 0.94 m/s).
@@ -8,7 +9,7 @@ set -euo pipefail
 bin=$1
 dir=$2
 shopt -s nullglob
-files=("$dir"/flat-seed*.genome)
+files=("$dir"/flat-seed*.genome "$dir"/hold-seed*.genome)
 if [ ${#files[@]} -eq 0 ]; then
   echo "no champions in $dir (results/flat-seed<N>.genome)"
   exit 1
