@@ -309,6 +309,14 @@ double clamp1(double x) { return std::clamp(x, -1.0, 1.0); }
 // Torso tilt from upright (radians), from its rotation matrix (row-major 3x4).
 double tilt_of(const dReal* R) { return std::acos(std::clamp(double(R[10]), -1.0, 1.0)); }
 
+// Torso pitch (+ leaning forward) and roll (+ leaning right), radians, from its up axis.
+double pitch_of(const dReal* R) { return std::atan2(R[2], R[10]); }
+double roll_of(const dReal* R) { return std::atan2(-R[6], R[10]); }
+// The torso's angular velocity w (world frame) about its own lateral (pitch) and forward
+// (roll) axes, rad/s.
+double pitch_rate_of(const dReal* R, const dReal* w) { return R[1] * w[0] + R[5] * w[1] + R[9] * w[2]; }
+double roll_rate_of(const dReal* R, const dReal* w) { return R[0] * w[0] + R[4] * w[1] + R[8] * w[2]; }
+
 const char* const kGaitClasses[] = {"none", "stand", "walk", "skate", "hop", "lunge", "shuffle"};
 
 int gait_class_index(const std::string& c) {
@@ -420,7 +428,7 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
   const double fall_tilt = tc.fall_tilt_deg * std::numbers::pi / 180.0;
   // Output low-pass (equation 1's time constant), exact for a constant input over a step.
   const double tau = cfg.controller.output_tau;
-  const double smooth = tau > 0 ? 1.0 - std::exp(-tc.dt * double(std::max(1L, std::lround(tc.control_dt / tc.dt))) / tau) : 1.0;
+  const double smooth = tau > 0 ? 1.0 - std::exp(-tc.dt * double(ctrl_every) / tau) : 1.0;
 
   // Balance reflex (controller.posture_*, step_kv): the hip axes it acts on, per side.
   const ControllerConfig& cc = cfg.controller;
@@ -465,6 +473,11 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
   const double tilt_limit = cfg.fitness.tilt_limit_deg * std::numbers::pi / 180.0;
   std::vector<std::array<double, 2>> com_history;  // horizontal CoM per control step
   bool other_contact = false;
+  // The fall criterion (docs/MODEL.md), for the trial and the hold alike.
+  auto fallen = [&](double tilt) {
+    return sim.torso_height() < tc.fall_height_fraction * torso_z0 || tilt > fall_tilt ||
+           (tc.fall_on_body_contact && other_contact);
+  };
 
   double t = 0;
   long step = 0;
@@ -490,14 +503,14 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
       input(k++) = std::sin(yaw);
       input(k++) = std::cos(yaw);
       if (cfg.controller.tilt_inputs) {
-        input(k++) = clamp1(std::atan2(R[2], R[10]) * tilt_gain);
-        input(k++) = clamp1(std::atan2(-R[6], R[10]) * tilt_gain);
+        input(k++) = clamp1(pitch_of(R) * tilt_gain);
+        input(k++) = clamp1(roll_of(R) * tilt_gain);
       }
       if (cfg.controller.gyro_inputs) {
         // torso angular velocity about its own lateral (pitch) and forward (roll) axes
         const dReal* w = sim.torso_angular_velocity();
-        input(k++) = clamp1((R[1] * w[0] + R[5] * w[1] + R[9] * w[2]) * vel_scale);
-        input(k++) = clamp1((R[0] * w[0] + R[4] * w[1] + R[8] * w[2]) * vel_scale);
+        input(k++) = clamp1(pitch_rate_of(R, w) * vel_scale);
+        input(k++) = clamp1(roll_rate_of(R, w) * vel_scale);
       }
       if (cfg.controller.clock_inputs) {
         input(k++) = std::sin(two_pi_f * t);
@@ -525,13 +538,12 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
         else target[i] = a.rest_rad + (o >= 0 ? o * (a.max_rad - a.rest_rad) : o * (a.rest_rad - a.min_rad));
       }
       if (reflex) {
-        // Torso pitch (+ leaning forward) and roll (+ leaning right), and their rates about the
-        // torso's own lateral and forward axes; the CoM velocity in the world frame.
+        // The torso's lean and its rates (as the tilt and gyro inputs); the CoM velocity in
+        // the world frame.
         const dReal* R = sim.torso_rotation();
         const dReal* w = sim.torso_angular_velocity();
-        const double pitch = std::atan2(R[2], R[10]), roll = std::atan2(-R[6], R[10]);
-        const double pitch_rate = R[1] * w[0] + R[5] * w[1] + R[9] * w[2];
-        const double roll_rate = R[0] * w[0] + R[4] * w[1] + R[8] * w[2];
+        const double pitch = pitch_of(R), roll = roll_of(R);
+        const double pitch_rate = pitch_rate_of(R, w), roll_rate = roll_rate_of(R, w);
         const auto v = sim.com_velocity();
         const bool on_ground[2] = {touch.left, touch.right};
         for (std::size_t side = 0; side < 2; ++side) {
@@ -581,8 +593,7 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
     const bool last = step + 1 == trial_steps || step + 1 == total_steps;
     if ((step + 1) % ctrl_every != 0 && !last) continue;
     if (step + 1 > trial_steps) {  // the hold
-      const bool down = sim.diverged(tc.diverge_speed) || sim.torso_height() < tc.fall_height_fraction * torso_z0 ||
-                        tilt_of(sim.torso_rotation()) > fall_tilt || (tc.fall_on_body_contact && other_contact);
+      const bool down = sim.diverged(tc.diverge_speed) || fallen(tilt_of(sim.torso_rotation()));
       other_contact = false;
       if (down) {
         ++step;
@@ -624,8 +635,7 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
       sim.append_frame(t, row);
       rec->frames.push_back(std::move(row));
     }
-    const bool fallen_now = sim.torso_height() < tc.fall_height_fraction * torso_z0 || tilt > fall_tilt ||
-                            (tc.fall_on_body_contact && other_contact);
+    const bool fallen_now = fallen(tilt);
     other_contact = false;
     if (fallen_now && !res.fell) {
       res.fell = true;
