@@ -397,6 +397,9 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
   for (std::size_t i = 0; i < n_axes; ++i) target[i] = spec.axes[i].rest_rad;
 
   if (rec) {
+    rec->world = WorldSpec{};
+    rec->world.surfaces[0] = Surface{cfg.robot.friction, cfg.robot.contact_erp, cfg.robot.contact_cfm};
+    rec->world.geoms.push_back(StaticGeom{});  // the ground plane z = 0
     rec->trace.clear();
     rec->frames.clear();
     rec->commands.clear();

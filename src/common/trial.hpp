@@ -8,6 +8,7 @@
 #include "config.hpp"
 #include "result.hpp"
 #include "robot.hpp"
+#include "world_spec.hpp"
 
 namespace gaitevo {
 
@@ -22,6 +23,8 @@ struct TrialRecording {
   std::vector<std::vector<double>> frames;
   // commands[step] = per actuated axis: velocity, max force
   std::vector<std::vector<double>> commands;
+  // The static scene the trial ran in (filled whenever a recording is asked for).
+  WorldSpec world;
 };
 
 struct TrialOptions {
