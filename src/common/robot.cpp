@@ -12,7 +12,6 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 RobotSpec make_robot_spec(const Config& cfg) {
   const RobotConfig& r = cfg.robot;
   RobotSpec s;
-  s.robot = r;
   s.controller = cfg.controller;
 
   const double z_ankle = r.foot_height;
@@ -56,12 +55,13 @@ RobotSpec make_robot_spec(const Config& cfg) {
 
   auto joint = [&](std::string name, JointType type, int parent, int child, std::array<double, 3> anchor,
                    std::array<double, 3> axis) {
-    s.joints.push_back({std::move(name), type, parent, child, anchor, axis, -1});
+    s.joints.push_back({std::move(name), type, parent, child, anchor, axis});
     return int(s.joints.size()) - 1;
   };
-  auto axis = [&](int j, int dof, std::string name, const JointRange& range, double torque, double sign) {
-    if (s.joints[j].first_axis < 0) s.joints[j].first_axis = int(s.axes.size());
-    s.axes.push_back({std::move(name), j, dof, range.min_deg * kDeg, range.max_deg * kDeg, 0.0, torque, sign});
+  auto axis = [&](int j, int dof, AxisRole role, int side, std::string name, const JointRange& range, double torque,
+                  double sign) {
+    s.axes.push_back({std::move(name), j, dof, range.min_deg * kDeg, range.max_deg * kDeg, 0.0, torque, sign, role,
+                      side, -1});
   };
 
   joint("neck", JointType::Fixed, s.torso, s.head, {0, 0, z_hip + r.torso_height}, {0, 0, 0});
@@ -72,51 +72,42 @@ RobotSpec make_robot_spec(const Config& cfg) {
     const double sy = side == 0 ? 1.0 : -1.0;
     const std::string p = side == 0 ? "l_" : "r_";
     int j = joint(p + "hip", JointType::Ball, s.torso, leg[side][0], {0, sy * y_hip, z_hip}, {0, 0, 0});
-    axis(j, 0, p + "hip_flexion", r.hip_flexion, r.hip_torque, 1.0);
-    axis(j, 1, p + "hip_rotation", r.hip_rotation, r.hip_torque, -sy);
-    axis(j, 2, p + "hip_abduction", r.hip_abduction, r.hip_torque, -sy);
+    axis(j, 0, AxisRole::HipFlexion, side, p + "hip_flexion", r.hip_flexion, r.hip_torque, 1.0);
+    axis(j, 1, AxisRole::HipRotation, side, p + "hip_rotation", r.hip_rotation, r.hip_torque, -sy);
+    axis(j, 2, AxisRole::HipAbduction, side, p + "hip_abduction", r.hip_abduction, r.hip_torque, -sy);
   }
   for (int side = 0; side < 2; ++side) {
     const double sy = side == 0 ? 1.0 : -1.0;
     const std::string p = side == 0 ? "l_" : "r_";
     int k = joint(p + "knee", JointType::Hinge, leg[side][0], leg[side][1], {0, sy * y_hip, z_knee}, {0, 1, 0});
-    axis(k, 0, p + "knee", r.knee, r.knee_torque, -1.0);
+    axis(k, 0, AxisRole::Knee, side, p + "knee", r.knee, r.knee_torque, -1.0);
     int a = joint(p + "ankle", JointType::Hinge, leg[side][1], leg[side][2], {0, sy * y_hip, z_ankle}, {0, 1, 0});
-    axis(a, 0, p + "ankle", r.ankle, r.ankle_torque, 1.0);
+    axis(a, 0, AxisRole::Ankle, side, p + "ankle", r.ankle, r.ankle_torque, 1.0);
   }
   for (int side = 0; side < 2; ++side) {
     const double sy = side == 0 ? 1.0 : -1.0;
     const std::string p = side == 0 ? "l_" : "r_";
     int sh = joint(p + "shoulder", JointType::Hinge, s.torso, arm[side][0], {0, sy * y_arm, z_shoulder}, {0, 1, 0});
-    axis(sh, 0, p + "shoulder", r.shoulder, r.shoulder_torque, 1.0);
+    axis(sh, 0, AxisRole::Shoulder, side, p + "shoulder", r.shoulder, r.shoulder_torque, 1.0);
     int el = joint(p + "elbow", JointType::Hinge, arm[side][0], arm[side][1],
                    {0, sy * y_arm, z_shoulder - r.arm_length}, {0, 1, 0});
-    axis(el, 0, p + "elbow", r.elbow, r.elbow_torque, 1.0);
+    axis(el, 0, AxisRole::Elbow, side, p + "elbow", r.elbow, r.elbow_torque, 1.0);
   }
   // The standing pose: 0 on every axis, clamped into its range.
   for (auto& a : s.axes) a.rest_rad = std::clamp(0.0, a.min_rad, a.max_rad);
 
-  // Network inputs.
-  s.input_names = {"l_contact", "r_contact"};
-  for (auto& a : s.axes)
-    if (s.joints[a.joint].type == JointType::Hinge) s.input_names.push_back(a.name + "_angle");
-  for (auto& a : s.axes)
-    if (s.joints[a.joint].type == JointType::Ball) s.input_names.push_back(a.name + "_rate");
-  s.input_names.push_back("heading_sin");
-  s.input_names.push_back("heading_cos");
-  if (cfg.controller.tilt_inputs) {
-    s.input_names.push_back("torso_pitch");
-    s.input_names.push_back("torso_roll");
-  }
-  if (cfg.controller.gyro_inputs) {
-    s.input_names.push_back("torso_pitch_rate");
-    s.input_names.push_back("torso_roll_rate");
-  }
-  if (cfg.controller.clock_inputs) {
-    s.input_names.push_back("clock_sin");
-    s.input_names.push_back("clock_cos");
-  }
+  // Each axis's counterpart on the other side (the mirrored controller, symmetric reflexes).
+  for (auto& a : s.axes) a.mirror = find_axis(s, a.role, 1 - a.side);
+
+  s.sensors = make_sensor_table(s, cfg.controller);
+  for (const SensorSpec& x : s.sensors) s.input_names.push_back(x.name);
   return s;
+}
+
+int find_axis(const RobotSpec& spec, AxisRole role, int side) {
+  for (std::size_t i = 0; i < spec.axes.size(); ++i)
+    if (spec.axes[i].role == role && spec.axes[i].side == side) return int(i);
+  return -1;
 }
 
 double total_mass(const RobotSpec& spec) {

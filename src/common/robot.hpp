@@ -1,11 +1,13 @@
 #pragma once
 // The paper's humanoid (Table 1): 12 bodies, 11 joints, assembled as chains from the feet.
-// RobotSpec is a plain description; trial.cpp builds it in an ODE world.
+// RobotSpec is the read-only model of a trial: bodies, joints, the actuator table (axes) and
+// the sensor table (sensors.hpp). The world stage (world.hpp) builds it in a physics engine.
 #include <array>
 #include <string>
 #include <vector>
 
 #include "config.hpp"
+#include "sensors.hpp"
 
 namespace gaitevo {
 
@@ -29,8 +31,10 @@ struct JointSpec {
   int child;                    // body index
   std::array<double, 3> anchor; // m, world frame at the start
   std::array<double, 3> axis;   // hinge axis (world frame) such that + is the named motion
-  int first_axis;               // index of this joint's first actuated axis (-1 for fixed)
 };
+
+// What an actuated axis does, for controllers and reflexes that act on particular joints.
+enum class AxisRole { HipFlexion, HipRotation, HipAbduction, Knee, Ankle, Shoulder, Elbow };
 
 // One actuated degree of freedom: a hinge, or one axis of a ball joint's AMotor.
 struct AxisSpec {
@@ -41,17 +45,23 @@ struct AxisSpec {
   double rest_rad;         // standing pose (0: straight)
   double max_torque;       // N m
   double sign;             // +1, or -1 where the right side mirrors the left
+  AxisRole role;
+  int side;                // 0 left, 1 right
+  int mirror;              // index of the same axis on the other side
 };
 
 struct RobotSpec {
   std::vector<BodySpec> bodies;
   std::vector<JointSpec> joints;
-  std::vector<AxisSpec> axes;   // network outputs, in this order
+  std::vector<AxisSpec> axes;   // the actuator table: network outputs, in this order
   int torso = -1, head = -1, left_foot = -1, right_foot = -1;
-  std::vector<std::string> input_names;  // network inputs, in order
-  RobotConfig robot;
+  std::vector<SensorSpec> sensors;       // the sensor table: network inputs, in order
+  std::vector<std::string> input_names;  // sensors[i].name, for listing
   ControllerConfig controller;
 };
+
+// The axis of `role` on `side`, or -1.
+int find_axis(const RobotSpec& spec, AxisRole role, int side);
 
 // Builds the description from the configuration (pure; no ODE calls).
 RobotSpec make_robot_spec(const Config& cfg);

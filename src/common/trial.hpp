@@ -1,5 +1,8 @@
 #pragma once
-// The 10-second trial: a pure function of robot, genome and trial configuration.
+// The 10-second trial: a pure function of robot, genome and trial configuration. The trial
+// is a short loop over named stages (docs/ARCHITECTURE.md): world (world.hpp), sensors
+// (sensors.hpp), controller (controller.hpp), metrics (metrics.hpp), fitness (fitness.hpp)
+// and, when asked, the recorder (recorder.hpp).
 #include <array>
 #include <span>
 #include <string>
@@ -31,15 +34,20 @@ struct TrialOptions {
   // Replays recorded motor commands instead of running sensors and the controller
   // (`gaitevo bench`'s physics floor). Must hold one entry per physics step.
   const std::vector<std::vector<double>>* replay_commands = nullptr;
-  // Hash of every body pose after every step (golden-hash determinism tests).
-  bool hash_poses = false;
   // Linear velocity given to every body at the start, m/s (a push; tests of the fall check).
   std::array<double, 3> push_velocity{0, 0, 0};
 };
 
-// Runs one trial in a fresh ODE world. The same arguments give the same bits, in any
-// order, in any process. Never throws for a bad genome: divergence is a result.
+class Controller;
+
+// Runs one trial in a fresh ODE world with the configured controller for `genes`. The same
+// arguments give the same bits, in any order, in any process. Never throws for a bad genome:
+// divergence is a result. pose_hash: FNV-1a of every body pose after every step.
 TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, const Config& cfg,
+                      TrialRecording* recording = nullptr, const TrialOptions& options = {},
+                      std::uint64_t* pose_hash = nullptr);
+// The same with any controller (reset at the start).
+TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Config& cfg,
                       TrialRecording* recording = nullptr, const TrialOptions& options = {},
                       std::uint64_t* pose_hash = nullptr);
 

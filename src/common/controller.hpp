@@ -1,0 +1,49 @@
+#pragma once
+// The controller stage: one interface for whatever turns observations into joint targets.
+// The Elman network (plain or mirrored, with its output filter and mapping) and the balance
+// reflex are implementations; make_controller composes them from the configuration. A new
+// controller (coupled oscillators, a CPG) is a new implementation, not a branch in the trial.
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "config.hpp"
+#include "robot.hpp"
+#include "state.hpp"
+
+namespace gaitevo {
+
+// What a controller sees at a control step.
+struct Observation {
+  const State& state;             // the engine-neutral state (poses, joints, contacts)
+  const Eigen::VectorXd& inputs;  // the sensor table's values, in RobotSpec::sensors order
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual int gene_count() const = 0;
+  virtual std::string topology() const = 0;  // e.g. "elman-i18-h20-o14"
+  virtual void reset() = 0;
+  // Sets the target angle of every actuated axis (rad, RobotSpec::axes order).
+  virtual void act(const Observation& obs, std::span<double> targets) = 0;
+  // The controller's own output per axis, in [-1, 1] (for traces).
+  virtual std::span<const double> outputs() const = 0;
+};
+
+// The configured controller for `genes`: the Elman network (mirrored when
+// controller.mirrored), under the balance reflex when any of its gains is set. control_period
+// is the simulated time between two act() calls (s), for the output filter.
+std::unique_ptr<Controller> make_controller(const RobotSpec& spec, const ControllerConfig& cc,
+                                            std::span<const double> genes, double control_period);
+
+// The balance reflex around another controller (docs/MODEL.md): after the inner controller,
+// a hip whose foot is on the ground counters torso pitch and roll; a swing hip steps along the
+// centre of mass's velocity. Gains as in ControllerConfig (posture_kp, posture_kd, step_kv).
+std::unique_ptr<Controller> with_balance_reflex(std::unique_ptr<Controller> inner, const RobotSpec& spec,
+                                                const ControllerConfig& cc);
+
+}  // namespace gaitevo

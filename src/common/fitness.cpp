@@ -1,0 +1,22 @@
+#include "fitness.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gaitevo {
+
+double trial_fitness(const TrialResult& r, const FitnessConfig& fc, double duration) {
+  if (r.diverged) return 0.0;
+  double f = fc.measure == "forward" ? std::max(0.0, r.forward_m) : r.distance_m;
+  // Survived: to the fall, else to where the simulation ended (a fall in the hold ends it).
+  const double span = duration + fc.hold_s;
+  const double alive = r.fell ? r.fall_time_s : r.time_s;
+  if (fc.survival_power > 0) f *= std::pow(std::clamp(alive / span, 0.0, 1.0), fc.survival_power);
+  f += fc.survival_weight * alive;
+  f *= 1.0 - fc.upright_weight + fc.upright_weight * r.upright;
+  if (fc.tilt_weight > 0) f *= std::exp(-fc.tilt_weight * r.excess_tilt);
+  if (r.fell) f *= fc.fallen_factor;
+  return std::isfinite(f) ? f : 0.0;
+}
+
+}  // namespace gaitevo

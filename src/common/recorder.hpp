@@ -1,0 +1,25 @@
+#pragma once
+// The recorder: an observer of the trial loop that fills a TrialRecording (trace rows, body
+// frames) at the end of each control period within the trial.
+#include <span>
+
+#include "robot.hpp"
+#include "state.hpp"
+#include "trial.hpp"
+
+namespace gaitevo {
+
+class TrialRecorder {
+ public:
+  // Clears `rec` and names the trace columns; the scene is what the trial runs in.
+  TrialRecorder(TrialRecording& rec, const RobotSpec& spec, const WorldSpec& scene);
+  // One trace row and one frame (each when asked for) of the state after a control period.
+  void record(const State& s, std::span<const double> outputs);
+  // The motor commands of one physics step (rec.want_commands).
+  void command(std::span<const double> speed);
+
+ private:
+  TrialRecording& rec_;
+};
+
+}  // namespace gaitevo

@@ -1,0 +1,50 @@
+#pragma once
+// The world stage: the robot and everything it can touch in a physics engine, behind an
+// engine-neutral interface. The trial calls these in order every physics step:
+// collide -> (sensors, controller at the control rate) -> actuate -> apply forces -> step ->
+// observe. ODE's implementation is world_ode.cpp; another engine is another implementation.
+#include <array>
+#include <memory>
+#include <span>
+
+#include "config.hpp"
+#include "robot.hpp"
+#include "state.hpp"
+#include "world_spec.hpp"
+
+namespace gaitevo {
+
+// How the robot is placed at the start (the world stage turns this into body poses).
+struct StartPose {
+  double yaw_rad = 0.0;                    // about vertical, through the origin
+  std::array<double, 3> velocity{0, 0, 0};  // m/s given to every body (a push at t = 0)
+};
+
+class World {
+ public:
+  virtual ~World() = default;
+  // Finds this step's contacts (fills s.touch) and creates the contact constraints.
+  virtual void collide(Contacts& touch) = 0;
+  // Commands each actuated axis's motor speed, rad/s in anatomical sign (RobotSpec::axes).
+  virtual void actuate(std::span<const double> speed) = 0;
+  // Adds a force (N, world frame) at the centre of mass of a body, for this step only.
+  virtual void add_force(int body, const std::array<double, 3>& force) = 0;
+  // Advances by dt and removes this step's contacts.
+  virtual void step(double dt) = 0;
+  // Body poses and velocities, joint angles and rates, centre of mass (not time or contacts).
+  virtual void observe(State& s) const = 0;
+  // NaN, a body flying off (faster than max_speed m/s), or the solver tearing a joint apart.
+  virtual bool diverged(const State& s, double max_speed) const = 0;
+};
+
+// The ODE world for a robot in a scene, with the trial's integrator settings (trial.dt is
+// passed to step; trial.solver_iterations, trial.gravity, robot.joint_damping here).
+std::unique_ptr<World> make_ode_world(const RobotSpec& spec, const WorldSpec& scene, const Config& cfg,
+                                      const StartPose& start);
+
+// Sets ODE's process-wide state for a trial: initialises ODE once per process and this
+// thread's collision data, and reseeds ODE's random generator (QuickStep reorders
+// constraints with it), so that no trial sees what an earlier one left behind.
+void ode_prepare_trial();
+
+}  // namespace gaitevo
