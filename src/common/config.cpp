@@ -162,6 +162,50 @@ std::vector<Key> build_keys() {
   integer("fitness.robust_trials", "", 1, 9, "trials per evaluation (plain + pushed); fitness = the smallest", R(fitness.robust_trials));
   real("fitness.robust_push", "m/s", 0, 10, "start velocity of the pushed trials (lateral, then forward/back)", R(fitness.robust_push));
   real("fitness.hold_s", "s", 0, 3600, "simulated after the trial; a fall in it lowers the survival fraction (0: off)", R(fitness.hold_s));
+  // world
+  real("world.slope_deg", "deg", -20, 20, "ground inclined about the lateral axis, + uphill along +x", R(world.slope_deg));
+  // perturb
+  real("perturb.push_impulse", "N s", 0, 1000, "horizontal push on the torso's centre of mass (0: none)", R(perturb.push_impulse));
+  real("perturb.push_time", "s", 0, 3600, "when the push starts", R(perturb.push_time));
+  real("perturb.push_duration", "s", 1e-4, 10, "how long the push lasts (force = impulse / duration)", R(perturb.push_duration));
+  real("perturb.push_dir_deg", "deg", -360, 360, "push direction, world frame: 0 = +x (forward), 90 = +y (left)", R(perturb.push_dir_deg));
+  real("perturb.motor_noise", "", 0, 1, "Gaussian noise on each target, std as a fraction of the axis range, per control step", R(perturb.motor_noise));
+  real("perturb.sensor_noise", "", 0, 10, "Gaussian noise on each input, std in input units, per control step", R(perturb.sensor_noise));
+  {
+    Key k{{"perturb.seed", "int", "", "seed of the noise streams", "", true},
+          [](Config& c) { return Key::Ref{&c.perturb.seed}; }, 0, 9.2e18, {}};
+    k.info.range = "[0, 2^63)";
+    keys.push_back(k);
+  }
+  real("perturb.torso_mass_scale", "", 0.1, 10, "the torso's mass x this", R(perturb.torso_mass_scale));
+  real("perturb.motor_delay_s", "s", 0, 1, "targets reach the servos this late (whole control periods)", R(perturb.motor_delay_s));
+  real("perturb.start_yaw_deg", "deg", -180, 180, "the robot's heading at the start (+ turns left)", R(perturb.start_yaw_deg));
+  real("perturb.start_speed", "m/s", 0, 10, "every body's velocity at the start (a push at t = 0)", R(perturb.start_speed));
+  real("perturb.start_dir_deg", "deg", -360, 360, "direction of start_speed, world frame (0 = +x, 90 = +y)", R(perturb.start_dir_deg));
+  // randomize
+  integer("randomize.trials", "", 0, 64, "trials per genome under randomised conditions (0: the plain trial)", R(randomize.trials));
+  integer("randomize.start_generation", "", 1, 1000000, "first generation with randomised trials", R(randomize.start_generation));
+  choice("randomize.aggregate", {"mean", "min", "quantile"}, "how a genome's trials make its fitness", R(randomize.aggregate));
+  real("randomize.quantile", "", 0, 1, "for aggregate = quantile: the fraction q", R(randomize.quantile));
+  real("randomize.duration_min", "s", 0.01, 3600, "shortest horizon of a randomised trial", R(randomize.duration_min));
+  real("randomize.duration_max", "s", 0.01, 3600, "longest horizon of a randomised trial", R(randomize.duration_max));
+  real("randomize.friction_min", "", 0.01, 100, "smallest factor on robot.friction", R(randomize.friction_min));
+  real("randomize.friction_max", "", 0.01, 100, "largest factor on robot.friction", R(randomize.friction_max));
+  real("randomize.slope_deg", "deg", 0, 20, "world.slope_deg drawn in [-this, this]", R(randomize.slope_deg));
+  real("randomize.push_impulse", "N s", 0, 1000, "one push per trial, impulse in [0, this]", R(randomize.push_impulse));
+  real("randomize.motor_noise", "", 0, 1, "perturb.motor_noise drawn in [0, this]", R(randomize.motor_noise));
+  real("randomize.sensor_noise", "", 0, 10, "perturb.sensor_noise drawn in [0, this]", R(randomize.sensor_noise));
+  real("randomize.torso_mass", "", 0, 0.9, "perturb.torso_mass_scale drawn in [1 - this, 1 + this]", R(randomize.torso_mass));
+  real("randomize.start_yaw_deg", "deg", 0, 180, "perturb.start_yaw_deg drawn in [-this, this]", R(randomize.start_yaw_deg));
+  real("randomize.start_speed", "m/s", 0, 10, "perturb.start_speed drawn in [0, this], any direction", R(randomize.start_speed));
+  integer("randomize.validation_trials", "", 1, 256, "conditions of the validation set that judges the champion", R(randomize.validation_trials));
+  {
+    Key k{{"randomize.validation_seed", "int", "", "seed of the validation set's draws", "", true},
+          [](Config& c) { return Key::Ref{&c.randomize.validation_seed}; }, 0, 9.2e18, {}};
+    k.info.range = "[0, 2^63)";
+    keys.push_back(k);
+  }
+  integer("randomize.validate_top", "", 1, 1000, "best genomes of each generation judged on the validation set", R(randomize.validate_top));
   // ga
   integer("ga.population", "genomes", 2, 100000, "population size (Table 2: 100)", R(ga.population));
   integer("ga.generations", "", 1, 1000000, "generation limit (Table 2: up to 200)", R(ga.generations));
@@ -267,7 +311,8 @@ std::string value_text(const Key& k, Config& cfg) {
 // before the key existed keep their fingerprint.
 bool added_off_by_default(const std::string& key) {
   return key == "fitness.hold_s" || key == "controller.posture_kp" || key == "controller.posture_kd" ||
-         key == "controller.step_kv";
+         key == "controller.step_kv" || key.rfind("world.", 0) == 0 || key.rfind("perturb.", 0) == 0 ||
+         key.rfind("randomize.", 0) == 0;
 }
 
 std::string emit(const Config& cfg_in, bool model_only) {
@@ -312,7 +357,7 @@ Config parse_config(const std::string& text, const std::string& origin, const Co
   for (auto&& [sec, node] : tbl) {
     auto* t = node.as_table();
     if (!t) throw ConfigError(origin + ": top-level key '" + std::string(sec.str()) +
-                              "' is not a section; sections are robot, controller, trial, fitness, ga, run");
+                              "' is not a section; sections are robot, controller, trial, fitness, world, perturb, randomize, ga, run");
     for (auto&& [name, value] : *t) {
       std::string full = std::string(sec.str()) + "." + std::string(name.str());
       const Key* k = find_key(full);
@@ -381,6 +426,23 @@ void validate(const Config& c) {
   if (std::fabs(hold_ratio - std::round(hold_ratio)) > 1e-9)
     fail("fitness.hold_s", fmt_double(c.fitness.hold_s) + " s must be a whole multiple of trial.control_dt = " +
                                fmt_double(c.trial.control_dt) + " s");
+  const double delay_ratio = c.perturb.motor_delay_s / c.trial.control_dt;
+  if (std::fabs(delay_ratio - std::round(delay_ratio)) > 1e-9)
+    fail("perturb.motor_delay_s", fmt_double(c.perturb.motor_delay_s) + " s must be a whole multiple of trial.control_dt = " +
+                                      fmt_double(c.trial.control_dt) + " s");
+  if (c.perturb.push_impulse > 0 && c.perturb.push_duration < c.trial.dt)
+    fail("perturb.push_duration", fmt_double(c.perturb.push_duration) + " s is shorter than one step (trial.dt = " +
+                                      fmt_double(c.trial.dt) + " s)");
+  const RandomizeConfig& rz = c.randomize;
+  if (rz.duration_min > rz.duration_max)
+    fail("randomize.duration_min", fmt_double(rz.duration_min) + " s is above randomize.duration_max = " + fmt_double(rz.duration_max) + " s");
+  if (rz.friction_min > rz.friction_max)
+    fail("randomize.friction_min", fmt_double(rz.friction_min) + " is above randomize.friction_max = " + fmt_double(rz.friction_max));
+  if (rz.trials > 0 && c.fitness.robust_trials > 1)
+    fail("fitness.robust_trials", std::to_string(c.fitness.robust_trials) +
+                                      " cannot be combined with randomize.trials > 0 (randomize.push_impulse and start_speed replace the pushed trials); set one of them");
+  if (rz.trials > 0 && rz.push_impulse > 0 && rz.duration_min < 2.0)
+    fail("randomize.duration_min", fmt_double(rz.duration_min) + " s leaves no time for a push (at least 2 s when randomize.push_impulse > 0)");
   if (c.trial.duration < c.trial.dt)
     fail("trial.duration", fmt_double(c.trial.duration) + " s is shorter than one step (trial.dt)");
   if (c.robot.leg_radius * 2 >= std::min(c.robot.thigh_length, c.robot.shank_length))

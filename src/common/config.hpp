@@ -120,6 +120,58 @@ struct FitnessConfig {
                                     // in the hold too (0 = the paper's trial only)
 };
 
+// The terrain of a trial (a trial condition: genomes are not bound to it).
+struct WorldConfig {
+  double slope_deg = 0.0;           // deg: the ground inclined about the lateral axis, + uphill
+                                    // along +x (the walking direction); 0 = the flat plane
+};
+
+// Disturbances during a trial (trial conditions; all off by default). docs/MODEL.md,
+// "Perturbations", gives the exact definitions.
+struct PerturbConfig {
+  double push_impulse = 0.0;        // N s: a horizontal push on the torso's centre of mass (0 = none)
+  double push_time = 5.0;           // s: when the push starts
+  double push_duration = 0.2;       // s: how long it lasts (force = impulse / duration)
+  double push_dir_deg = 0.0;        // deg, world frame: 0 = +x (forward), 90 = +y (left)
+  double motor_noise = 0.0;         // Gaussian noise on each commanded target, standard deviation
+                                    // as a fraction of the axis's range, drawn per control step
+  double sensor_noise = 0.0;        // Gaussian noise on each input, standard deviation in input
+                                    // units, drawn per control step
+  std::uint64_t seed = 0;           // seed of the noise streams
+  double torso_mass_scale = 1.0;    // the torso's mass x this (a load, or a lighter build)
+  double motor_delay_s = 0.0;       // s (whole control periods): targets reach the servos this late
+  double start_yaw_deg = 0.0;       // deg: the robot's heading at the start (+ turns left)
+  double start_speed = 0.0;         // m/s: every body's velocity at the start (a push at t = 0)
+  double start_dir_deg = 0.0;       // deg: direction of start_speed, world frame (0 = +x, 90 = +y)
+};
+
+// Robust evaluation (docs/MODEL.md, "Randomised trials"): each genome runs `trials` trials
+// under conditions drawn from these ranges, the same draws for every genome of a generation
+// (from ga.seed, the generation and the trial index); its fitness is their aggregate. The
+// champion is judged on a fixed validation set (validation_trials conditions from
+// validation_seed, the first one the plain trial). 0 trials: the plain trial, as before.
+struct RandomizeConfig {
+  int trials = 0;                   // trials per genome under randomised conditions (0 = off)
+  int start_generation = 1;         // first generation with randomised trials (before: plain)
+  std::string aggregate = "mean";   // "mean", "min" or "quantile" of the trials' fitness
+  double quantile = 0.25;           // "quantile": the q-th of the sorted fitness (lower neighbour)
+  double duration_min = 10.0;       // s: each trial's horizon uniform in [min, max], never
+  double duration_max = 10.0;       //    shown to the controller; fitness per trial.duration s
+  double friction_min = 1.0;        // robot.friction x a factor uniform in [min, max]
+  double friction_max = 1.0;
+  double slope_deg = 0.0;           // deg: world.slope_deg uniform in [-slope, slope]
+  double push_impulse = 0.0;        // N s: one push per trial, impulse uniform in [0, this], at a
+                                    // uniform time in [1 s, horizon - 1 s], uniform direction
+  double motor_noise = 0.0;         // perturb.motor_noise uniform in [0, this]
+  double sensor_noise = 0.0;        // perturb.sensor_noise uniform in [0, this]
+  double torso_mass = 0.0;          // perturb.torso_mass_scale uniform in [1 - this, 1 + this]
+  double start_yaw_deg = 0.0;       // deg: perturb.start_yaw_deg uniform in [-this, this]
+  double start_speed = 0.0;         // m/s: perturb.start_speed uniform in [0, this], any direction
+  int validation_trials = 8;        // conditions of the validation set (the first: plain)
+  std::uint64_t validation_seed = 1000003;  // seed of the validation set's draws
+  int validate_top = 3;             // best genomes of each generation judged on the validation set
+};
+
 struct GaConfig {
   int population = 100;             // genomes per generation
   int generations = 200;            // generation limit
@@ -142,6 +194,9 @@ struct Config {
   ControllerConfig controller;
   TrialConfig trial;
   FitnessConfig fitness;
+  WorldConfig world;
+  PerturbConfig perturb;
+  RandomizeConfig randomize;
   GaConfig ga;
   RunConfig run;
 };

@@ -32,7 +32,9 @@ RobotSpec make_robot_spec(const Config& cfg) {
     return std::array<double, 3>{radius, joint_to_joint - 2 * radius, 0};
   };
 
-  s.torso = body("torso", Shape::Box, {r.torso_depth, r.torso_width, r.torso_height}, {0, 0, z_torso}, r.torso_mass);
+  // perturb.torso_mass_scale is a trial condition that changes only this mass.
+  const double torso_mass = cfg.perturb.torso_mass_scale == 1.0 ? r.torso_mass : r.torso_mass * cfg.perturb.torso_mass_scale;
+  s.torso = body("torso", Shape::Box, {r.torso_depth, r.torso_width, r.torso_height}, {0, 0, z_torso}, torso_mass);
   s.head = body("head", Shape::Sphere, {r.head_radius, 0, 0}, {0, 0, z_hip + r.torso_height + r.head_radius},
                 r.head_mass);
   int arm[2][2], leg[2][3];

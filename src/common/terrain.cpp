@@ -3,15 +3,41 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace gaitevo {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+}
 
 WorldSpec make_world_spec(const Config& cfg) {
   WorldSpec w;
   w.surfaces[0] = Surface{cfg.robot.friction, cfg.robot.contact_erp, cfg.robot.contact_cfm};
-  StaticGeom ground;  // the plane z = 0
+  StaticGeom ground;  // the plane z = 0, or the incline through the origin
+  if (cfg.world.slope_deg != 0.0) {
+    const double a = cfg.world.slope_deg * kDeg;
+    ground.normal = {-std::sin(a), 0.0, std::cos(a)};
+  }
   w.geoms.push_back(ground);
   return w;
+}
+
+StartPose stand_on_terrain(const RobotSpec& spec, const WorldConfig& wc, StartPose pose) {
+  if (wc.slope_deg == 0.0) return pose;
+  const double a = wc.slope_deg * kDeg;
+  pose.foot_pitch_rad = a;
+  // The middle of a foot's sole, relative to its ankle, after turning it toes-up by a about
+  // the lateral axis; then the lift that puts that point on the plane -sin(a) x + cos(a) z = 0.
+  const BodySpec& foot = spec.bodies[std::size_t(spec.left_foot)];
+  const JointSpec* ankle = nullptr;
+  for (const JointSpec& j : spec.joints)
+    if (j.child == spec.left_foot) ankle = &j;
+  const double ox = foot.pos[0] - ankle->anchor[0], oz = foot.pos[2] - foot.size[2] / 2 - ankle->anchor[2];
+  const double x = ankle->anchor[0] + ox * std::cos(a) - oz * std::sin(a);
+  const double z = ankle->anchor[2] + ox * std::sin(a) + oz * std::cos(a);
+  pose.lift_m = x * std::tan(a) - z;
+  return pose;
 }
 
 double ground_height(const WorldSpec& scene, double x, double y) {

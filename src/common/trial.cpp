@@ -7,6 +7,7 @@
 #include "controller.hpp"
 #include "fitness.hpp"
 #include "metrics.hpp"
+#include "perturb.hpp"
 #include "recorder.hpp"
 #include "terrain.hpp"
 #include "world.hpp"
@@ -68,7 +69,8 @@ struct TrialRun {
   TrialRun(const RobotSpec& sp, const Config& c, const TrialOptions& options)
       : spec(sp), cfg(c), scene(make_world_spec(c)), clock(c) {
     ode_prepare_trial();
-    world = make_ode_world(spec, scene, cfg, StartPose{0.0, options.push_velocity});
+    const StartPose start = stand_on_terrain(spec, c.world, perturbed_start(c.perturb, options.push_velocity));
+    world = make_ode_world(spec, scene, cfg, start);
     world->observe(state);
   }
 
@@ -124,10 +126,11 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
   TrialMetrics metrics(spec, run.scene, cfg, s);
   std::optional<TrialRecorder> recorder;
   if (rec) recorder.emplace(*rec, spec, run.scene);
+  Perturber perturb(cfg, spec);
   const std::size_t n_axes = spec.axes.size();
   Eigen::VectorXd inputs(Eigen::Index(spec.sensors.size()));
-  std::vector<double> target(n_axes), speed(n_axes, 0.0);
-  for (std::size_t i = 0; i < n_axes; ++i) target[i] = spec.axes[i].rest_rad;
+  std::vector<double> target(n_axes), applied(n_axes), speed(n_axes, 0.0);
+  for (std::size_t i = 0; i < n_axes; ++i) applied[i] = target[i] = spec.axes[i].rest_rad;
   controller.reset();
   std::uint64_t hash = kFnvOffset;
   long step = 0;
@@ -135,15 +138,18 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
     // 1 - Contacts of this step, computed fresh: nothing carries over from a previous trial.
     run.world->collide(s.touch);
     metrics.contact(s.touch);
-    // 2 - Sensors and controller, at the control rate.
+    // 2 - Sensors and controller at the control rate, through the perturbations.
     if (run.clock.control(step)) {
       read_sensors(spec.sensors, s, inputs);
+      perturb.sense(inputs);
       controller.act({s, inputs}, target);
+      perturb.command(target, applied);
     }
-    // 3 - Servos, then physics.
-    servo(spec, cfg.robot, s, target, speed);
+    // 3 - Servos and pushes, then physics.
+    servo(spec, cfg.robot, s, applied, speed);
     if (recorder) recorder->command(speed);
     run.world->actuate(speed);
+    perturb.push(*run.world, step);
     run.advance(step, pose_hash, hash);
     // 4 - Bookkeeping at the end of each control period: divergence, fall, gait, recording.
     if (run.clock.period_end(step) && !end_of_period(run, step, metrics, recorder ? &*recorder : nullptr, controller)) {
@@ -168,8 +174,8 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
   return run_trial(spec, *controller, cfg, rec, options, pose_hash);
 }
 
-TrialResult evaluate(const RobotSpec& spec, std::span<const double> genes, const Config& cfg,
-                     TrialRecording* recording) {
+TrialResult evaluate_plain(const RobotSpec& spec, std::span<const double> genes, const Config& cfg,
+                           TrialRecording* recording) {
   TrialResult r = run_trial(spec, genes, cfg, recording);
   const double p = cfg.fitness.robust_push;
   const std::array<std::array<double, 3>, 8> pushes{{{0, p, 0}, {0, -p, 0}, {p, 0, 0}, {-p, 0, 0},
@@ -184,7 +190,7 @@ TrialResult evaluate(const RobotSpec& spec, std::span<const double> genes, const
 
 TrialResult evaluate_genes(const Config& cfg, std::span<const double> genes) {
   const RobotSpec spec = make_robot_spec(cfg);
-  return evaluate(spec, genes, cfg);
+  return evaluate_plain(spec, genes, cfg);
 }
 
 }  // namespace gaitevo

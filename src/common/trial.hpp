@@ -51,14 +51,20 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
                       TrialRecording* recording = nullptr, const TrialOptions& options = {},
                       std::uint64_t* pose_hash = nullptr);
 
-// One evaluation as the GA sees it: the plain trial (recorded when asked), then
+// The configuration's plain evaluation: the trial (recorded when asked), then
 // fitness.robust_trials - 1 pushed trials (every body starts at robust_push m/s: left,
 // right, forward, back, ...). The result is the plain trial's, with the smallest fitness of
 // all. With robust_trials = 1 it is run_trial.
+TrialResult evaluate_plain(const RobotSpec& spec, std::span<const double> genes, const Config& cfg,
+                           TrialRecording* recording = nullptr);
+
+// How a genome is judged, as its genome file records it: the plain evaluation, or with
+// randomize.trials > 0 the validation set (conditions.hpp; its first, plain trial is the one
+// recorded and whose metrics the result carries, with the set's aggregate fitness).
 TrialResult evaluate(const RobotSpec& spec, std::span<const double> genes, const Config& cfg,
                      TrialRecording* recording = nullptr);
 
-// The convenience form for evaluators: builds the spec from cfg.
+// The plain evaluation for evaluators: builds the spec from cfg.
 TrialResult evaluate_genes(const Config& cfg, std::span<const double> genes);
 
 }  // namespace gaitevo

@@ -18,6 +18,8 @@ namespace gaitevo {
 struct StartPose {
   double yaw_rad = 0.0;                    // about vertical, through the origin
   std::array<double, 3> velocity{0, 0, 0};  // m/s given to every body (a push at t = 0)
+  double foot_pitch_rad = 0.0;             // each foot turned about its ankle (+ toes up)
+  double lift_m = 0.0;                     // every body raised by this (feet on the terrain)
 };
 
 class World {

@@ -63,6 +63,7 @@ class OdeWorld final : public World {
     build_scene();
     build_bodies(start.yaw_rad);
     build_joints(start.yaw_rad);
+    place(start);
     set_limits();
     for (dBodyID b : bodies_) dBodySetLinearVel(b, start.velocity[0], start.velocity[1], start.velocity[2]);
   }
@@ -108,6 +109,7 @@ class OdeWorld final : public World {
   void build_scene();
   void build_bodies(double yaw);
   void build_joints(double yaw);
+  void place(const StartPose& start);
   void set_limits();
   void apply_damping();
   void set_param(const AxisSpec& a, int param, double value) {
@@ -228,6 +230,32 @@ void OdeWorld::build_joints(double yaw) {
       }
     }
   }
+}
+
+// After the joints hold their reference pose: feet turned about their ankles, all raised.
+void OdeWorld::place(const StartPose& start) {
+  if (start.foot_pitch_rad != 0.0) {
+    for (const JointSpec& js : spec_.joints) {
+      if (js.child != spec_.left_foot && js.child != spec_.right_foot) continue;
+      // Toes up is a rotation by -pitch about the lateral (+y) axis, through the ankle.
+      const Vec3 axis = yawed({0, 1, 0}, start.yaw_rad), anchor = yawed(js.anchor, start.yaw_rad);
+      dMatrix3 turn, R;
+      dRFromAxisAndAngle(turn, axis[0], axis[1], axis[2], -start.foot_pitch_rad);
+      dBodyID foot = bodies_[std::size_t(js.child)];
+      dMultiply0_333(R, turn, dBodyGetRotation(foot));
+      const dReal* p = dBodyGetPosition(foot);
+      const dVector3 rel = {p[0] - anchor[0], p[1] - anchor[1], p[2] - anchor[2], 0};
+      dVector3 moved;
+      dMultiply0_331(moved, turn, rel);
+      dBodySetRotation(foot, R);
+      dBodySetPosition(foot, anchor[0] + moved[0], anchor[1] + moved[1], anchor[2] + moved[2]);
+    }
+  }
+  if (start.lift_m != 0.0)
+    for (dBodyID b : bodies_) {
+      const dReal* p = dBodyGetPosition(b);
+      dBodySetPosition(b, p[0], p[1], p[2] + start.lift_m);
+    }
 }
 
 // Stops and force limits, in ODE's sign: ode angle = sign x anatomical angle.

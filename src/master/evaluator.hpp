@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "conditions.hpp"
 #include "config.hpp"
 #include "genome.hpp"
 #include "trial.hpp"
@@ -18,11 +19,19 @@ struct EvaluationInterrupted : std::runtime_error {
   EvaluationInterrupted() : std::runtime_error("evaluation interrupted by a stop request") {}
 };
 
+// One trial of a batch: genome `genome` (an index into the batch's genomes) under `spec`.
+struct Task {
+  int genome = 0;
+  TaskSpec spec;
+};
+
 class Evaluator {
  public:
   virtual ~Evaluator() = default;
-  // results[i] is the trial of genomes[i], whatever order the trials ran in.
-  virtual std::vector<TrialResult> evaluate(const std::vector<Genes>& genomes) = 0;
+  // results[i] is the trial of tasks[i] (run_task of its genome), whatever order they ran in.
+  virtual std::vector<TrialResult> run(const std::vector<Genes>& genomes, const std::vector<Task>& tasks) = 0;
+  // The plain evaluation of every genome: results[i] belongs to genomes[i].
+  std::vector<TrialResult> evaluate(const std::vector<Genes>& genomes);
   // Trials each rank ran during the last evaluate() (rank 0 first); for timing.csv.
   virtual std::vector<long> last_counts() const { return {}; }
   // Ranks (processes) that evaluate.
@@ -36,15 +45,14 @@ using StopPredicate = std::function<bool()>;
 // so a process never runs two trials at once). Checks `stop` before each trial.
 class InProcessEvaluator : public Evaluator {
  public:
-  using Trial = std::function<TrialResult(const Config&, std::span<const double>)>;
-  explicit InProcessEvaluator(Config cfg, StopPredicate stop = {}, Trial trial = {});
-  std::vector<TrialResult> evaluate(const std::vector<Genes>& genomes) override;
+  explicit InProcessEvaluator(Config cfg, StopPredicate stop = {}, TaskFunction trial = {});
+  std::vector<TrialResult> run(const std::vector<Genes>& genomes, const std::vector<Task>& tasks) override;
   std::vector<long> last_counts() const override { return {last_count_}; }
 
  private:
   Config cfg_;
   StopPredicate stop_;
-  Trial trial_;
+  TaskFunction trial_;
   long last_count_ = 0;
 };
 

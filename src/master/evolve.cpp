@@ -236,9 +236,9 @@ void EvolveRun::write_generation(const GaState& st, double wall_s, const std::ve
   const fs::path d(dir_);
   // Hall of fame, champion and statistics first, the checkpoint last: a checkpoint of
   // generation g implies every file of generation g is on disk.
+  const TrialResult& best = st.best_judged ? *st.best_judged : st.results[static_cast<std::size_t>(s.best_index)];
   write_genome_file((d / "best" / best_file_name(s.generation)).string(),
-                    genome_file(st.population[static_cast<std::size_t>(s.best_index)],
-                                st.results[static_cast<std::size_t>(s.best_index)], s.generation));
+                    genome_file(st.population[static_cast<std::size_t>(s.best_index)], best, s.generation));
   write_genome_file((d / "champion.genome").string(),
                     genome_file(st.champion.genes, st.champion.result, st.champion.generation));
   write_file_atomic((d / "stats.csv").string(), stats_csv(st.history));
@@ -258,8 +258,8 @@ void EvolveRun::write_generation(const GaState& st, double wall_s, const std::ve
 int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
   if (nothing_to_do_) return kExitOk;
   prepare_files();
-  GeneticAlgorithm ga = start_ ? GeneticAlgorithm(cfg_.ga, gene_count_, *start_)
-                               : GeneticAlgorithm(cfg_.ga, gene_count_);
+  GeneticAlgorithm ga = start_ ? GeneticAlgorithm(cfg_.ga, gene_count_, *start_, cfg_.randomize)
+                               : GeneticAlgorithm(cfg_.ga, gene_count_, cfg_.randomize);
   start_.reset();
   const int limit = cfg_.ga.generations;
   const int first = ga.generation();

@@ -227,18 +227,46 @@ GenerationStats population_stats(const std::vector<TrialResult>& results) {
   return s;
 }
 
-GeneticAlgorithm::GeneticAlgorithm(const GaConfig& ga, int gene_count)
-    : ga_(ga), gene_count_(gene_count) {
+GeneticAlgorithm::GeneticAlgorithm(const GaConfig& ga, int gene_count, const RandomizeConfig& randomize)
+    : ga_(ga), rz_(randomize), gene_count_(gene_count) {
   Engine e(ga.seed);
   state_.engine = engine_state(e);
 }
 
-GeneticAlgorithm::GeneticAlgorithm(const GaConfig& ga, int gene_count, GaState state)
-    : ga_(ga), gene_count_(gene_count), state_(std::move(state)) {
+GeneticAlgorithm::GeneticAlgorithm(const GaConfig& ga, int gene_count, GaState state,
+                                   const RandomizeConfig& randomize)
+    : ga_(ga), rz_(randomize), gene_count_(gene_count), state_(std::move(state)) {
   if (state_.generation > 0 && static_cast<int>(state_.population.size()) != ga_.population) {
     throw DataError("saved population holds " + std::to_string(state_.population.size()) +
                     " genomes, the configuration asks for " + std::to_string(ga_.population));
   }
+}
+
+std::vector<TrialResult> GeneticAlgorithm::train(Evaluator& evaluator, const std::vector<Genes>& pop, int gen) const {
+  const int k = rz_.trials;
+  std::vector<Task> tasks;
+  for (int g = 0; g < static_cast<int>(pop.size()); ++g)
+    for (int t = 0; t < k; ++t) tasks.push_back({g, {TrialKind::Training, gen, t}});
+  const std::vector<TrialResult> trials = evaluator.run(pop, tasks);
+  if (trials.size() != tasks.size()) throw std::logic_error("evaluator returned a wrong result count");
+  std::vector<TrialResult> out;
+  for (std::size_t g = 0; g < pop.size(); ++g)
+    out.push_back(aggregate_result(std::span(trials).subspan(g * std::size_t(k), std::size_t(k)), rz_));
+  return out;
+}
+
+std::vector<TrialResult> GeneticAlgorithm::judge(Evaluator& evaluator, const std::vector<Genes>& pop,
+                                                 const std::vector<int>& candidates) const {
+  const int v = rz_.validation_trials;
+  std::vector<Task> tasks;
+  for (int c : candidates)
+    for (int t = 0; t < v; ++t) tasks.push_back({c, {TrialKind::Validation, 0, t}});
+  const std::vector<TrialResult> trials = evaluator.run(pop, tasks);
+  if (trials.size() != tasks.size()) throw std::logic_error("evaluator returned a wrong result count");
+  std::vector<TrialResult> out;
+  for (std::size_t c = 0; c < candidates.size(); ++c)
+    out.push_back(aggregate_result(std::span(trials).subspan(c * std::size_t(v), std::size_t(v)), rz_));
+  return out;
 }
 
 const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
@@ -258,23 +286,47 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
     // Elites keep their results: trials are deterministic.
     for (int p : off.elite_parent) results.push_back(state_.results[p]);
   }
-  // Evaluation of every genome but the elites.
-  const std::vector<Genes> todo(pop.begin() + first_new, pop.end());
-  std::vector<TrialResult> fresh = evaluator.evaluate(todo);
-  if (fresh.size() != todo.size()) throw std::logic_error("evaluator returned a wrong result count");
-  results.insert(results.end(), fresh.begin(), fresh.end());
+  // Evaluation: every genome on this generation's draws, or every genome but the elites.
+  const int gen = state_.generation + 1;
+  int evaluations = 0;
+  if (randomised_generation(rz_, gen)) {
+    results = train(evaluator, pop, gen);
+    evaluations = static_cast<int>(pop.size()) * rz_.trials;
+  } else {
+    const std::vector<Genes> todo(pop.begin() + first_new, pop.end());
+    std::vector<TrialResult> fresh = evaluator.evaluate(todo);
+    if (fresh.size() != todo.size()) throw std::logic_error("evaluator returned a wrong result count");
+    results.insert(results.end(), fresh.begin(), fresh.end());
+    evaluations = static_cast<int>(todo.size());
+  }
 
   GenerationStats s = population_stats(results);
-  s.generation = state_.generation + 1;
-  s.evaluations = static_cast<int>(todo.size());
-  s.evaluations_total = state_.evaluations_total + s.evaluations;
+  s.generation = gen;
+  // The champion: the best so far by its result, or in randomised runs by the validation set
+  // (the generation's best few by training fitness are judged on it).
   Champion champion = state_.champion;
-  if (champion.generation == 0 || results[s.best_index].fitness > champion.result.fitness) {
-    champion.genes = pop[s.best_index];
-    champion.result = results[s.best_index];
-    champion.generation = s.generation;
-    champion.index = s.best_index;
+  std::optional<TrialResult> best_judged;
+  std::vector<int> candidates{s.best_index};
+  std::vector<TrialResult> judged{results[s.best_index]};
+  if (rz_.trials > 0) {
+    std::vector<double> fitness(results.size());
+    for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = results[i].fitness;
+    const std::vector<int> order = rank_order(fitness);
+    candidates.assign(order.begin(), order.begin() + std::min<std::size_t>(order.size(), std::size_t(rz_.validate_top)));
+    judged = judge(evaluator, pop, candidates);
+    evaluations += static_cast<int>(candidates.size()) * rz_.validation_trials;
+    best_judged = judged.front();
   }
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    if (champion.generation == 0 || judged[c].fitness > champion.result.fitness) {
+      champion.genes = pop[std::size_t(candidates[c])];
+      champion.result = judged[c];
+      champion.generation = s.generation;
+      champion.index = candidates[c];
+    }
+  }
+  s.evaluations = evaluations;
+  s.evaluations_total = state_.evaluations_total + s.evaluations;
   s.champion_fitness = champion.result.fitness;
   s.champion_generation = champion.generation;
 
@@ -285,6 +337,7 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
   state_.engine = engine_state(engine);
   state_.champion = std::move(champion);
   state_.evaluations_total = s.evaluations_total;
+  state_.best_judged = std::move(best_judged);
   state_.history.push_back(std::move(s));
   return state_.history.back();
 }

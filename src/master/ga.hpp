@@ -4,6 +4,7 @@
 // Every random draw comes from one boost::random::mt19937_64 owned by the GA state, through
 // Boost.Random distributions (their output is fixed by the library, unlike std::'s).
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -75,7 +76,8 @@ struct GenerationStats {
   double std_fitness = 0.0;      // population standard deviation (divides by N)
   double best_distance_m = 0.0;  // of the best genome
   double best_speed_mps = 0.0;   // of the best genome
-  int evaluations = 0;           // trials run for this generation (elites are not re-run)
+  int evaluations = 0;           // trials run for this generation (elites are not re-run, but
+                                 // in randomised generations; validation trials included)
   double fell_fraction = 0.0;    // share of the population that fell
   int diverged = 0;              // genomes whose trial diverged
   long long evaluations_total = 0;  // trials run so far in the whole run
@@ -103,17 +105,23 @@ struct GaState {
   std::vector<GenerationStats> history;  // one entry per generation, 1..generation
   Champion champion;
   long long evaluations_total = 0;
+  // Not checkpointed: how the last generation's best genome was judged, when that differs
+  // from its result (randomised runs: its validation result). For its hall-of-fame file.
+  std::optional<TrialResult> best_judged;
 };
 
 class GeneticAlgorithm {
  public:
-  // A fresh run: engine seeded with cfg.ga.seed, no generation evaluated.
-  GeneticAlgorithm(const GaConfig& ga, int gene_count);
+  // A fresh run: engine seeded with cfg.ga.seed, no generation evaluated. With
+  // randomize.trials > 0 every genome runs that many randomised trials (conditions.hpp) and
+  // the champion is judged on the validation set.
+  GeneticAlgorithm(const GaConfig& ga, int gene_count, const RandomizeConfig& randomize = {});
   // Continues from a saved state.
-  GeneticAlgorithm(const GaConfig& ga, int gene_count, GaState state);
+  GeneticAlgorithm(const GaConfig& ga, int gene_count, GaState state, const RandomizeConfig& randomize = {});
 
   // Breeds the next generation (the random initial one first), has the evaluator run every
-  // genome but the elites, and updates statistics and champion. When the evaluator throws
+  // genome but the elites (in randomised generations every genome, elites included, on the
+  // generation's draws), and updates statistics and champion. When the evaluator throws
   // (EvaluationInterrupted included) the state is left as it was.
   const GenerationStats& step(Evaluator& evaluator);
 
@@ -121,7 +129,14 @@ class GeneticAlgorithm {
   int generation() const { return state_.generation; }
 
  private:
+  // Every genome's training trials of generation `gen`, aggregated per genome.
+  std::vector<TrialResult> train(Evaluator& evaluator, const std::vector<Genes>& pop, int gen) const;
+  // The validation-set result of each candidate genome.
+  std::vector<TrialResult> judge(Evaluator& evaluator, const std::vector<Genes>& pop,
+                                 const std::vector<int>& candidates) const;
+
   GaConfig ga_;
+  RandomizeConfig rz_;
   int gene_count_;
   GaState state_;
 };

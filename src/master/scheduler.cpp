@@ -20,7 +20,7 @@ using mpi::Tag;
 MpiEvaluator::MpiEvaluator(MPI_Comm comm, const Config& cfg, StopPredicate stop,
                            TrialFunction local_trial)
     : comm_(comm), cfg_(cfg), stop_(std::move(stop)), trial_(std::move(local_trial)) {
-  if (!trial_) trial_ = TrialFunction(&evaluate_genes);
+  if (!trial_) trial_ = TrialFunction(&run_task);
   MPI_Comm_size(comm_, &size_);
   counts_.assign(static_cast<std::size_t>(size_), 0);
   std::string text = to_toml(cfg_);
@@ -60,7 +60,8 @@ void MpiEvaluator::local_loop() {
         const int i = next_.fetch_add(1);
         if (i >= batch_size_) break;
         const auto t0 = std::chrono::steady_clock::now();
-        (*results_)[static_cast<std::size_t>(i)] = trial_(cfg_, (*genomes_)[static_cast<std::size_t>(i)]);
+        const Task& task = (*tasks_)[static_cast<std::size_t>(i)];
+        (*results_)[static_cast<std::size_t>(i)] = trial_(cfg_, task.spec, (*genomes_)[static_cast<std::size_t>(task.genome)]);
         local_trial_ns_.fetch_add(std::chrono::duration_cast<std::chrono::nanoseconds>(
                                       std::chrono::steady_clock::now() - t0).count());
         local_trials_.fetch_add(1);
@@ -75,8 +76,8 @@ void MpiEvaluator::local_loop() {
   }
 }
 
-std::vector<TrialResult> MpiEvaluator::evaluate(const std::vector<Genes>& genomes) {
-  const int n = static_cast<int>(genomes.size());
+std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, const std::vector<Task>& tasks) {
+  const int n = static_cast<int>(tasks.size());
   const int workers = size_ - 1;
   std::vector<TrialResult> results(static_cast<std::size_t>(n));
   std::vector<long> counts(static_cast<std::size_t>(size_), 0);
@@ -92,6 +93,7 @@ std::vector<TrialResult> MpiEvaluator::evaluate(const std::vector<Genes>& genome
   {
     std::lock_guard<std::mutex> lk(mutex_);
     genomes_ = &genomes;
+    tasks_ = &tasks;
     results_ = &results;
     batch_size_ = n;
     next_.store(0);
@@ -107,7 +109,8 @@ std::vector<TrialResult> MpiEvaluator::evaluate(const std::vector<Genes>& genome
   auto dispatch = [&](int w) {
     const int i = next_.fetch_add(1);
     if (i >= n) return false;
-    sends.push_back({MPI_REQUEST_NULL, mpi::genome_message(i, genomes[static_cast<std::size_t>(i)])});
+    const Task& task = tasks[static_cast<std::size_t>(i)];
+    sends.push_back({MPI_REQUEST_NULL, mpi::genome_message(i, task.spec, genomes[static_cast<std::size_t>(task.genome)])});
     PendingSend& s = sends.back();
     MPI_Isend(s.buffer.data(), static_cast<int>(s.buffer.size()), MPI_DOUBLE, w,
               static_cast<int>(Tag::Genome), comm_, &s.request);
@@ -178,6 +181,7 @@ std::vector<TrialResult> MpiEvaluator::evaluate(const std::vector<Genes>& genome
     std::lock_guard<std::mutex> lk(mutex_);
     counts[0] = local_count_;
     genomes_ = nullptr;
+    tasks_ = nullptr;
     results_ = nullptr;
   }
   if (local_error_) std::rethrow_exception(local_error_);

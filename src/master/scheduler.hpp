@@ -29,11 +29,11 @@ class MpiEvaluator : public Evaluator {
   MpiEvaluator(const MpiEvaluator&) = delete;
   MpiEvaluator& operator=(const MpiEvaluator&) = delete;
 
-  // Each worker is kept fed one genome ahead (two in flight) while enough genomes remain;
-  // the next genome goes to whoever is free first. Results are stored by genome index.
+  // Each worker is kept fed one task ahead (two in flight) while enough tasks remain; the
+  // next task goes to whoever is free first. Results are stored by task index.
   // On a stop request: dispatches nothing more, waits for the trials in flight, throws
   // EvaluationInterrupted.
-  std::vector<TrialResult> evaluate(const std::vector<Genes>& genomes) override;
+  std::vector<TrialResult> run(const std::vector<Genes>& genomes, const std::vector<Task>& tasks) override;
   std::vector<long> last_counts() const override { return counts_; }
   int ranks() const override { return size_; }
 
@@ -57,6 +57,7 @@ class MpiEvaluator : public Evaluator {
   std::atomic<bool> halt_{false};       // claim nothing more
   int batch_size_ = 0;
   const std::vector<Genes>* genomes_ = nullptr;
+  const std::vector<Task>* tasks_ = nullptr;
   std::vector<TrialResult>* results_ = nullptr;
   long local_count_ = 0;
   std::atomic<long long> local_trial_ns_{0};  // wall time of every local trial so far

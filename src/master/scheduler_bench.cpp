@@ -51,7 +51,7 @@ nlohmann::ordered_json bench_master(const Config& base, int generations, Evaluat
   Config cfg = base;
   cfg.trial.stop_on_fall = false;
   const ElmanTopology topo = topology_for(make_robot_spec(cfg));
-  GeneticAlgorithm ga(cfg.ga, topo.gene_count());
+  GeneticAlgorithm ga(cfg.ga, topo.gene_count(), cfg.randomize);
   // Checkpoints go to a scratch folder that is removed afterwards.
   char tmpl[] = "/tmp/gaitevo-bench-XXXXXX";
   const char* scratch = ::mkdtemp(tmpl);

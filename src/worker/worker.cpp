@@ -20,7 +20,7 @@ void ignore_forwarded_signals() {
 int run_worker(MPI_Comm comm, const TrialFunction& trial, double* wait_s) {
   using mpi::Tag;
   ignore_forwarded_signals();
-  const TrialFunction run = trial ? trial : TrialFunction(&evaluate_genes);
+  const TrialFunction run = trial ? trial : TrialFunction(&run_task);
   std::optional<Config> cfg;
   std::vector<double> genome;
   mpi::Backoff backoff;
@@ -54,9 +54,9 @@ int run_worker(MPI_Comm comm, const TrialFunction& trial, double* wait_s) {
         MPI_Recv(genome.data(), count, MPI_DOUBLE, mpi::kMasterRank, status.MPI_TAG, comm,
                  MPI_STATUS_IGNORE);
         if (!cfg) throw std::runtime_error("worker: genome received before any configuration");
-        if (count < 1) throw std::runtime_error("worker: empty genome message");
+        const TaskSpec task = mpi::task_of_message(genome);
         const int job = static_cast<int>(genome[0]);
-        const TrialResult r = run(*cfg, std::span<const double>(genome).subspan(1));
+        const TrialResult r = run(*cfg, task, std::span<const double>(genome).subspan(mpi::kGenomeHeaderSize));
         auto msg = mpi::result_message(job, r);
         MPI_Send(msg.data(), mpi::kResultMessageSize, MPI_DOUBLE, mpi::kMasterRank,
                  static_cast<int>(Tag::Result), comm);

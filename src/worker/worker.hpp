@@ -1,18 +1,20 @@
 #pragma once
-// The worker rank's loop: receive a configuration, then genomes; run each trial; send the
+// The worker rank's loop: receive a configuration, then tasks (a genome and its trial
+// condition); run each trial; send the
 // result back; leave on Tag::Stop. It knows nothing of the GA.
 #include <functional>
 #include <span>
 
 #include <mpi.h>
 
+#include "conditions.hpp"
 #include "config.hpp"
 #include "trial.hpp"
 
 namespace gaitevo {
 
-// What a rank does with one genome; evaluate_genes unless a test substitutes another.
-using TrialFunction = std::function<TrialResult(const Config&, std::span<const double>)>;
+// What a rank does with one task (conditions.hpp).
+using TrialFunction = TaskFunction;
 
 // Runs until the master sends Tag::Stop, then returns 0. SIGUSR1 and SIGUSR2 (which
 // OpenMPI's mpirun forwards to every rank) are ignored here: the master decides when the

@@ -32,9 +32,9 @@ class SumEvaluator : public test::PerGenomeEvaluator {
 class InterruptingEvaluator : public SumEvaluator {
  public:
   explicit InterruptingEvaluator(long limit) : limit_(limit) {}
-  std::vector<TrialResult> evaluate(const std::vector<Genes>& genomes) override {
-    if (calls + static_cast<long>(genomes.size()) > limit_) throw EvaluationInterrupted();
-    return SumEvaluator::evaluate(genomes);
+  std::vector<TrialResult> run(const std::vector<Genes>& genomes, const std::vector<Task>& tasks) override {
+    if (calls + static_cast<long>(tasks.size()) > limit_) throw EvaluationInterrupted();
+    return SumEvaluator::run(genomes, tasks);
   }
 
  private:
@@ -286,8 +286,8 @@ TEST(Ga, ChampionIsTheFirstToReachTheBestFitness) {
   // Constant fitness: the first genome of generation 1 stays champion.
   class Flat : public Evaluator {
    public:
-    std::vector<TrialResult> evaluate(const std::vector<Genes>& g) override {
-      std::vector<TrialResult> r(g.size());
+    std::vector<TrialResult> run(const std::vector<Genes>&, const std::vector<Task>& t) override {
+      std::vector<TrialResult> r(t.size());
       for (auto& x : r) x.fitness = 1.0;
       return r;
     }

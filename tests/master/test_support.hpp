@@ -12,18 +12,20 @@ namespace gaitevo::test {
 
 class PerGenomeEvaluator : public Evaluator {
  public:
-  std::vector<TrialResult> evaluate(const std::vector<Genes>& genomes) override {
+  std::vector<TrialResult> run(const std::vector<Genes>& genomes, const std::vector<Task>& tasks) override {
     std::vector<TrialResult> out;
-    out.reserve(genomes.size());
-    for (const Genes& g : genomes) {
-      out.push_back(score(g));
+    out.reserve(tasks.size());
+    for (const Task& t : tasks) {
+      out.push_back(score(genomes[std::size_t(t.genome)], t.spec));
       ++calls;
     }
     return out;
   }
-  long calls = 0;  // genomes scored so far
+  long calls = 0;  // tasks scored so far
 
  protected:
+  // The score of one genome; the task's condition is ignored unless a test overrides this.
+  virtual TrialResult score(const Genes& g, const TaskSpec&) const { return score(g); }
   virtual TrialResult score(const Genes& g) const = 0;
 };
 

@@ -10,12 +10,18 @@
 namespace gaitevo {
 namespace {
 
-TEST(Protocol, GenomeMessageCarriesIndexThenGenes) {
+TEST(Protocol, GenomeMessageCarriesIndexTaskThenGenes) {
   const std::vector<double> genes{0.0, 0.25, 1.0, 0.123456789012345678};
-  const std::vector<double> msg = mpi::genome_message(97, genes);
-  ASSERT_EQ(msg.size(), genes.size() + 1);
+  const TaskSpec task{TrialKind::Training, 12, 3};
+  const std::vector<double> msg = mpi::genome_message(97, task, genes);
+  ASSERT_EQ(msg.size(), genes.size() + mpi::kGenomeHeaderSize);
   EXPECT_EQ(msg[0], 97.0);
-  EXPECT_EQ(std::vector<double>(msg.begin() + 1, msg.end()), genes);
+  const TaskSpec back = mpi::task_of_message(msg);
+  EXPECT_EQ(back.kind, TrialKind::Training);
+  EXPECT_EQ(back.generation, 12);
+  EXPECT_EQ(back.trial, 3);
+  EXPECT_EQ(std::vector<double>(msg.begin() + mpi::kGenomeHeaderSize, msg.end()), genes);
+  EXPECT_THROW(mpi::task_of_message(std::vector<double>{1.0, 9.0, 0.0, 0.0}), std::runtime_error);
 }
 
 TEST(Protocol, ResultMessageRoundTrips) {

@@ -1,0 +1,125 @@
+#include "conditions.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <boost/random/mersenne_twister.hpp>
+#include <boost/random/uniform_real_distribution.hpp>
+
+#include "seeds.hpp"
+#include "trial.hpp"
+
+namespace gaitevo {
+namespace {
+
+enum Stream : std::uint64_t { kTrainingStream = 11, kValidationStream = 12 };
+constexpr std::uint64_t kSeedMask = (1ULL << 63) - 1;  // perturb.seed's range
+
+class Draw {
+ public:
+  explicit Draw(std::uint64_t seed) : engine_(seed) {}
+  double uniform(double lo, double hi) { return boost::random::uniform_real_distribution<double>(lo, hi)(engine_); }
+  std::uint64_t word() { return engine_(); }
+
+ private:
+  boost::random::mt19937_64 engine_;
+};
+
+// Every field is drawn in a fixed order whatever the ranges, so a range set to zero changes
+// no other field's draw.
+void draw_condition(Config& c, const RandomizeConfig& rz, Draw& d, bool full_horizon) {
+  const double horizon = d.uniform(rz.duration_min, rz.duration_max);
+  const double friction = d.uniform(rz.friction_min, rz.friction_max);
+  const double slope = d.uniform(-rz.slope_deg, rz.slope_deg);
+  const double push = d.uniform(0.0, rz.push_impulse);
+  const double push_at = d.uniform(0.0, 1.0);
+  const double push_dir = d.uniform(-180.0, 180.0);
+  const double motor = d.uniform(0.0, rz.motor_noise);
+  const double sensor = d.uniform(0.0, rz.sensor_noise);
+  const double mass = d.uniform(1.0 - rz.torso_mass, 1.0 + rz.torso_mass);
+  const double yaw = d.uniform(-rz.start_yaw_deg, rz.start_yaw_deg);
+  const double start = d.uniform(0.0, rz.start_speed);
+  const double start_dir = d.uniform(-180.0, 180.0);
+  const std::uint64_t noise_seed = d.word() & kSeedMask;
+
+  // Horizons are whole control periods.
+  const double h = full_horizon ? rz.duration_max : horizon;
+  c.trial.duration = std::max(1.0, std::round(h / c.trial.control_dt)) * c.trial.control_dt;
+  c.robot.friction *= friction;
+  c.world.slope_deg = slope;
+  PerturbConfig& p = c.perturb;
+  p.push_impulse = push;
+  p.push_time = 1.0 + push_at * std::max(0.0, c.trial.duration - 2.0);
+  p.push_dir_deg = push_dir;
+  p.motor_noise = motor;
+  p.sensor_noise = sensor;
+  p.torso_mass_scale = mass;
+  p.start_yaw_deg = yaw;
+  p.start_speed = start;
+  p.start_dir_deg = start_dir;
+  p.seed = noise_seed;
+}
+
+}  // namespace
+
+bool randomised_generation(const RandomizeConfig& rz, int generation) {
+  return rz.trials > 0 && generation >= rz.start_generation;
+}
+
+Config task_config(const Config& cfg, const TaskSpec& task) {
+  Config c = cfg;
+  const RandomizeConfig& rz = cfg.randomize;
+  if (task.kind == TrialKind::Training) {
+    Draw d(derive_seed({cfg.ga.seed, std::uint64_t(task.generation), std::uint64_t(task.trial), kTrainingStream}));
+    draw_condition(c, rz, d, false);
+  } else if (task.kind == TrialKind::Validation && task.trial > 0) {
+    Draw d(derive_seed({rz.validation_seed, std::uint64_t(task.trial), kValidationStream}));
+    draw_condition(c, rz, d, true);
+  }
+  return c;
+}
+
+TrialResult run_task(const Config& cfg, const TaskSpec& task, std::span<const double> genes) {
+  if (task.kind == TrialKind::Plain) return evaluate_genes(cfg, genes);
+  const Config c = task_config(cfg, task);
+  TrialResult r = run_trial(make_robot_spec(c), genes, c);
+  if (c.trial.duration != cfg.trial.duration) r.fitness *= cfg.trial.duration / c.trial.duration;
+  return r;
+}
+
+double aggregate_fitness(std::span<const double> f, const RandomizeConfig& rz) {
+  if (f.empty()) return 0.0;
+  if (rz.aggregate == "min") return *std::min_element(f.begin(), f.end());
+  if (rz.aggregate == "quantile") {
+    std::vector<double> sorted(f.begin(), f.end());
+    std::sort(sorted.begin(), sorted.end());
+    return sorted[std::size_t(std::floor(rz.quantile * double(sorted.size() - 1)))];
+  }
+  double sum = 0.0;
+  for (double x : f) sum += x;
+  return sum / double(f.size());
+}
+
+TrialResult aggregate_result(std::span<const TrialResult> trials, const RandomizeConfig& rz) {
+  TrialResult r = trials.front();
+  std::vector<double> f;
+  for (const TrialResult& t : trials) {
+    f.push_back(t.fitness);
+    r.fell = r.fell || t.fell;
+  }
+  r.fitness = aggregate_fitness(f, rz);
+  return r;
+}
+
+TrialResult evaluate(const RobotSpec& spec, std::span<const double> genes, const Config& cfg,
+                     TrialRecording* recording) {
+  if (cfg.randomize.trials <= 0) return evaluate_plain(spec, genes, cfg, recording);
+  std::vector<TrialResult> trials;
+  trials.push_back(evaluate_plain(spec, genes, cfg, recording));
+  for (int v = 1; v < cfg.randomize.validation_trials; ++v)
+    trials.push_back(run_task(cfg, {TrialKind::Validation, 0, v}, genes));
+  return aggregate_result(trials, cfg.randomize);
+}
+
+}  // namespace gaitevo
