@@ -103,6 +103,64 @@ std::string fmt_double(double v) {
 
 TrajectoryOptions report_trajectory_options() { return TrajectoryOptions{50.0, 5}; }
 
+namespace {
+
+// A point, direction or quaternion at full precision.
+template <std::size_t N>
+json vector_json(const std::array<double, N>& v) {
+  json a = json::array();
+  for (double x : v) a.push_back(number(x, -1));
+  return a;
+}
+
+// One static geom: its type and the fields that type has, then role and surface.
+json geom_json(const StaticGeom& g) {
+  json j;
+  switch (g.shape) {
+    case StaticShape::Plane:
+      j = {{"type", "plane"}, {"normal", vector_json(g.normal)}, {"offset", number(g.offset, -1)}};
+      break;
+    case StaticShape::Box:
+      j = {{"type", "box"},
+           {"pos", vector_json(g.pos)},
+           {"quat", vector_json(g.quat)},
+           {"size", vector_json(g.size)}};
+      break;
+    case StaticShape::Sphere:
+      j = {{"type", "sphere"}, {"pos", vector_json(g.pos)}, {"radius", number(g.size[0], -1)}};
+      break;
+  }
+  j["role"] = g.role;
+  j["surface"] = g.surface;
+  return j;
+}
+
+}  // namespace
+
+json world_json(const WorldSpec& world) {
+  json surfaces = json::array();
+  for (const Surface& s : world.surfaces)
+    surfaces.push_back({{"friction", number(s.friction, -1)},
+                        {"erp", number(s.erp, -1)},
+                        {"cfm", number(s.cfm, -1)}});
+  json geoms = json::array();
+  for (const StaticGeom& g : world.geoms) geoms.push_back(geom_json(g));
+  json markers = json::array();
+  for (const Marker& m : world.markers)
+    markers.push_back(
+        {{"pos", vector_json(m.pos)}, {"radius", number(m.radius, -1)}, {"label", m.label}});
+  json polylines = json::array();
+  for (const Polyline& p : world.polylines) {
+    json points = json::array();
+    for (const auto& q : p.points) points.push_back(vector_json(q));
+    polylines.push_back({{"points", std::move(points)}, {"role", p.role}});
+  }
+  return {{"surfaces", std::move(surfaces)},
+          {"geoms", std::move(geoms)},
+          {"markers", std::move(markers)},
+          {"polylines", std::move(polylines)}};
+}
+
 json trajectory_json(const RobotSpec& spec, const TrialRecording& rec, const TrialResult& r,
                      const TrajectoryOptions& options) {
   const std::size_t n = spec.bodies.size();
@@ -167,6 +225,7 @@ json trajectory_json(const RobotSpec& spec, const TrialRecording& rec, const Tri
           {"fell", r.fell},
           {"fall_time_s", r.fell ? number(r.fall_time_s, -1) : json(nullptr)},
           {"status", r.status()},
+          {"world", world_json(rec.world)},
           {"frames", std::move(frames)}};
 }
 

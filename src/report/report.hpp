@@ -24,9 +24,14 @@ TrajectoryOptions report_trajectory_options();
 
 // The body poses of a recorded trial (rec.want_frames) as the documented trajectory JSON
 // (`gaitevo eval --trajectory`): bodies with shape, size and mass; frames with time, centre
-// of mass and per body position and quaternion (w x y z); the fall time.
+// of mass and per body position and quaternion (w x y z); the fall time; rec.world.
 nlohmann::json trajectory_json(const RobotSpec& spec, const TrialRecording& rec,
                                const TrialResult& r, const TrajectoryOptions& options = {});
+
+// The static scene of a trial (rec.world) as the trajectory's "world" section: surfaces,
+// geoms (plane, box, sphere) with role and surface index, markers and polylines, at full
+// precision; non-finite values become null (docs/REPORT.md).
+nlohmann::json world_json(const WorldSpec& world);
 
 // The trace of a recorded trial (rec.want_trace) as {"columns": [...], "rows": [[...]]},
 // values rounded to `decimals` (-1: full precision); non-finite values become null.

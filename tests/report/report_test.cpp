@@ -280,6 +280,78 @@ TEST(Trajectory, ReportOptionsThinTo50FpsAndKeepTheLastAndFallFrames) {
     EXPECT_GT(f[k]["t"].get<double>(), f[k - 1]["t"].get<double>());
 }
 
+// ---- the world section --------------------------------------------------------------
+
+TEST(WorldJson, WritesEveryKindOfThingInTheDocumentedFormat) {
+  // A 5 % slope (normal tilted back about y), a box turned 90 degrees about z on a second
+  // surface, a waypoint and a course of two legs.
+  WorldSpec w;
+  w.surfaces.push_back(Surface{0.6, 0.3, 1e-4});
+  StaticGeom slope;
+  slope.normal = {-0.6, 0.0, 0.8};
+  slope.offset = 0.25;
+  StaticGeom box;
+  box.shape = StaticShape::Box;
+  box.pos = {2.0, 0.5, 0.1};
+  box.quat = {0.5, 0.0, 0.0, 0.5};
+  box.size = {0.4, 1.0, 0.2};
+  box.role = "obstacle";
+  box.surface = 1;
+  StaticGeom ball;
+  ball.shape = StaticShape::Sphere;
+  ball.pos = {3.0, -1.0, 0.25};
+  ball.size = {0.25, 0.0, 0.0};
+  ball.role = "obstacle";
+  w.geoms = {slope, box, ball};
+  w.markers.push_back(Marker{{4.0, 0.0, 0.0}, 0.3, "waypoint 1"});
+  w.polylines.push_back(Polyline{{{0, 0, 0}, {4, 0, 0}, {4, 2, 0.5}}, "course"});
+
+  const json expected = json::parse(R"({
+    "surfaces": [{"friction": 1.0, "erp": 0.2, "cfm": 1e-5},
+                 {"friction": 0.6, "erp": 0.3, "cfm": 1e-4}],
+    "geoms": [
+      {"type": "plane", "normal": [-0.6, 0.0, 0.8], "offset": 0.25, "role": "ground", "surface": 0},
+      {"type": "box", "pos": [2.0, 0.5, 0.1], "quat": [0.5, 0.0, 0.0, 0.5], "size": [0.4, 1.0, 0.2],
+       "role": "obstacle", "surface": 1},
+      {"type": "sphere", "pos": [3.0, -1.0, 0.25], "radius": 0.25, "role": "obstacle", "surface": 0}
+    ],
+    "markers": [{"pos": [4.0, 0.0, 0.0], "radius": 0.3, "label": "waypoint 1"}],
+    "polylines": [{"points": [[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [4.0, 2.0, 0.5]], "role": "course"}]
+  })");
+  EXPECT_EQ(world_json(w), expected) << world_json(w).dump(2);
+}
+
+TEST(WorldJson, ANonFiniteValueBecomesNull) {
+  WorldSpec w;
+  w.geoms.push_back(StaticGeom{});
+  w.geoms[0].offset = std::nan("");
+  EXPECT_TRUE(world_json(w)["geoms"][0]["offset"].is_null());
+}
+
+TEST(WorldJson, TheTrajectoryCarriesTheWorldTheTrialRanIn) {
+  const Config cfg = short_config(0.2);
+  const RobotSpec spec = make_robot_spec(cfg);
+  TrialRecording rec;
+  rec.want_frames = true;
+  const TrialResult r =
+      run_trial(spec, random_genes(topology_for(spec).gene_count(), 1), cfg, &rec);
+  json t = trajectory_json(spec, rec, r, report_trajectory_options());
+  EXPECT_EQ(t["world"], world_json(rec.world));
+  // Today's trial: one ground plane z = 0 with the robot's contact parameters.
+  ASSERT_EQ(t["world"]["geoms"].size(), 1u);
+  EXPECT_EQ(t["world"]["geoms"][0]["type"], "plane");
+  EXPECT_EQ(t["world"]["geoms"][0]["normal"], json::parse("[0.0, 0.0, 1.0]"));
+  EXPECT_EQ(t["world"]["geoms"][0]["role"], "ground");
+  EXPECT_EQ(t["world"]["surfaces"][0]["friction"].get<double>(), cfg.robot.friction);
+
+  // Another world in the recording is the world in the trajectory.
+  rec.world.geoms[0].normal = {0.0, 0.6, 0.8};
+  rec.world.markers.push_back(Marker{{1, 2, 3}, 0.1, "m"});
+  t = trajectory_json(spec, rec, r);
+  EXPECT_EQ(t["world"]["geoms"][0]["normal"], json::parse("[0.0, 0.6, 0.8]"));
+  EXPECT_EQ(t["world"]["markers"][0]["label"], "m");
+}
+
 // ---- the template -------------------------------------------------------------------
 
 TEST(Template, FillsBothPlaceholdersAndEscapesScriptEnds) {
