@@ -25,7 +25,7 @@ add_custom_command(
   COMMENT "viewer: npm ci (three.js, uPlot, esbuild, playwright-core)"
   VERBATIM)
 
-file(GLOB GAITEVO_VIEWER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*)
+file(GLOB_RECURSE GAITEVO_VIEWER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*)
 add_custom_command(
   OUTPUT ${GAITEVO_REPORT_TEMPLATE}
   COMMAND ${GAITEVO_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/build_template.mjs

@@ -1,7 +1,8 @@
 #!/usr/bin/env node
-// Builds the report template: bundles src/main.js with three.js and uPlot (esbuild, one
-// classic script), inlines it and the CSS into src/template.html, and writes ONE html file
-// that `gaitevo report` fills by replacing @@GAITEVO_TITLE@@ and @@GAITEVO_DATA@@.
+// Builds the report template: bundles src/main.js, the ES modules it imports (src/*.js,
+// src/replay/*.js), three.js and uPlot into one classic script (esbuild: file:// pages
+// cannot import modules), inlines it and the CSS into src/template.html, and writes ONE html
+// file that `gaitevo report` fills by replacing @@GAITEVO_TITLE@@ and @@GAITEVO_DATA@@.
 //
 // usage: node build_template.mjs --node-modules DIR --out FILE
 import { mkdirSync, readFileSync, writeFileSync, renameSync } from 'node:fs';
