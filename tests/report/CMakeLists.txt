@@ -43,6 +43,11 @@ add_test(NAME report.browser.run COMMAND ${BROWSER_TEST} --report ${RUN}/cli_rep
 add_test(NAME report.browser.long COMMAND ${BROWSER_TEST} --report ${R}/long.html)
 add_test(NAME report.browser.partial
          COMMAND ${BROWSER_TEST} --report ${R}/long.html --strip trajectory,trace --expect-problem trajectory)
+# The replay draws the trajectory's world: a sloped plane, a box, a sphere, a marker and a
+# course set into the long trial's page; and a page without a world shows the ground z = 0.
+add_test(NAME report.browser.world
+         COMMAND ${BROWSER_TEST} --report ${R}/long.html --world ${CMAKE_CURRENT_SOURCE_DIR}/world_slope_box.json)
+add_test(NAME report.browser.no_world COMMAND ${BROWSER_TEST} --report ${R}/long.html --strip trajectory.world)
 set_tests_properties(report.browser.run PROPERTIES FIXTURES_REQUIRED report_cli TIMEOUT 300 RESOURCE_LOCK chromium)
-set_tests_properties(report.browser.long report.browser.partial PROPERTIES
-                     FIXTURES_REQUIRED report_long TIMEOUT 300 RESOURCE_LOCK chromium)
+set_tests_properties(report.browser.long report.browser.partial report.browser.world report.browser.no_world
+                     PROPERTIES FIXTURES_REQUIRED report_long TIMEOUT 300 RESOURCE_LOCK chromium)

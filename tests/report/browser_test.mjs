@@ -2,13 +2,16 @@
 // Opens a generated report from file:// in headless Debian chromium (playwright-core) and
 // checks what a person would: no console errors, no network requests, the robot drawn in
 // the 3-D canvas in its first pose before any animation frame, one fitness point per
-// generation with hover values, the time slider changing the rendered pose. Saves
-// screenshots under --out-dir.
+// generation with hover values, the time slider changing the rendered pose, the world of
+// the trajectory drawn where its JSON puts it (a ground plane z = 0 when it has none).
+// Saves screenshots under --out-dir.
 //
 // usage: node browser_test.mjs --report FILE.html --out-dir DIR --node-modules DIR
 //          [--generations N] [--expect-problem TEXT] [--max-bytes N]
 //          [--strip KEY,KEY]   first removes these keys from the page's data (a report with
-//                              missing parts), writes it under --out-dir and opens that
+//                              missing parts; dotted for nested keys: trajectory.world),
+//                              writes it under --out-dir and opens that
+//          [--world FILE]      first sets the trajectory's world to FILE's JSON, likewise
 import { mkdirSync, mkdtempSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import os from 'node:os';
@@ -29,18 +32,37 @@ const generations = arg('--generations') === undefined ? null : Number(arg('--ge
 const expectProblem = arg('--expect-problem', null);
 const maxBytes = Number(arg('--max-bytes', String(5 * 1024 * 1024)));
 const chromiumPath = arg('--chromium', '/usr/bin/chromium');
+const worldFile = arg('--world', null);
 mkdirSync(outDir, { recursive: true });
-if (strip !== null) {
-  // The same page with parts of its data taken out.
-  const html = readFileSync(reportPath, 'utf8');
+
+// The page's data block: where it starts and ends in the html, and its JSON.
+function pageData(html) {
   const open = '<script type="application/json" id="gaitevo-data">';
   const a = html.indexOf(open) + open.length;
   const b = html.indexOf('</script>', a);
-  const data = JSON.parse(html.slice(a, b));
-  for (const key of strip.split(',')) delete data[key];
-  const stripped = path.join(outDir, `${path.basename(reportPath, '.html')}-without-${strip.replace(/,/g, '-')}.html`);
-  writeFileSync(stripped, html.slice(0, a) + JSON.stringify(data).replace(/</g, '\\u003c') + html.slice(b));
-  reportPath = stripped;
+  return { a, b, data: JSON.parse(html.slice(a, b)) };
+}
+// The same page with its data changed by edit(data), written under --out-dir.
+function rewritePage(file, suffix, edit) {
+  const html = readFileSync(file, 'utf8');
+  const { a, b, data } = pageData(html);
+  edit(data);
+  const out = path.join(outDir, `${path.basename(file, '.html')}-${suffix}.html`);
+  writeFileSync(out, html.slice(0, a) + JSON.stringify(data).replace(/</g, '\\u003c') + html.slice(b));
+  return out;
+}
+if (strip !== null) {
+  reportPath = rewritePage(reportPath, `without-${strip.replace(/,/g, '-')}`, (data) => {
+    for (const key of strip.split(',')) {
+      const parts = key.split('.');
+      const owner = parts.slice(0, -1).reduce((o, k) => (o ? o[k] : undefined), data);
+      if (owner) delete owner[parts.at(-1)];
+    }
+  });
+}
+if (worldFile !== null) {
+  const world = JSON.parse(readFileSync(worldFile, 'utf8'));
+  reportPath = rewritePage(reportPath, `with-${path.basename(worldFile, '.json')}`, (data) => { data.trajectory.world = world; });
 }
 const name = path.basename(reportPath, '.html');
 
@@ -123,6 +145,112 @@ function differingPixels(a, b) {
     if (Math.abs(a.data[i] - b.data[i]) + Math.abs(a.data[i + 1] - b.data[i + 1]) + Math.abs(a.data[i + 2] - b.data[i + 2]) > 30) n++;
   }
   return n;
+}
+
+// ---- the world: what the trajectory's JSON says against what the replay drew -----------
+const dot3 = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+const unit = (v) => { const n = Math.hypot(...v); return v.map((x) => x / n); };
+const maxDiff = (a, b) => Math.max(...a.map((x, i) => Math.abs(x - b[i])));
+const quatDiff = (a, b) => Math.min(maxDiff(a, b), maxDiff(a, b.map((x) => -x)));  // q and -q: one rotation
+const fmtVec = (v) => `[${v.map((x) => x.toFixed(4)).join(', ')}]`;
+// What a trajectory without a world must show.
+const GROUND_Z0 = { geoms: [{ type: 'plane', normal: [0, 0, 1], offset: 0, role: 'ground' }], markers: [], polylines: [] };
+
+// The ground under (x, y) from the JSON: the highest plane that faces up there.
+function groundUnder(world, x, y) {
+  let best = { z: 0, normal: [0, 0, 1] };
+  let found = false;
+  for (const g of world.geoms) {
+    if (g.type !== 'plane') continue;
+    const n = unit(g.normal);
+    if (n[2] < 0.05) continue;
+    const z = (g.offset / Math.hypot(...g.normal) - n[0] * x - n[1] * y) / n[2];
+    if (!found || z > best.z) { best = { z, normal: n }; found = true; }
+  }
+  return best;
+}
+
+// One geom of the JSON against the drawn object d (world.js describeWorld).
+function checkGeom(g, i, d) {
+  const what = `world geom ${i} (${g.type}, ${g.role})`;
+  check(`${what} is drawn as a ${g.type} with its role`, d && d.kind === g.type && d.role === g.role && d.visible,
+    d ? `${d.kind}, ${d.role}` : 'not found');
+  if (!d) return;
+  if (g.type === 'plane') {
+    const n = unit(g.normal);
+    check(`${what}: the drawn quad faces along the JSON normal`, maxDiff(d.normal, n) < 1e-6, `${fmtVec(d.normal)} vs ${fmtVec(n)}`);
+    const off = dot3(n, d.position);
+    check(`${what}: the drawn quad lies in the plane (normal . centre = offset)`, Math.abs(off - g.offset / Math.hypot(...g.normal)) < 1e-6, `${off}`);
+  } else {
+    check(`${what}: drawn at its pos`, maxDiff(d.position, g.pos) < 1e-9, fmtVec(d.position));
+  }
+  if (g.type === 'box') {
+    check(`${what}: drawn with its full extents`, maxDiff(d.size, g.size) < 1e-9, fmtVec(d.size));
+    check(`${what}: drawn with its orientation (w x y z)`, quatDiff(d.quat, unit(g.quat)) < 1e-6, fmtVec(d.quat));
+  }
+  if (g.type === 'sphere') check(`${what}: drawn with its radius`, Math.abs(d.radius - g.radius) < 1e-9, String(d.radius));
+}
+
+// The world objects, the markers, the polylines and the CoM path on the ground.
+async function checkWorld(page, data) {
+  const given = data.trajectory && data.trajectory.world;
+  const world = given || GROUND_Z0;
+  const drawn = await page.evaluate(() => {
+    const r = window.gaitevoReport.replay;
+    const c = r.comPath();
+    return { objects: r.world(), fallback: r.worldFallback, com: Array.from(c.points) };
+  });
+  check(given ? 'the replay draws the world of the trajectory' : 'a trajectory without a world is drawn on a ground plane z = 0',
+    drawn.fallback === !given);
+  const byName = new Map(drawn.objects.map((o) => [o.name, o]));
+  const expected = world.geoms.length + world.markers.length + world.polylines.length;
+  check('one drawn world object per geom, marker and polyline', drawn.objects.length === expected, `${drawn.objects.length}, expected ${expected}`);
+  world.geoms.forEach((g, i) => checkGeom(g, i, byName.get(`world.geom.${i}`)));
+  world.markers.forEach((m, i) => {
+    const d = byName.get(`world.marker.${i}`);
+    check(`world marker ${i} is drawn at its pos with its label`, d && maxDiff(d.position, m.pos) < 1e-9 && d.label === m.label,
+      d ? `${fmtVec(d.position)} "${d.label}"` : 'not found');
+  });
+  world.polylines.forEach((p, i) => {
+    const d = byName.get(`world.polyline.${i}`);
+    check(`world polyline ${i} (${p.role}) is drawn through its ${p.points.length} points`, d && d.points === p.points.length && d.role === p.role,
+      d ? `${d.points} points` : 'not found');
+  });
+  // The CoM path: one point per frame, 1 cm above the ground under the centre of mass.
+  const frames = data.trajectory.frames;
+  let worst = 0;
+  frames.forEach((f, k) => {
+    const g = groundUnder(world, f.com[0], f.com[1]);
+    const want = [f.com[0] + 0.01 * g.normal[0], f.com[1] + 0.01 * g.normal[1], g.z + 0.01 * g.normal[2]];
+    worst = Math.max(worst, maxDiff(drawn.com.slice(3 * k, 3 * k + 3), want));
+  });
+  check('the CoM path has a point per frame, 1 cm above the ground under the centre of mass',
+    drawn.com.length === 3 * frames.length && worst < 1e-4, `${drawn.com.length / 3} points, largest error ${worst.toExponential(2)} m`);
+  return drawn.objects.map((o) => o.name);
+}
+
+// Every world object whose centre is in the view of frame 0 is seen: hiding it changes the image.
+async function checkWorldSeen(page, names) {
+  await page.evaluate(() => window.gaitevoReport.replay.seek(-1e9));
+  const base = await canvasShot(page, path.join(outDir, `${name}-world.png`));
+  for (const n of names) {
+    const inView = await page.evaluate((objName) => {
+      const r = window.gaitevoReport.replay;
+      const v = r.scene.getObjectByName(objName).position.clone().project(r.camera);
+      return Math.abs(v.x) < 1 && Math.abs(v.y) < 1 && v.z < 1;
+    }, n);
+    if (!inView) { console.log(`     (${n}: its centre is out of view at frame 0, not looked for)`); continue; }
+    const setVisible = (on) => page.evaluate(([objName, v]) => {
+      const r = window.gaitevoReport.replay;
+      r.scene.getObjectByName(objName).visible = v;
+      r.notify();
+    }, [n, on]);
+    await setVisible(false);
+    const without = await canvasShot(page, undefined);
+    await setVisible(true);
+    const diff = differingPixels(base, without);
+    check(`${n} is seen in the first view (hiding it changes the image)`, diff > 100, `${diff} pixels differ`);
+  }
 }
 
 const flags = ['--headless', '--no-sandbox', '--disable-gpu', '--enable-unsafe-swiftshader', '--no-first-run',
@@ -238,6 +366,11 @@ async function main() {
       check('the slider changes the rendered image', diff > 500, `${diff} pixels differ`);
       const sB = pixelStats(imgB);
       check('the robot is still drawn after scrubbing', sB.blue > 100 && sB.red > 100, JSON.stringify(sB));
+
+      // The world.
+      const data = pageData(readFileSync(reportPath, 'utf8')).data;
+      const worldNames = await checkWorld(page, data);
+      await checkWorldSeen(page, worldNames);
 
       await page.evaluate(() => window.scrollTo(0, 0));
       await page.screenshot({ path: path.join(outDir, `${name}.png`), fullPage: true });
