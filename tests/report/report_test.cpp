@@ -81,6 +81,21 @@ Config short_config(double duration) {
   return cfg;
 }
 
+// A trial of `duration` seconds with frames recorded, from random genes of `seed`.
+struct RecordedTrial {
+  Config cfg;
+  RobotSpec spec;
+  TrialRecording rec;
+  TrialResult r;
+};
+RecordedTrial recorded_trial(double duration, std::uint64_t seed) {
+  RecordedTrial t{short_config(duration), {}, {}, {}};
+  t.spec = make_robot_spec(t.cfg);
+  t.rec.want_frames = true;
+  t.r = run_trial(t.spec, random_genes(topology_for(t.spec).gene_count(), seed), t.cfg, &t.rec);
+  return t;
+}
+
 // A run folder written by hand: stats.csv with `generations` rows ending at the champion's
 // fitness and a champion.genome with its configuration embedded.
 std::string make_run_folder(int generations, const Config& cfg, std::uint64_t seed = 7) {
@@ -180,12 +195,7 @@ TEST(StatsCsv, AMissingFileIsADataError) {
 // ---- trajectory JSON ----------------------------------------------------------------
 
 TEST(Trajectory, ListsEveryBodyWithItsShapeSizeAndMass) {
-  const Config cfg = short_config(0.5);
-  const RobotSpec spec = make_robot_spec(cfg);
-  TrialRecording rec;
-  rec.want_frames = true;
-  const TrialResult r =
-      run_trial(spec, random_genes(topology_for(spec).gene_count(), 1), cfg, &rec);
+  auto [cfg, spec, rec, r] = recorded_trial(0.5, 1);
   const json t = trajectory_json(spec, rec, r);
   EXPECT_EQ(t["format"], "gaitevo-trajectory");
   EXPECT_EQ(t["version"], 1);
@@ -203,12 +213,7 @@ TEST(Trajectory, ListsEveryBodyWithItsShapeSizeAndMass) {
 }
 
 TEST(Trajectory, KeepsEveryFrameByDefaultWithUnitQuaternions) {
-  const Config cfg = short_config(1.0);
-  const RobotSpec spec = make_robot_spec(cfg);
-  TrialRecording rec;
-  rec.want_frames = true;
-  const TrialResult r =
-      run_trial(spec, random_genes(topology_for(spec).gene_count(), 2), cfg, &rec);
+  auto [cfg, spec, rec, r] = recorded_trial(1.0, 2);
   const json t = trajectory_json(spec, rec, r);
   ASSERT_EQ(t["frames"].size(), rec.frames.size());
   double previous = -1;
@@ -260,12 +265,7 @@ TEST(Trajectory, RefusesFramesOfTheWrongWidth) {
 }
 
 TEST(Trajectory, ReportOptionsThinTo50FpsAndKeepTheLastAndFallFrames) {
-  Config cfg = short_config(4.0);
-  const RobotSpec spec = make_robot_spec(cfg);
-  TrialRecording rec;
-  rec.want_frames = true;
-  const TrialResult r =
-      run_trial(spec, random_genes(topology_for(spec).gene_count(), 3), cfg, &rec);
+  auto [cfg, spec, rec, r] = recorded_trial(4.0, 3);
   ASSERT_TRUE(r.fell) << "this seed is expected to fall";
   const json t = trajectory_json(spec, rec, r, report_trajectory_options());
   const auto& f = t["frames"];
@@ -329,12 +329,7 @@ TEST(WorldJson, ANonFiniteValueBecomesNull) {
 }
 
 TEST(WorldJson, TheTrajectoryCarriesTheWorldTheTrialRanIn) {
-  const Config cfg = short_config(0.2);
-  const RobotSpec spec = make_robot_spec(cfg);
-  TrialRecording rec;
-  rec.want_frames = true;
-  const TrialResult r =
-      run_trial(spec, random_genes(topology_for(spec).gene_count(), 1), cfg, &rec);
+  auto [cfg, spec, rec, r] = recorded_trial(0.2, 1);
   json t = trajectory_json(spec, rec, r, report_trajectory_options());
   EXPECT_EQ(t["world"], world_json(rec.world));
   // Today's trial: one ground plane z = 0 with the robot's contact parameters.
