@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include <boost/random/mersenne_twister.hpp>
-#include <boost/random/uniform_real_distribution.hpp>
 
+#include "battery.hpp"
 #include "seeds.hpp"
 #include "trial.hpp"
 
@@ -16,21 +18,39 @@ namespace {
 enum Stream : std::uint64_t { kTrainingStream = 11, kValidationStream = 12 };
 constexpr std::uint64_t kSeedMask = (1ULL << 63) - 1;  // perturb.seed's range
 
+// Draws from one engine, exactly one engine word per value (so a zero-width range, which
+// Boost's uniform_real_distribution cannot take, still consumes its word).
 class Draw {
  public:
   explicit Draw(std::uint64_t seed) : engine_(seed) {}
-  double uniform(double lo, double hi) { return boost::random::uniform_real_distribution<double>(lo, hi)(engine_); }
+  // Uniform in [lo, hi): the top 53 bits of a word as a fraction.
+  double uniform(double lo, double hi) {
+    const double u = double(engine_() >> 11) * 0x1.0p-53;
+    return lo + u * (hi - lo);
+  }
   std::uint64_t word() { return engine_(); }
 
  private:
   boost::random::mt19937_64 engine_;
 };
 
+// The ranges at a fraction `scale` of their width (the curriculum of randomize.ramp_generations).
+RandomizeConfig scaled(RandomizeConfig rz, double scale) {
+  if (scale >= 1.0) return rz;
+  rz.duration_max = rz.duration_min + scale * (rz.duration_max - rz.duration_min);
+  rz.friction_min = 1.0 + scale * (rz.friction_min - 1.0);
+  rz.friction_max = 1.0 + scale * (rz.friction_max - 1.0);
+  for (double* r : {&rz.slope_deg, &rz.push_impulse, &rz.motor_noise, &rz.sensor_noise, &rz.torso_mass,
+                    &rz.start_yaw_deg, &rz.start_speed})
+    *r *= scale;
+  return rz;
+}
+
 // Every field is drawn in a fixed order whatever the ranges, so a range set to zero changes
 // no other field's draw.
 void draw_condition(Config& c, const RandomizeConfig& rz, Draw& d, bool full_horizon) {
   const double horizon = d.uniform(rz.duration_min, rz.duration_max);
-  const double friction = d.uniform(rz.friction_min, rz.friction_max);
+  const double friction = d.uniform(std::min(rz.friction_min, rz.friction_max), rz.friction_max);
   const double slope = d.uniform(-rz.slope_deg, rz.slope_deg);
   const double push = d.uniform(0.0, rz.push_impulse);
   const double push_at = d.uniform(0.0, 1.0);
@@ -72,10 +92,18 @@ Config task_config(const Config& cfg, const TaskSpec& task) {
   const RandomizeConfig& rz = cfg.randomize;
   if (task.kind == TrialKind::Training) {
     Draw d(derive_seed({cfg.ga.seed, std::uint64_t(task.generation), std::uint64_t(task.trial), kTrainingStream}));
-    draw_condition(c, rz, d, false);
+    const double scale = rz.ramp_generations > 0
+                             ? double(task.generation - rz.start_generation + 1) / double(rz.ramp_generations)
+                             : 1.0;
+    draw_condition(c, scaled(rz, std::clamp(scale, 0.0, 1.0)), d, false);
   } else if (task.kind == TrialKind::Validation && task.trial > 0) {
     Draw d(derive_seed({rz.validation_seed, std::uint64_t(task.trial), kValidationStream}));
     draw_condition(c, rz, d, true);
+  } else if (task.kind == TrialKind::Battery) {
+    const std::vector<BatteryCondition> battery = robustness_battery(cfg);
+    if (task.trial < 0 || task.trial >= int(battery.size()))
+      throw std::invalid_argument("no battery condition " + std::to_string(task.trial));
+    c = battery_config(cfg, battery[std::size_t(task.trial)]);
   }
   return c;
 }
@@ -84,7 +112,8 @@ TrialResult run_task(const Config& cfg, const TaskSpec& task, std::span<const do
   if (task.kind == TrialKind::Plain) return evaluate_genes(cfg, genes);
   const Config c = task_config(cfg, task);
   TrialResult r = run_trial(make_robot_spec(c), genes, c);
-  if (c.trial.duration != cfg.trial.duration) r.fitness *= cfg.trial.duration / c.trial.duration;
+  if (task.kind != TrialKind::Battery && c.trial.duration != cfg.trial.duration)
+    r.fitness *= cfg.trial.duration / c.trial.duration;
   return r;
 }
 

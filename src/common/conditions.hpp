@@ -17,6 +17,7 @@ enum class TrialKind : int {
   Plain = 0,       // the configuration's own evaluation (evaluate_genes)
   Training = 1,    // randomised condition `trial` of generation `generation`
   Validation = 2,  // validation condition `trial` (0: the plain trial)
+  Battery = 3,     // condition `trial` of the robustness battery (battery.hpp)
 };
 
 // One trial to run, as it travels to a worker.
@@ -29,11 +30,12 @@ struct TaskSpec {
 // Whether generation `generation` (1-based) evaluates on randomised conditions.
 bool randomised_generation(const RandomizeConfig& rz, int generation);
 
-// The configuration of a Training or Validation task (Plain: cfg itself).
+// The configuration of a Training, Validation or Battery task (Plain: cfg itself).
 Config task_config(const Config& cfg, const TaskSpec& task);
 
 // Runs one task: Plain is evaluate_genes; the others are one trial of task_config, whose
-// fitness is scaled by trial.duration / its horizon (distance per trial.duration seconds).
+// fitness (Training and Validation) is scaled by trial.duration / its horizon (distance per
+// trial.duration seconds).
 TrialResult run_task(const Config& cfg, const TaskSpec& task, std::span<const double> genes);
 
 // What a rank does with one task; run_task unless a test substitutes another.

@@ -52,14 +52,14 @@ std::vector<Key> build_keys() {
   std::vector<Key> keys;
   auto real = [&](std::string key, std::string unit, double lo, double hi, std::string help,
                   std::function<double&(Config&)> f) {
-    bool fit = key.rfind("ga.", 0) != 0 && key.rfind("run.", 0) != 0;
+    bool fit = key.rfind("ga.", 0) != 0 && key.rfind("run.", 0) != 0 && key.rfind("battery.", 0) != 0;
     Key k{{key, "float", unit, help, "", fit}, [f](Config& c) { return Key::Ref{&f(c)}; }, lo, hi, {}};
     k.info.range = range_text(k);
     keys.push_back(k);
   };
   auto integer = [&](std::string key, std::string unit, double lo, double hi, std::string help,
                      std::function<int&(Config&)> f) {
-    bool fit = key.rfind("ga.", 0) != 0 && key.rfind("run.", 0) != 0;
+    bool fit = key.rfind("ga.", 0) != 0 && key.rfind("run.", 0) != 0 && key.rfind("battery.", 0) != 0;
     Key k{{key, "int", unit, help, "", fit}, [f](Config& c) { return Key::Ref{&f(c)}; }, lo, hi, {}};
     k.info.range = range_text(k);
     keys.push_back(k);
@@ -71,7 +71,7 @@ std::vector<Key> build_keys() {
   };
   auto choice = [&](std::string key, std::vector<std::string> choices, std::string help,
                     std::function<std::string&(Config&)> f) {
-    bool fit = key.rfind("ga.", 0) != 0 && key.rfind("run.", 0) != 0;
+    bool fit = key.rfind("ga.", 0) != 0 && key.rfind("run.", 0) != 0 && key.rfind("battery.", 0) != 0;
     Key k{{key, "string", "", help, "", fit}, [f](Config& c) { return Key::Ref{&f(c)}; }, 0, 0, choices};
     k.info.range = range_text(k);
     keys.push_back(k);
@@ -185,6 +185,7 @@ std::vector<Key> build_keys() {
   // randomize
   integer("randomize.trials", "", 0, 64, "trials per genome under randomised conditions (0: the plain trial)", R(randomize.trials));
   integer("randomize.start_generation", "", 1, 1000000, "first generation with randomised trials", R(randomize.start_generation));
+  integer("randomize.ramp_generations", "", 0, 1000000, "generations over which the ranges grow to full (0: at once)", R(randomize.ramp_generations));
   choice("randomize.aggregate", {"mean", "min", "quantile"}, "how a genome's trials make its fitness", R(randomize.aggregate));
   real("randomize.quantile", "", 0, 1, "for aggregate = quantile: the fraction q", R(randomize.quantile));
   real("randomize.duration_min", "s", 0.01, 3600, "shortest horizon of a randomised trial", R(randomize.duration_min));
@@ -206,6 +207,8 @@ std::vector<Key> build_keys() {
     keys.push_back(k);
   }
   integer("randomize.validate_top", "", 1, 1000, "best genomes of each generation judged on the validation set", R(randomize.validate_top));
+  // battery
+  real("battery.push_impulse", "N s", 0, 1000, "impulse of the robustness battery's pushes", R(battery.push_impulse));
   // ga
   integer("ga.population", "genomes", 2, 100000, "population size (Table 2: 100)", R(ga.population));
   integer("ga.generations", "", 1, 1000000, "generation limit (Table 2: up to 200)", R(ga.generations));
@@ -357,7 +360,7 @@ Config parse_config(const std::string& text, const std::string& origin, const Co
   for (auto&& [sec, node] : tbl) {
     auto* t = node.as_table();
     if (!t) throw ConfigError(origin + ": top-level key '" + std::string(sec.str()) +
-                              "' is not a section; sections are robot, controller, trial, fitness, world, perturb, randomize, ga, run");
+                              "' is not a section; sections are robot, controller, trial, fitness, world, perturb, randomize, battery, ga, run");
     for (auto&& [name, value] : *t) {
       std::string full = std::string(sec.str()) + "." + std::string(name.str());
       const Key* k = find_key(full);

@@ -153,6 +153,8 @@ struct PerturbConfig {
 struct RandomizeConfig {
   int trials = 0;                   // trials per genome under randomised conditions (0 = off)
   int start_generation = 1;         // first generation with randomised trials (before: plain)
+  int ramp_generations = 0;         // the ranges grow linearly from nothing to full over this
+                                    // many generations from start_generation (0: full at once)
   std::string aggregate = "mean";   // "mean", "min" or "quantile" of the trials' fitness
   double quantile = 0.25;           // "quantile": the q-th of the sorted fitness (lower neighbour)
   double duration_min = 10.0;       // s: each trial's horizon uniform in [min, max], never
@@ -170,6 +172,11 @@ struct RandomizeConfig {
   int validation_trials = 8;        // conditions of the validation set (the first: plain)
   std::uint64_t validation_seed = 1000003;  // seed of the validation set's draws
   int validate_top = 3;             // best genomes of each generation judged on the validation set
+};
+
+// The robustness battery (battery.hpp): settings of `gaitevo robustness`, not of a trial.
+struct BatteryConfig {
+  double push_impulse = 20.0;       // N s of the battery's push conditions
 };
 
 struct GaConfig {
@@ -197,6 +204,7 @@ struct Config {
   WorldConfig world;
   PerturbConfig perturb;
   RandomizeConfig randomize;
+  BatteryConfig battery;
   GaConfig ga;
   RunConfig run;
 };

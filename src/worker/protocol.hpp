@@ -46,7 +46,7 @@ inline std::vector<double> genome_message(int job, const TaskSpec& task, std::sp
 inline TaskSpec task_of_message(std::span<const double> msg) {
   if (msg.size() < std::size_t(kGenomeHeaderSize)) throw std::runtime_error("worker: genome message without its task header");
   const int kind = static_cast<int>(msg[1]);
-  if (kind < 0 || kind > static_cast<int>(TrialKind::Validation)) throw std::runtime_error("worker: unknown task kind " + std::to_string(kind));
+  if (kind < 0 || kind > static_cast<int>(TrialKind::Battery)) throw std::runtime_error("worker: unknown task kind " + std::to_string(kind));
   return {static_cast<TrialKind>(kind), static_cast<int>(msg[2]), static_cast<int>(msg[3])};
 }
 

@@ -303,6 +303,71 @@ TEST(Ga, ChampionIsTheFirstToReachTheBestFitness) {
   EXPECT_EQ(st->history.back().best_index, 0);
 }
 
+// A test evaluator whose score depends on the task: training trials score the genes' sum plus a
+// per-trial offset (so the aggregate is checkable); validation trials score the opposite, so
+// that the champion by validation is not the best by training.
+class ConditionEvaluator : public test::PerGenomeEvaluator {
+ public:
+  mutable int training = 0, validation = 0, plain = 0;
+
+ protected:
+  TrialResult score(const Genes& g) const override { return score(g, TaskSpec{}); }
+  TrialResult score(const Genes& g, const TaskSpec& t) const override {
+    TrialResult r;
+    const double sum = std::accumulate(g.begin(), g.end(), 0.0);
+    if (t.kind == TrialKind::Training) {
+      ++training;
+      r.fitness = sum + 0.1 * t.trial + 0.001 * t.generation;
+    } else if (t.kind == TrialKind::Validation) {
+      ++validation;
+      r.fitness = 100.0 - sum + t.trial;
+    } else {
+      ++plain;
+      r.fitness = sum;
+    }
+    return r;
+  }
+};
+
+// Under randomize.trials = K every genome, elites included, runs the generation's K draws; its
+// fitness is their mean; the generation's best few are judged on the validation set and the
+// champion is the best judged, with the validation result.
+TEST(Ga, RandomisedGenerationsRunEveryGenomeOnEveryDrawAndJudgeTheChampion) {
+  RandomizeConfig rz;
+  rz.trials = 3;
+  rz.validation_trials = 2;
+  rz.validate_top = 4;
+  rz.start_generation = 2;
+  const GaConfig ga = small_ga(5);
+  GeneticAlgorithm alg(ga, 8, rz);
+  ConditionEvaluator ev;
+  alg.step(ev);  // generation 1: plain trials (the curriculum), champion still judged
+  EXPECT_EQ(ev.plain, ga.population);
+  EXPECT_EQ(ev.training, 0);
+  EXPECT_EQ(ev.validation, 4 * 2);
+  const GenerationStats& s2 = alg.step(ev);
+  EXPECT_EQ(ev.training, ga.population * 3);  // elites re-run on the new draws
+  EXPECT_EQ(s2.evaluations, ga.population * 3 + 4 * 2);
+  const GaState& st = alg.state();
+  for (std::size_t i = 0; i < st.population.size(); ++i) {
+    const double sum = std::accumulate(st.population[i].begin(), st.population[i].end(), 0.0);
+    EXPECT_NEAR(st.results[i].fitness, sum + 0.1 + 0.002, 1e-12);  // mean of +0, +0.1, +0.2
+  }
+  // The champion is, among the four best by training, the one the validation set likes best.
+  std::vector<double> f;
+  for (const auto& r : st.results) f.push_back(r.fitness);
+  const std::vector<int> order = rank_order(f);
+  double best_val = -1e9;
+  for (int k = 0; k < 4; ++k) {
+    const auto& g = st.population[std::size_t(order[std::size_t(k)])];
+    best_val = std::max(best_val, 100.0 - std::accumulate(g.begin(), g.end(), 0.0) + 0.5);
+  }
+  EXPECT_GE(st.champion.result.fitness, best_val - 1e-12);
+  ASSERT_TRUE(st.best_judged.has_value());
+  const auto& best = st.population[std::size_t(s2.best_index)];
+  EXPECT_NEAR(st.best_judged->fitness, 100.0 - std::accumulate(best.begin(), best.end(), 0.0) + 0.5, 1e-12);
+}
+
 TEST(Ga, EngineStateRoundTrips) {
   Engine e(99);
   for (int i = 0; i < 1000; ++i) e();

@@ -1,0 +1,100 @@
+// gaitevo robustness: the robustness battery of one genome (battery.hpp), on every rank under
+// mpirun; a table, or one JSON object with --json. Cached beside the genome file.
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "elman.hpp"
+#include "errors.hpp"
+#include "evaluator.hpp"
+#include "genome.hpp"
+#include "mpi_session.hpp"
+#include "robot.hpp"
+#include "robustness.hpp"
+#include "scheduler.hpp"
+#include "worker.hpp"
+
+namespace gaitevo::cli {
+namespace {
+
+struct RobustnessOptions {
+  ConfigOptions config;
+  std::string genome_path;
+  bool json = false;
+  bool no_cache = false;
+};
+
+// The genome file and its configuration: the embedded one, or --config, then every --set.
+std::pair<GenomeFile, Config> genome_and_config(const RobustnessOptions& o) {
+  GenomeFile genome = read_genome_file(o.genome_path);
+  Config cfg;
+  if (!o.config.config_path.empty()) {
+    cfg = load_config(o.config.config_path);
+  } else if (genome.config_toml) {
+    try {
+      cfg = parse_config(*genome.config_toml, o.genome_path + " (embedded config)");
+    } catch (const ConfigError& e) {
+      throw DataError(e.what());
+    }
+  }
+  for (const std::string& s : o.config.overrides) apply_override(cfg, s);
+  validate(cfg);
+  const ElmanTopology topo = topology_for(make_robot_spec(cfg));
+  check_genome_fits(genome, topo.gene_count(), topo.fingerprint(), o.genome_path);
+  return {genome, cfg};
+}
+
+int report(const RobustnessOptions& o, Evaluator& evaluator, const GenomeFile& genome, const Config& cfg) {
+  bool from_cache = false;
+  nlohmann::ordered_json b;
+  if (o.no_cache) b = run_battery(evaluator, cfg, genome.genes);
+  else b = cached_battery(evaluator, cfg, genome.genes, o.genome_path, &from_cache);
+  if (from_cache) std::cerr << "gaitevo robustness: from the cache " << battery_cache_path(o.genome_path) << "\n";
+  if (o.json) std::cout << b.dump() << std::endl;
+  else std::cout << battery_table(b);
+  return kExitOk;
+}
+
+int run_robustness(const RobustnessOptions& o) {
+  if (!mpi::launched_by_mpi()) {
+    const auto [genome, cfg] = genome_and_config(o);
+    InProcessEvaluator evaluator(cfg);
+    return report(o, evaluator, genome, cfg);
+  }
+  mpi::Session session;
+  if (session.rank() != 0) {
+    try {
+      return run_worker(session.comm());
+    } catch (const std::exception& e) {
+      std::cerr << "gaitevo: worker rank " << session.rank() << " failed: " << e.what() << "\n";
+      session.abort(kExitFailure);
+    }
+  }
+  try {
+    int code = kExitOk;
+    {
+      const auto [genome, cfg] = genome_and_config(o);
+      MpiEvaluator evaluator(session.comm(), cfg);
+      code = report(o, evaluator, genome, cfg);
+    }
+    stop_workers(session.comm());
+    return code;
+  } catch (...) {
+    stop_workers(session.comm());
+    throw;
+  }
+}
+
+}  // namespace
+
+void register_robustness(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<RobustnessOptions>();
+  CLI::App* cmd = app.add_subcommand("robustness",
+                                     "Run the robustness battery of one genome (docs/ROBUSTNESS.md); a table or --json");
+  cmd->add_option("--genome", o->genome_path, "genome file (its embedded configuration unless --config)")->required();
+  add_config_options(*cmd, o->config);
+  cmd->add_flag("--json", o->json, "print one JSON object instead of the table");
+  cmd->add_flag("--no-cache", o->no_cache, "run the battery even when FILE.robustness.json matches");
+  cmd->callback([o, &exit_code] { exit_code = run_robustness(*o); });
+}
+
+}  // namespace gaitevo::cli

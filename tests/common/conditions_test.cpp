@@ -1,0 +1,188 @@
+// Trial conditions: randomised draws, the validation set, aggregation and the battery.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "battery.hpp"
+#include "conditions.hpp"
+#include "elman.hpp"
+#include <map>
+#include "genome.hpp"
+#include "trial.hpp"
+
+using namespace gaitevo;
+
+namespace {
+Config randomised() {
+  Config c;
+  RandomizeConfig& rz = c.randomize;
+  rz.trials = 4;
+  rz.duration_min = 10;
+  rz.duration_max = 30;
+  rz.friction_min = 0.5;
+  rz.friction_max = 1.5;
+  rz.slope_deg = 5;
+  rz.push_impulse = 30;
+  rz.motor_noise = 0.05;
+  rz.sensor_noise = 0.02;
+  rz.torso_mass = 0.1;
+  rz.start_yaw_deg = 5;
+  rz.start_speed = 0.3;
+  return c;
+}
+std::string text(const Config& c) { return to_toml(c); }
+}  // namespace
+
+// A training condition is a pure function of (seed, generation, trial): the same for every
+// genome and every process, different across trials, generations and seeds.
+TEST(Conditions, TrainingDrawsDependOnSeedGenerationAndTrialOnly) {
+  const Config c = randomised();
+  const Config a = task_config(c, {TrialKind::Training, 3, 1});
+  EXPECT_EQ(text(a), text(task_config(c, {TrialKind::Training, 3, 1})));
+  EXPECT_NE(text(a), text(task_config(c, {TrialKind::Training, 3, 2})));
+  EXPECT_NE(text(a), text(task_config(c, {TrialKind::Training, 4, 1})));
+  Config other = c;
+  other.ga.seed = 2;
+  EXPECT_NE(text(a), text(task_config(other, {TrialKind::Training, 3, 1})));
+  // Inside the ranges, the horizon in whole control periods.
+  for (int t = 0; t < 50; ++t) {
+    const Config d = task_config(c, {TrialKind::Training, 7, t});
+    EXPECT_GE(d.trial.duration, 10.0 - 1e-9);
+    EXPECT_LE(d.trial.duration, 30.0 + 1e-9);
+    EXPECT_NEAR(std::fmod(d.trial.duration / d.trial.control_dt + 0.5, 1.0), 0.5, 1e-6);
+    EXPECT_GE(d.robot.friction, 0.5);
+    EXPECT_LE(d.robot.friction, 1.5);
+    EXPECT_LE(std::fabs(d.world.slope_deg), 5.0);
+    EXPECT_LE(d.perturb.push_impulse, 30.0);
+    EXPECT_GE(d.perturb.push_time, 1.0);
+    EXPECT_LE(d.perturb.push_time, d.trial.duration - 1.0 + 1e-9);
+    EXPECT_NO_THROW(validate(d));
+  }
+}
+
+// Changing one range leaves every other field's draw as it was.
+TEST(Conditions, ARangeChangesOnlyItsOwnField) {
+  const Config c = randomised();
+  Config d = c;
+  d.randomize.slope_deg = 0;
+  const Config a = task_config(c, {TrialKind::Training, 2, 0}), b = task_config(d, {TrialKind::Training, 2, 0});
+  EXPECT_EQ(b.world.slope_deg, 0.0);
+  EXPECT_EQ(a.robot.friction, b.robot.friction);
+  EXPECT_EQ(a.perturb.push_impulse, b.perturb.push_impulse);
+  EXPECT_EQ(a.perturb.seed, b.perturb.seed);
+}
+
+// The validation set does not depend on the run's seed; its first condition is the plain trial.
+TEST(Conditions, TheValidationSetIsFixedAndStartsWithThePlainTrial) {
+  Config c = randomised();
+  EXPECT_EQ(text(task_config(c, {TrialKind::Validation, 0, 0})), text(c));
+  const std::string v3 = text(task_config(c, {TrialKind::Validation, 0, 3}));
+  c.ga.seed = 99;
+  Config v = task_config(c, {TrialKind::Validation, 0, 3});
+  v.ga.seed = randomised().ga.seed;
+  EXPECT_EQ(text(v), v3);
+  EXPECT_DOUBLE_EQ(v.trial.duration, 30.0);  // validation horizons are the longest
+}
+
+// The curriculum: no perturbation in the first ramped generation's ranges beyond 1/ramp of
+// full width, full width after the ramp.
+TEST(Conditions, TheRampWidensTheRangesLinearly) {
+  Config c = randomised();
+  c.randomize.start_generation = 10;
+  c.randomize.ramp_generations = 10;
+  double widest_early = 0, widest_late = 0;
+  for (int t = 0; t < 40; ++t) {
+    widest_early = std::max(widest_early, std::fabs(task_config(c, {TrialKind::Training, 10, t}).world.slope_deg));
+    widest_late = std::max(widest_late, std::fabs(task_config(c, {TrialKind::Training, 25, t}).world.slope_deg));
+  }
+  EXPECT_LE(widest_early, 0.5 + 1e-12);  // 1/10 of 5 degrees
+  EXPECT_GT(widest_late, 3.0);
+  EXPECT_FALSE(randomised_generation(c.randomize, 9));
+  EXPECT_TRUE(randomised_generation(c.randomize, 10));
+}
+
+TEST(Conditions, AggregatesAreMeanMinAndTheLowerQuantile) {
+  RandomizeConfig rz;
+  const std::vector<double> f{4, 1, 3, 2};
+  EXPECT_DOUBLE_EQ(aggregate_fitness(f, rz), 2.5);
+  rz.aggregate = "min";
+  EXPECT_DOUBLE_EQ(aggregate_fitness(f, rz), 1.0);
+  rz.aggregate = "quantile";
+  rz.quantile = 0.5;
+  EXPECT_DOUBLE_EQ(aggregate_fitness(f, rz), 2.0);
+  rz.quantile = 1.0;
+  EXPECT_DOUBLE_EQ(aggregate_fitness(f, rz), 4.0);
+}
+
+// A randomised trial's fitness is per trial.duration seconds: the same walk over a horizon
+// twice as long scores about the same, not twice as much.
+TEST(Conditions, RandomisedFitnessIsScaledToTheNominalDuration) {
+  Config c;
+  c.randomize.trials = 1;
+  c.randomize.duration_min = c.randomize.duration_max = 20.0;
+  const Genes g = random_genes(topology_for(make_robot_spec(c)).gene_count(), 5);
+  const TaskSpec t{TrialKind::Training, 1, 0};
+  const Config d = task_config(c, t);
+  ASSERT_DOUBLE_EQ(d.trial.duration, 20.0);
+  const TrialResult raw = run_trial(make_robot_spec(d), g, d);
+  EXPECT_DOUBLE_EQ(run_task(c, t, g).fitness, raw.fitness * 0.5);
+}
+
+// How a randomised genome is judged (eval, report): the validation set's aggregate, with the
+// plain trial's metrics; exactly what the master computes from the tasks.
+TEST(Conditions, EvaluateJudgesARandomisedGenomeOnTheValidationSet) {
+  Config c = randomised();
+  c.randomize.validation_trials = 3;
+  c.randomize.duration_max = 12;
+  const RobotSpec s = make_robot_spec(c);
+  const Genes g = random_genes(topology_for(s).gene_count(), 8);
+  std::vector<TrialResult> trials;
+  for (int v = 0; v < 3; ++v) trials.push_back(run_task(c, {TrialKind::Validation, 0, v}, g));
+  const TrialResult judged = evaluate(s, g, c);
+  EXPECT_EQ(judged.fitness, aggregate_result(trials, c.randomize).fitness);
+  EXPECT_EQ(judged.distance_m, run_trial(s, g, c).distance_m);
+}
+
+TEST(Battery, ListsTheDocumentedConditions) {
+  Config c;
+  c.controller.clock_inputs = true;
+  c.controller.clock_hz = 0.8;
+  const auto b = robustness_battery(c);
+  std::map<std::string, int> groups;
+  std::set<std::string> names;
+  for (const auto& x : b) {
+    ++groups[x.group];
+    names.insert(x.name);
+    EXPECT_NO_THROW(battery_config(c, x)) << x.name;
+  }
+  EXPECT_EQ(names.size(), b.size());  // unique names
+  EXPECT_EQ(groups["nominal"], 1);
+  EXPECT_EQ(groups["friction"], 4);
+  EXPECT_EQ(groups["slope"], 4);
+  EXPECT_EQ(groups["push"], 32);
+  EXPECT_EQ(groups["integrator"], 4);
+  EXPECT_DOUBLE_EQ(b.front().duration, 60.0);
+  // The push times cover one stride (1.25 s) after 5 s.
+  const Config p7 = battery_config(c, b[std::size_t(1 + 4 + 4 + 7)]);
+  EXPECT_DOUBLE_EQ(p7.perturb.push_time, 5.0 + 1.25 * 7 / 8);
+  EXPECT_DOUBLE_EQ(p7.perturb.push_impulse, 20.0);
+}
+
+TEST(Battery, PassingNeedsNoFallAndHalfAMetrePerSecondForward) {
+  TrialResult r;
+  r.forward_m = 15.0;
+  EXPECT_TRUE(battery_passed(r, 30.0));
+  r.forward_m = 14.9;
+  EXPECT_FALSE(battery_passed(r, 30.0));  // standing still is not walking
+  r.forward_m = 40.0;
+  r.fell = true;
+  EXPECT_FALSE(battery_passed(r, 30.0));
+  const std::vector<BatteryCondition> conds{{"a", "g1", 30.0, {}}, {"b", "g2", 30.0, {}}};
+  TrialResult ok;
+  ok.forward_m = 20;
+  const auto j = battery_json(Config{}, conds, {ok, r});
+  EXPECT_EQ(j["conditions"], 2);
+  EXPECT_EQ(j["passed"], 1);
+  EXPECT_DOUBLE_EQ(j["pass_rate"].get<double>(), 0.5);
+  EXPECT_EQ(j["groups"]["g1"]["passed"], 1);
+}
