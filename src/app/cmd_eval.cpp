@@ -1,5 +1,4 @@
 // gaitevo eval: one trial of one genome; one line of compact JSON on stdout.
-#include <cstdio>
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -8,6 +7,7 @@
 #include "fsutil.hpp"
 #include "genome.hpp"
 #include "robot.hpp"
+#include "text.hpp"
 #ifdef GAITEVO_HAVE_REPORT
 #include "report.hpp"
 #endif
@@ -27,12 +27,8 @@ std::string trace_csv(const TrialRecording& rec) {
   std::string out;
   for (std::size_t i = 0; i < rec.trace_columns.size(); ++i) out += (i ? "," : "") + rec.trace_columns[i];
   out += "\n";
-  char buf[32];
   for (auto& row : rec.trace) {
-    for (std::size_t i = 0; i < row.size(); ++i) {
-      std::snprintf(buf, sizeof buf, "%s%.9g", i ? "," : "", row[i]);
-      out += buf;
-    }
+    for (std::size_t i = 0; i < row.size(); ++i) out += (i ? "," : "") + format_g(row[i], 9);
     out += "\n";
   }
   return out;

@@ -1,11 +1,10 @@
 // gaitevo summary RUN_DIR...: the multi-seed table of docs/RESULTS.md, one row per run.
 // Each champion is evaluated again (10 s as configured, and 30 s for stability).
 #include <cstdio>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "cli_common.hpp"
+#include "csv.hpp"
 #include "errors.hpp"
 #include "genome.hpp"
 #include "robot.hpp"
@@ -20,42 +19,18 @@ struct SummaryOptions {
   bool json = false;
 };
 
-// Columns of a CSV file by header name; rows as strings.
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  int col(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return int(i);
-    return -1;
-  }
-};
-
-Csv read_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw DataError("cannot read '" + path + "'");
-  Csv c;
-  std::string line;
-  auto split = [](const std::string& l) {
-    std::vector<std::string> out;
-    std::stringstream ss(l);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) out.push_back(cell);
-    return out;
-  };
-  if (!std::getline(in, line)) throw DataError(path + " is empty");
-  c.header = split(line);
-  while (std::getline(in, line))
-    if (!line.empty()) c.rows.push_back(split(line));
-  return c;
+// A field as a number; DataError naming the file otherwise.
+double num(const std::string& field, const std::string& where) {
+  const std::optional<double> v = parse_number(field);
+  if (!v) throw DataError(where + ": '" + field + "' is not a number");
+  return *v;
 }
 
-double num(const std::string& s, const std::string& where) {
-  try {
-    return std::stod(s);
-  } catch (...) {
-    throw DataError(where + ": '" + s + "' is not a number");
-  }
+// A run file's table; DataError when it is empty.
+CsvTable read_run_csv(const std::string& path) {
+  CsvTable t = read_csv(path);
+  if (!t.header) throw DataError(path + " is empty");
+  return t;
 }
 
 // Counts as walking (issue 5): class walk, at least 6 steps per foot, torso within 30
@@ -75,11 +50,12 @@ nlohmann::ordered_json summarise(const std::string& dir, const SummaryOptions& o
   long_cfg.trial.duration = o.long_duration;
   const TrialResult r30 = run_trial(spec, champ.genes, long_cfg);
 
-  const Csv stats = read_csv(dir + "/stats.csv");
-  const int c_gen = stats.col("generation"), c_speed = stats.col("best_speed_mps");
+  const CsvTable stats = read_run_csv(dir + "/stats.csv");
+  const int c_gen = stats.column("generation"), c_speed = stats.column("best_speed_mps");
   if (c_gen < 0 || c_speed < 0) throw DataError(dir + "/stats.csv lacks generation or best_speed_mps");
   int first = -1, generations = 0;
-  for (auto& row : stats.rows) {
+  for (const CsvRow& line : stats.rows) {
+    const std::vector<std::string>& row = line.fields;
     if (int(row.size()) <= std::max(c_gen, c_speed)) throw DataError(dir + "/stats.csv: short row");
     generations = int(num(row[std::size_t(c_gen)], dir + "/stats.csv"));
     if (first < 0 && num(row[std::size_t(c_speed)], dir + "/stats.csv") >= o.target_speed) first = generations;
@@ -87,9 +63,10 @@ nlohmann::ordered_json summarise(const std::string& dir, const SummaryOptions& o
   double wall = 0;
   int ranks = 0;
   try {
-    const Csv timing = read_csv(dir + "/timing.csv");
-    const int c_wall = timing.col("wall_s"), c_ranks = timing.col("ranks");
-    for (auto& row : timing.rows) {
+    const CsvTable timing = read_run_csv(dir + "/timing.csv");
+    const int c_wall = timing.column("wall_s"), c_ranks = timing.column("ranks");
+    for (const CsvRow& line : timing.rows) {
+      const std::vector<std::string>& row = line.fields;
       if (c_wall >= 0 && c_wall < int(row.size())) wall += num(row[std::size_t(c_wall)], dir + "/timing.csv");
       if (c_ranks >= 0 && c_ranks < int(row.size()))
         ranks = std::max(ranks, int(num(row[std::size_t(c_ranks)], dir + "/timing.csv")));

@@ -13,6 +13,8 @@
 #include <toml++/toml.h>
 
 #include "errors.hpp"
+#include "hash.hpp"
+#include "text.hpp"
 
 namespace gaitevo {
 namespace {
@@ -26,15 +28,6 @@ struct Key {
   double lo = 0, hi = 0;                 // numeric range (inclusive)
   std::vector<std::string> choices;      // for strings
 };
-
-std::string fmt_double(double v) {
-  char buf[64];
-  // %.17g reads back bit for bit; make sure TOML sees a float.
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  std::string s = buf;
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
-}
 
 std::string range_text(const Key& k) {
   if (!k.choices.empty()) {
@@ -255,7 +248,7 @@ void set_from_node(const Key& k, Config& cfg, const toml::node& node, const std:
 
 std::string value_text(const Key& k, Config& cfg) {
   auto ref = k.ref(cfg);
-  if (auto* d = std::get_if<double*>(&ref)) return fmt_double(**d);
+  if (auto* d = std::get_if<double*>(&ref)) return as_toml_float(format_g17(**d));
   if (auto* i = std::get_if<int*>(&ref)) return std::to_string(**i);
   if (auto* u = std::get_if<std::uint64_t*>(&ref)) return std::to_string(**u);
   if (auto* b = std::get_if<bool*>(&ref)) return **b ? "true" : "false";
@@ -363,8 +356,8 @@ void validate(const Config& c) {
   auto ranges = [&](const char* name, const JointRange& r) {
     if (!(r.min_deg < r.max_deg))
       fail(std::string("robot.") + name + "_min_deg",
-           "must be below robot." + std::string(name) + "_max_deg (" + fmt_double(r.min_deg) +
-               " >= " + fmt_double(r.max_deg) + ")");
+           "must be below robot." + std::string(name) + "_max_deg (" + format_shortest(r.min_deg) +
+               " >= " + format_shortest(r.max_deg) + ")");
   };
   ranges("hip_flexion", c.robot.hip_flexion);
   ranges("hip_abduction", c.robot.hip_abduction);
@@ -375,21 +368,21 @@ void validate(const Config& c) {
   ranges("elbow", c.robot.elbow);
   double ratio = c.trial.control_dt / c.trial.dt;
   if (std::fabs(ratio - std::round(ratio)) > 1e-9 || std::round(ratio) < 1)
-    fail("trial.control_dt", fmt_double(c.trial.control_dt) + " s must be a whole multiple of trial.dt = " +
-                                 fmt_double(c.trial.dt) + " s");
+    fail("trial.control_dt", format_shortest(c.trial.control_dt) + " s must be a whole multiple of trial.dt = " +
+                                 format_shortest(c.trial.dt) + " s");
   const double hold_ratio = c.fitness.hold_s / c.trial.control_dt;
   if (std::fabs(hold_ratio - std::round(hold_ratio)) > 1e-9)
-    fail("fitness.hold_s", fmt_double(c.fitness.hold_s) + " s must be a whole multiple of trial.control_dt = " +
-                               fmt_double(c.trial.control_dt) + " s");
+    fail("fitness.hold_s", format_shortest(c.fitness.hold_s) + " s must be a whole multiple of trial.control_dt = " +
+                               format_shortest(c.trial.control_dt) + " s");
   if (c.trial.duration < c.trial.dt)
-    fail("trial.duration", fmt_double(c.trial.duration) + " s is shorter than one step (trial.dt)");
+    fail("trial.duration", format_shortest(c.trial.duration) + " s is shorter than one step (trial.dt)");
   if (c.robot.leg_radius * 2 >= std::min(c.robot.thigh_length, c.robot.shank_length))
-    fail("robot.leg_radius", fmt_double(c.robot.leg_radius) + " m must be below half the thigh and shank length");
+    fail("robot.leg_radius", format_shortest(c.robot.leg_radius) + " m must be below half the thigh and shank length");
   if (c.robot.arm_radius * 2 >= c.robot.arm_length)
-    fail("robot.arm_radius", fmt_double(c.robot.arm_radius) + " m must be below half robot.arm_length");
+    fail("robot.arm_radius", format_shortest(c.robot.arm_radius) + " m must be below half robot.arm_length");
   int elite = int(std::floor(c.ga.elitism * c.ga.population + 1e-9));
   if (elite >= c.ga.population)
-    fail("ga.elitism", fmt_double(c.ga.elitism) + " keeps the whole population; valid: below 1 - 1/population");
+    fail("ga.elitism", format_shortest(c.ga.elitism) + " keeps the whole population; valid: below 1 - 1/population");
 }
 
 std::string to_toml(const Config& cfg) { return emit(cfg, false); }
@@ -424,19 +417,8 @@ std::vector<std::string> differing_keys(const Config& a_in, const Config& b_in, 
   return out;
 }
 
-std::string fnv1a_hex(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char ch : text) {
-    h ^= ch;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 std::string model_fingerprint(const Config& cfg) {
-  return fnv1a_hex(std::string(kModelVersion) + "\n" + model_toml(cfg));
+  return hex64(fnv1a64(std::string(kModelVersion) + "\n" + model_toml(cfg), kFingerprintOffset));
 }
 
 }  // namespace gaitevo

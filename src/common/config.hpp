@@ -179,8 +179,6 @@ std::string describe_defaults();
 std::vector<std::string> differing_keys(const Config& a, const Config& b,
                                         bool fitness_relevant_only);
 
-// 64-bit FNV-1a as 16 hex digits: fingerprints of models and topologies.
-std::string fnv1a_hex(const std::string& text);
 // Fingerprint of everything that determines a trial: the model sections and the model
 // code version (kModelVersion).
 std::string model_fingerprint(const Config& cfg);

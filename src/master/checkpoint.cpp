@@ -13,20 +13,12 @@
 
 #include "errors.hpp"
 #include "fsutil.hpp"
+#include "hash.hpp"
 
 namespace gaitevo {
 namespace {
 
 constexpr char kMagic[8] = {'G', 'E', 'V', 'O', 'C', 'K', 'P', 'T'};
-
-std::uint64_t fnv1a64(std::uint64_t h, std::string_view data) {
-  for (unsigned char ch : data) {
-    h ^= ch;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-constexpr std::uint64_t kFnvOffset = 0xcbf29ce484222325ULL;
 
 void put_u32(std::string& s, std::uint32_t v) {
   for (int i = 0; i < 4; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
@@ -113,7 +105,7 @@ std::string encode_checkpoint(const Checkpoint& c) {
   put_u32(out, kCheckpointFormat);
   put_u32(out, static_cast<std::uint32_t>(kCheckpointHeaderSize));
   put_u64(out, payload.size());
-  const std::uint64_t sum = fnv1a64(fnv1a64(kFnvOffset, out), payload);
+  const std::uint64_t sum = fnv1a64(payload, fnv1a64(out));
   put_u64(out, sum);
   out += payload;
   return out;
@@ -135,7 +127,7 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& origin) 
                std::to_string(bytes.size() - kCheckpointHeaderSize) + " bytes follow the header (truncated?)");
   }
   const std::string_view payload = bytes.substr(kCheckpointHeaderSize);
-  const std::uint64_t sum = fnv1a64(fnv1a64(kFnvOffset, bytes.substr(0, 24)), payload);
+  const std::uint64_t sum = fnv1a64(payload, fnv1a64(bytes.substr(0, 24)));
   if (sum != get_le(bytes, 24, 8)) throw fail("checksum mismatch (corrupt file)");
   Checkpoint c;
   try {

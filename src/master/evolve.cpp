@@ -16,6 +16,7 @@
 #include "report_hook.hpp"
 #include "robot.hpp"
 #include "signals.hpp"
+#include "text.hpp"
 
 namespace gaitevo {
 namespace fs = std::filesystem;
@@ -307,7 +308,7 @@ int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
   if (!reported_last) call_report_hook(dir_);
   const Champion& c = ga.state().champion;
   std::cerr << "gaitevo: evolve finished: " << limit << " generations; champion fitness "
-            << fmt_double(c.result.fitness) << " (generation " << c.generation << ") in "
+            << format_shortest(c.result.fitness) << " (generation " << c.generation << ") in "
             << (fs::path(dir_) / "champion.genome").string() << "\n";
   return kExitOk;
 }

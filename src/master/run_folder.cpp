@@ -11,7 +11,9 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include "csv.hpp"
 #include "errors.hpp"
+#include "text.hpp"
 
 namespace gaitevo {
 
@@ -85,12 +87,6 @@ bool holds_run(const std::string& dir) {
   return false;
 }
 
-std::string fmt_double(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
-
 std::string stats_csv_header() {
   return "generation,best_fitness,mean_fitness,std_fitness,best_distance_m,best_speed_mps,"
          "evaluations,fell_fraction,diverged,evaluations_total,best_index,mean_distance_m,"
@@ -99,11 +95,11 @@ std::string stats_csv_header() {
 
 std::string stats_csv_row(const GenerationStats& s) {
   std::ostringstream os;
-  os << s.generation << ',' << fmt_double(s.best_fitness) << ',' << fmt_double(s.mean_fitness) << ','
-     << fmt_double(s.std_fitness) << ',' << fmt_double(s.best_distance_m) << ','
-     << fmt_double(s.best_speed_mps) << ',' << s.evaluations << ',' << fmt_double(s.fell_fraction)
+  os << s.generation << ',' << format_g17(s.best_fitness) << ',' << format_g17(s.mean_fitness) << ','
+     << format_g17(s.std_fitness) << ',' << format_g17(s.best_distance_m) << ','
+     << format_g17(s.best_speed_mps) << ',' << s.evaluations << ',' << format_g17(s.fell_fraction)
      << ',' << s.diverged << ',' << s.evaluations_total << ',' << s.best_index << ','
-     << fmt_double(s.mean_distance_m) << ',' << fmt_double(s.champion_fitness) << ','
+     << format_g17(s.mean_distance_m) << ',' << format_g17(s.champion_fitness) << ','
      << s.champion_generation << ',' << s.best_gait << '\n';
   return os.str();
 }
@@ -133,18 +129,10 @@ std::string timing_csv_row(int generation, double wall_s, int evaluations, doubl
 }
 
 std::string timing_csv_truncate(const std::string& text, int last) {
-  std::istringstream is(text);
-  std::string line;
   std::string out = timing_csv_header();
-  bool first = true;
-  while (std::getline(is, line)) {
-    if (first) {
-      first = false;
-      continue;  // header
-    }
-    if (line.empty()) continue;
-    int gen = 0;
-    if (std::sscanf(line.c_str(), "%d,", &gen) == 1 && gen >= 1 && gen <= last) out += line + '\n';
+  for (const CsvRow& row : parse_csv(text).rows) {
+    const std::optional<double> gen = parse_number(row.fields[0]);
+    if (gen && *gen >= 1 && *gen <= last && *gen == static_cast<int>(*gen)) out += row.text + '\n';
   }
   return out;
 }

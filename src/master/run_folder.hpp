@@ -45,7 +45,4 @@ std::string timing_csv_truncate(const std::string& text, int last);
 // best/gen-NNNN.genome
 std::string best_file_name(int generation);
 
-// A double as the shortest %.17g text (round-trips exactly).
-std::string fmt_double(double x);
-
 }  // namespace gaitevo

@@ -9,6 +9,7 @@
 #include "elman.hpp"
 #include "errors.hpp"
 #include "fsutil.hpp"
+#include "text.hpp"
 
 #ifndef GAITEVO_DATADIR_REL
 #define GAITEVO_DATADIR_REL "../share/gaitevo"
@@ -91,12 +92,6 @@ json gait_json(const GaitSummary& g) {
   return {{"gait_class", g.gait_class},     {"steps_left", g.steps_left},
           {"steps_right", g.steps_right},   {"double_support", number(g.double_support, -1)},
           {"flight", number(g.flight, -1)}, {"max_tilt_deg", number(g.max_tilt_deg, -1)}};
-}
-
-std::string fmt_double(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
 }
 
 }  // namespace
@@ -199,9 +194,9 @@ json trial_report_data(const Config& cfg, const GenomeFile& genome, const std::s
                        ": the replay may differ from the evolved trial");
   if (genome.fitness &&
       std::abs(*genome.fitness - r.fitness) > 1e-9 * std::max(1.0, std::abs(r.fitness)))
-    warnings.push_back("the replay's fitness " + fmt_double(r.fitness) +
-                       " differs from the recorded fitness " + fmt_double(*genome.fitness));
-  if (r.diverged) warnings.push_back("the simulation diverged at " + fmt_double(r.time_s) + " s");
+    warnings.push_back("the replay's fitness " + format_shortest(r.fitness) +
+                       " differs from the recorded fitness " + format_shortest(*genome.fitness));
+  if (r.diverged) warnings.push_back("the simulation diverged at " + format_shortest(r.time_s) + " s");
 
   json axes = json::array();
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
@@ -324,8 +319,8 @@ void write_run_report(const std::string& run_dir, const std::string& out_html) {
   double best = -1e300;
   for (const auto& row : stats["rows"]) best = std::max(best, row[best_at].get<double>());
   if (genome.fitness && std::abs(best - *genome.fitness) > 1e-6 * std::max(1.0, std::abs(best)))
-    data["warnings"].push_back("stats.csv's best fitness " + fmt_double(best) +
-                               " differs from the champion's " + fmt_double(*genome.fitness));
+    data["warnings"].push_back("stats.csv's best fitness " + format_shortest(best) +
+                               " differs from the champion's " + format_shortest(*genome.fitness));
   data["stats"] = std::move(stats);
   write_file_atomic(out_html, render_report(data));
 }
@@ -333,7 +328,7 @@ void write_run_report(const std::string& run_dir, const std::string& out_html) {
 void write_genome_report(const Config& cfg, const GenomeFile& genome, const std::string& out_html) {
   std::string title = "gaitevo genome";
   if (genome.generation) title += ", generation " + std::to_string(*genome.generation);
-  if (genome.fitness) title += ", fitness " + fmt_double(*genome.fitness);
+  if (genome.fitness) title += ", fitness " + format_g(*genome.fitness, 6);
   const json data = trial_report_data(cfg, genome, title, "the genome");
   write_file_atomic(out_html, render_report(data));
 }

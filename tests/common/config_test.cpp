@@ -132,6 +132,14 @@ TEST(Config, ModelFingerprintIgnoresGaSettings) {
   EXPECT_NE(model_fingerprint(a), model_fingerprint(b));
 }
 
+// What gaitevo 0.1.0 has always printed (`gaitevo info`) for the defaults and the two job
+// files: genomes and runs on disk carry these.
+TEST(Config, ModelFingerprintsOfTheShippedConfigurationsAreUnchanged) {
+  EXPECT_EQ(model_fingerprint(Config{}), "df6252d9ea91f116");
+  EXPECT_EQ(model_fingerprint(load_config(std::string(GAITEVO_SOURCE_DIR) + "/jobs/flat.toml")), "850581b1c076b820");
+  EXPECT_EQ(model_fingerprint(load_config(std::string(GAITEVO_SOURCE_DIR) + "/jobs/paper.toml")), "df6252d9ea91f116");
+}
+
 // Keys added after the model text was fixed (the balance reflex, the hold) are left out of it at
 // their off default, so runs and genomes made before they existed keep their fingerprint; set,
 // they are part of the model like any other key.
