@@ -2,12 +2,15 @@
 // deserialising, atomic save with pruning, fallback to the previous one.
 #include "checkpoint.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include "errors.hpp"
+#include "genome.hpp"
 #include "test_support.hpp"
 #include "fsutil.hpp"
 
@@ -210,6 +213,41 @@ TEST(Checkpoint, FileNameMustMatchItsGeneration) {
   const Checkpoint c = sample(2);
   write_file_atomic((d.path / "gen-000007.ckpt").string(), encode_checkpoint(c));
   EXPECT_THROW(load_latest_checkpoint(d.path.string()), DataError);
+}
+
+// ---- checkpoints written by earlier versions (tests/data/README.md) --------------------
+
+const fs::path kOld = fs::path(GAITEVO_SOURCE_DIR) / "tests/data/resume-572e9d9";
+
+TEST(Checkpoint, AFileOfCommit572e9d9ReadsAndWritesBackByteForByte) {
+  const std::string bytes = read_file((kOld / "checkpoints/gen-000002.ckpt").string());
+  const Checkpoint c = decode_checkpoint(bytes, "572e9d9");
+  EXPECT_EQ(c.state.generation, 2);
+  EXPECT_EQ(c.state.results.size(), 10u);
+  EXPECT_EQ(encode_checkpoint(c), bytes);
+}
+
+// The gate for changes that must keep runs bit-identical: simulation, GA, statistics,
+// checkpoint format. A run of commit 572e9d9, resumed by this gaitevo, ends where that
+// commit's own resume ended.
+TEST(Checkpoint, AFileOfCommit572e9d9ResumesToTheSameRun) {
+  TempDir d;
+  const fs::path run = d.path / "run";
+  fs::create_directories(run / "checkpoints");
+  fs::copy_file(kOld / "checkpoints/gen-000002.ckpt", run / "checkpoints/gen-000002.ckpt");
+  const std::string cmd = std::string(GAITEVO_BIN) + " evolve --out " + run.string() +
+                          " --resume --generations 5 2>" + (d.path / "stderr").string();
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read_file((d.path / "stderr").string());
+  EXPECT_EQ(read_file((run / "stats.csv").string()), read_file((kOld / "expected/stats.csv").string()));
+  const GenomeFile want = read_genome_file((kOld / "expected/champion.genome").string());
+  const GenomeFile got = read_genome_file((run / "champion.genome").string());
+  EXPECT_EQ(got.genes, want.genes);
+  EXPECT_EQ(got.fitness, want.fitness);
+  EXPECT_EQ(got.generation, want.generation);
+  EXPECT_EQ(got.seed, want.seed);
+  EXPECT_EQ(got.topology, want.topology);
+  EXPECT_EQ(got.model_fingerprint, want.model_fingerprint);
 }
 
 }  // namespace
