@@ -3,3 +3,4 @@
 add_test(NAME results.champions_still_walk
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/champions_walk_test.sh $<TARGET_FILE:gaitevo> ${PROJECT_SOURCE_DIR}/results)
 set_tests_properties(results.champions_still_walk PROPERTIES TIMEOUT 300)
+gaitevo_add_test(champions_test champions_test.cpp)
