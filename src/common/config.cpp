@@ -41,138 +41,151 @@ std::string range_text(const Key& k) {
   return o.str();
 }
 
+// Every key names its rule (KeyRule, config.hpp) as the first argument of its row below:
+//   kModel           the model as the text of kModelVersion fixed it (robot, controller,
+//                    trial, fitness)
+//   kModelLater      a model key added later: in the fingerprint only away from its default,
+//                    a default that must leave every trial as it was (the balance reflex,
+//                    fitness.hold_s)
+//   kCondition       a trial condition that was in the model text from the start
+//                    (trial.duration, robot.friction): stays in the fingerprint, but eval
+//                    does not call a change of it a different model
+//   kConditionLater  a trial condition added later (world.slope_deg, perturb.*): in the
+//                    fingerprint only away from its default, and not a model difference
+//   kSearch          the GA and run settings: never in the fingerprint
+constexpr KeyRule kModel{Fingerprint::Always, KeyRole::Model};
+constexpr KeyRule kModelLater{Fingerprint::OmitAtDefault, KeyRole::Model};
+constexpr KeyRule kCondition{Fingerprint::Always, KeyRole::Condition};
+constexpr KeyRule kConditionLater{Fingerprint::OmitAtDefault, KeyRole::Condition};
+constexpr KeyRule kSearch{Fingerprint::Never, KeyRole::Search};
+
 std::vector<Key> build_keys() {
   std::vector<Key> keys;
-  auto real = [&](std::string key, std::string unit, double lo, double hi, std::string help,
+  auto add = [&](KeyRule rule, std::string key, std::string type, std::string unit, std::string help,
+                 std::function<Key::Ref(Config&)> ref, double lo, double hi, std::vector<std::string> choices) {
+    Key k{{key, type, unit, help, "", rule}, std::move(ref), lo, hi, std::move(choices)};
+    k.info.range = range_text(k);
+    keys.push_back(k);
+  };
+  auto real = [&](KeyRule rule, std::string key, std::string unit, double lo, double hi, std::string help,
                   std::function<double&(Config&)> f) {
-    bool fit = key.rfind("ga.", 0) != 0 && key.rfind("run.", 0) != 0;
-    Key k{{key, "float", unit, help, "", fit}, [f](Config& c) { return Key::Ref{&f(c)}; }, lo, hi, {}};
-    k.info.range = range_text(k);
-    keys.push_back(k);
+    add(rule, key, "float", unit, help, [f](Config& c) { return Key::Ref{&f(c)}; }, lo, hi, {});
   };
-  auto integer = [&](std::string key, std::string unit, double lo, double hi, std::string help,
+  auto integer = [&](KeyRule rule, std::string key, std::string unit, double lo, double hi, std::string help,
                      std::function<int&(Config&)> f) {
-    bool fit = key.rfind("ga.", 0) != 0 && key.rfind("run.", 0) != 0;
-    Key k{{key, "int", unit, help, "", fit}, [f](Config& c) { return Key::Ref{&f(c)}; }, lo, hi, {}};
-    k.info.range = range_text(k);
-    keys.push_back(k);
+    add(rule, key, "int", unit, help, [f](Config& c) { return Key::Ref{&f(c)}; }, lo, hi, {});
   };
-  auto boolean = [&](std::string key, std::string help, std::function<bool&(Config&)> f) {
-    Key k{{key, "bool", "", help, "", true}, [f](Config& c) { return Key::Ref{&f(c)}; }, 0, 1, {}};
-    k.info.range = range_text(k);
-    keys.push_back(k);
+  auto boolean = [&](KeyRule rule, std::string key, std::string help, std::function<bool&(Config&)> f) {
+    add(rule, key, "bool", "", help, [f](Config& c) { return Key::Ref{&f(c)}; }, 0, 1, {});
   };
-  auto choice = [&](std::string key, std::vector<std::string> choices, std::string help,
+  auto choice = [&](KeyRule rule, std::string key, std::vector<std::string> choices, std::string help,
                     std::function<std::string&(Config&)> f) {
-    bool fit = key.rfind("ga.", 0) != 0 && key.rfind("run.", 0) != 0;
-    Key k{{key, "string", "", help, "", fit}, [f](Config& c) { return Key::Ref{&f(c)}; }, 0, 0, choices};
-    k.info.range = range_text(k);
-    keys.push_back(k);
+    add(rule, key, "string", "", help, [f](Config& c) { return Key::Ref{&f(c)}; }, 0, 0, choices);
   };
-  auto joint = [&](std::string name, double lo, double hi, std::string what,
+  auto joint = [&](KeyRule rule, std::string name, double lo, double hi, std::string what,
                    std::function<JointRange&(Config&)> f) {
-    real("robot." + name + "_min_deg", "deg", lo, hi, "lower limit of " + what,
+    real(rule, "robot." + name + "_min_deg", "deg", lo, hi, "lower limit of " + what,
          [f](Config& c) -> double& { return f(c).min_deg; });
-    real("robot." + name + "_max_deg", "deg", lo, hi, "upper limit of " + what,
+    real(rule, "robot." + name + "_max_deg", "deg", lo, hi, "upper limit of " + what,
          [f](Config& c) -> double& { return f(c).max_deg; });
   };
 #define R(field) [](Config& c) -> auto& { return c.field; }
   // robot
-  real("robot.torso_mass", "kg", 0.1, 1000, "torso mass", R(robot.torso_mass));
-  real("robot.head_mass", "kg", 0.1, 1000, "head mass", R(robot.head_mass));
-  real("robot.upper_arm_mass", "kg", 0.01, 1000, "upper arm mass, each", R(robot.upper_arm_mass));
-  real("robot.lower_arm_mass", "kg", 0.01, 1000, "lower arm mass, each", R(robot.lower_arm_mass));
-  real("robot.thigh_mass", "kg", 0.01, 1000, "thigh mass, each", R(robot.thigh_mass));
-  real("robot.shank_mass", "kg", 0.01, 1000, "shank mass, each", R(robot.shank_mass));
-  real("robot.foot_mass", "kg", 0.01, 1000, "foot mass, each", R(robot.foot_mass));
-  real("robot.head_radius", "m", 0.01, 2, "head sphere radius (Table 1)", R(robot.head_radius));
-  real("robot.torso_depth", "m", 0.01, 3, "torso box depth, along x (Table 1)", R(robot.torso_depth));
-  real("robot.torso_width", "m", 0.01, 3, "torso box width, along y (Table 1)", R(robot.torso_width));
-  real("robot.torso_height", "m", 0.01, 3, "torso box height (Table 1)", R(robot.torso_height));
-  real("robot.arm_radius", "m", 0.005, 1, "arm capsule radius (Table 1)", R(robot.arm_radius));
-  real("robot.arm_length", "m", 0.02, 3, "upper and lower arm length, joint to joint", R(robot.arm_length));
-  real("robot.leg_radius", "m", 0.005, 1, "thigh and shank capsule radius (Table 1)", R(robot.leg_radius));
-  real("robot.thigh_length", "m", 0.02, 3, "thigh length, hip to knee (Table 1)", R(robot.thigh_length));
-  real("robot.shank_length", "m", 0.02, 3, "shank length, knee to ankle (Table 1)", R(robot.shank_length));
-  real("robot.foot_length", "m", 0.02, 3, "foot box length, along x (Table 1)", R(robot.foot_length));
-  real("robot.foot_width", "m", 0.02, 3, "foot box width, along y (Table 1)", R(robot.foot_width));
-  real("robot.foot_height", "m", 0.01, 1, "foot box height (Table 1)", R(robot.foot_height));
-  real("robot.hip_spacing", "m", 0.02, 3, "lateral distance between the hip joints", R(robot.hip_spacing));
-  real("robot.ankle_forward", "m", -1, 1, "foot centre ahead of the ankle", R(robot.ankle_forward));
-  joint("hip_flexion", -120, 120, "hip flexion (+ leg forward)", R(robot.hip_flexion));
-  joint("hip_abduction", -60, 60, "hip abduction (+ leg outward)", R(robot.hip_abduction));
-  joint("hip_rotation", -60, 60, "hip rotation (+ toes outward)", R(robot.hip_rotation));
-  joint("knee", -10, 160, "knee flexion (+ foot back)", R(robot.knee));
-  joint("ankle", -80, 80, "ankle (+ toes up)", R(robot.ankle));
-  joint("shoulder", -180, 180, "shoulder (+ arm forward)", R(robot.shoulder));
-  joint("elbow", -10, 160, "elbow (+ forearm forward)", R(robot.elbow));
-  real("robot.servo_gain", "1/s", 0.01, 1000, "servo: commanded speed = gain x angle error", R(robot.servo_gain));
-  real("robot.max_joint_speed", "rad/s", 0.01, 100, "cap on commanded joint speed", R(robot.max_joint_speed));
-  real("robot.hip_torque", "N m", 0, 10000, "torque limit per hip axis", R(robot.hip_torque));
-  real("robot.knee_torque", "N m", 0, 10000, "knee torque limit", R(robot.knee_torque));
-  real("robot.ankle_torque", "N m", 0, 10000, "ankle torque limit", R(robot.ankle_torque));
-  real("robot.shoulder_torque", "N m", 0, 10000, "shoulder torque limit", R(robot.shoulder_torque));
-  real("robot.elbow_torque", "N m", 0, 10000, "elbow torque limit", R(robot.elbow_torque));
-  real("robot.joint_damping", "N m s/rad", 0, 1000, "passive viscous damping per joint axis", R(robot.joint_damping));
-  real("robot.friction", "", 0, 10, "Coulomb friction, feet on ground", R(robot.friction));
-  real("robot.contact_erp", "", 0, 1, "ODE contact error reduction", R(robot.contact_erp));
-  real("robot.contact_cfm", "", 0, 1, "ODE contact constraint force mixing", R(robot.contact_cfm));
+  real(kModel, "robot.torso_mass", "kg", 0.1, 1000, "torso mass", R(robot.torso_mass));
+  real(kModel, "robot.head_mass", "kg", 0.1, 1000, "head mass", R(robot.head_mass));
+  real(kModel, "robot.upper_arm_mass", "kg", 0.01, 1000, "upper arm mass, each", R(robot.upper_arm_mass));
+  real(kModel, "robot.lower_arm_mass", "kg", 0.01, 1000, "lower arm mass, each", R(robot.lower_arm_mass));
+  real(kModel, "robot.thigh_mass", "kg", 0.01, 1000, "thigh mass, each", R(robot.thigh_mass));
+  real(kModel, "robot.shank_mass", "kg", 0.01, 1000, "shank mass, each", R(robot.shank_mass));
+  real(kModel, "robot.foot_mass", "kg", 0.01, 1000, "foot mass, each", R(robot.foot_mass));
+  real(kModel, "robot.head_radius", "m", 0.01, 2, "head sphere radius (Table 1)", R(robot.head_radius));
+  real(kModel, "robot.torso_depth", "m", 0.01, 3, "torso box depth, along x (Table 1)", R(robot.torso_depth));
+  real(kModel, "robot.torso_width", "m", 0.01, 3, "torso box width, along y (Table 1)", R(robot.torso_width));
+  real(kModel, "robot.torso_height", "m", 0.01, 3, "torso box height (Table 1)", R(robot.torso_height));
+  real(kModel, "robot.arm_radius", "m", 0.005, 1, "arm capsule radius (Table 1)", R(robot.arm_radius));
+  real(kModel, "robot.arm_length", "m", 0.02, 3, "upper and lower arm length, joint to joint", R(robot.arm_length));
+  real(kModel, "robot.leg_radius", "m", 0.005, 1, "thigh and shank capsule radius (Table 1)", R(robot.leg_radius));
+  real(kModel, "robot.thigh_length", "m", 0.02, 3, "thigh length, hip to knee (Table 1)", R(robot.thigh_length));
+  real(kModel, "robot.shank_length", "m", 0.02, 3, "shank length, knee to ankle (Table 1)", R(robot.shank_length));
+  real(kModel, "robot.foot_length", "m", 0.02, 3, "foot box length, along x (Table 1)", R(robot.foot_length));
+  real(kModel, "robot.foot_width", "m", 0.02, 3, "foot box width, along y (Table 1)", R(robot.foot_width));
+  real(kModel, "robot.foot_height", "m", 0.01, 1, "foot box height (Table 1)", R(robot.foot_height));
+  real(kModel, "robot.hip_spacing", "m", 0.02, 3, "lateral distance between the hip joints", R(robot.hip_spacing));
+  real(kModel, "robot.ankle_forward", "m", -1, 1, "foot centre ahead of the ankle", R(robot.ankle_forward));
+  joint(kModel, "hip_flexion", -120, 120, "hip flexion (+ leg forward)", R(robot.hip_flexion));
+  joint(kModel, "hip_abduction", -60, 60, "hip abduction (+ leg outward)", R(robot.hip_abduction));
+  joint(kModel, "hip_rotation", -60, 60, "hip rotation (+ toes outward)", R(robot.hip_rotation));
+  joint(kModel, "knee", -10, 160, "knee flexion (+ foot back)", R(robot.knee));
+  joint(kModel, "ankle", -80, 80, "ankle (+ toes up)", R(robot.ankle));
+  joint(kModel, "shoulder", -180, 180, "shoulder (+ arm forward)", R(robot.shoulder));
+  joint(kModel, "elbow", -10, 160, "elbow (+ forearm forward)", R(robot.elbow));
+  real(kModel, "robot.servo_gain", "1/s", 0.01, 1000, "servo: commanded speed = gain x angle error", R(robot.servo_gain));
+  real(kModel, "robot.max_joint_speed", "rad/s", 0.01, 100, "cap on commanded joint speed", R(robot.max_joint_speed));
+  real(kModel, "robot.hip_torque", "N m", 0, 10000, "torque limit per hip axis", R(robot.hip_torque));
+  real(kModel, "robot.knee_torque", "N m", 0, 10000, "knee torque limit", R(robot.knee_torque));
+  real(kModel, "robot.ankle_torque", "N m", 0, 10000, "ankle torque limit", R(robot.ankle_torque));
+  real(kModel, "robot.shoulder_torque", "N m", 0, 10000, "shoulder torque limit", R(robot.shoulder_torque));
+  real(kModel, "robot.elbow_torque", "N m", 0, 10000, "elbow torque limit", R(robot.elbow_torque));
+  real(kModel, "robot.joint_damping", "N m s/rad", 0, 1000, "passive viscous damping per joint axis", R(robot.joint_damping));
+  real(kCondition, "robot.friction", "", 0, 10, "Coulomb friction, feet on ground", R(robot.friction));
+  real(kModel, "robot.contact_erp", "", 0, 1, "ODE contact error reduction", R(robot.contact_erp));
+  real(kModel, "robot.contact_cfm", "", 0, 1, "ODE contact constraint force mixing", R(robot.contact_cfm));
   // controller
-  integer("controller.hidden", "neurons", 1, 500, "hidden (= context) neurons", R(controller.hidden));
-  real("controller.weight_range", "", 0.001, 1000, "genes map to weights in [-range, range]", R(controller.weight_range));
-  real("controller.sigmoid_alpha", "", 0.001, 100, "slope a of the bipolar sigmoid", R(controller.sigmoid_alpha));
-  real("controller.angular_velocity_scale", "rad/s", 0.001, 1000, "angular speed that maps to input 1", R(controller.angular_velocity_scale));
-  boolean("controller.tilt_inputs", "torso pitch and roll as inputs", R(controller.tilt_inputs));
-  real("controller.tilt_scale_deg", "deg", 1, 180, "torso tilt that maps to input 1", R(controller.tilt_scale_deg));
-  boolean("controller.gyro_inputs", "torso pitch and roll rates as inputs", R(controller.gyro_inputs));
-  boolean("controller.clock_inputs", "sin and cos of a clock phase as inputs", R(controller.clock_inputs));
-  real("controller.clock_hz", "Hz", 0.01, 100, "frequency of the clock inputs", R(controller.clock_hz));
-  boolean("controller.mirrored", "one network per side, shared weights, mirrored inputs", R(controller.mirrored));
-  real("controller.output_tau", "s", 0, 10, "low-pass time constant on the outputs (0: none)", R(controller.output_tau));
-  choice("controller.output_mapping", {"range", "rest"}, "how outputs map to target angles", R(controller.output_mapping));
-  real("controller.posture_kp", "rad/rad", 0, 10, "balance reflex: stance hips counter torso tilt (0: off)", R(controller.posture_kp));
-  real("controller.posture_kd", "s", 0, 10, "balance reflex: stance hips counter torso tilt rate (0: off)", R(controller.posture_kd));
-  real("controller.step_kv", "rad s/m", 0, 10, "balance reflex: swing hips step along the CoM velocity (0: off)", R(controller.step_kv));
+  integer(kModel, "controller.hidden", "neurons", 1, 500, "hidden (= context) neurons", R(controller.hidden));
+  real(kModel, "controller.weight_range", "", 0.001, 1000, "genes map to weights in [-range, range]", R(controller.weight_range));
+  real(kModel, "controller.sigmoid_alpha", "", 0.001, 100, "slope a of the bipolar sigmoid", R(controller.sigmoid_alpha));
+  real(kModel, "controller.angular_velocity_scale", "rad/s", 0.001, 1000, "angular speed that maps to input 1", R(controller.angular_velocity_scale));
+  boolean(kModel, "controller.tilt_inputs", "torso pitch and roll as inputs", R(controller.tilt_inputs));
+  real(kModel, "controller.tilt_scale_deg", "deg", 1, 180, "torso tilt that maps to input 1", R(controller.tilt_scale_deg));
+  boolean(kModel, "controller.gyro_inputs", "torso pitch and roll rates as inputs", R(controller.gyro_inputs));
+  boolean(kModel, "controller.clock_inputs", "sin and cos of a clock phase as inputs", R(controller.clock_inputs));
+  real(kModel, "controller.clock_hz", "Hz", 0.01, 100, "frequency of the clock inputs", R(controller.clock_hz));
+  boolean(kModel, "controller.mirrored", "one network per side, shared weights, mirrored inputs", R(controller.mirrored));
+  real(kModel, "controller.output_tau", "s", 0, 10, "low-pass time constant on the outputs (0: none)", R(controller.output_tau));
+  choice(kModel, "controller.output_mapping", {"range", "rest"}, "how outputs map to target angles", R(controller.output_mapping));
+  real(kModelLater, "controller.posture_kp", "rad/rad", 0, 10, "balance reflex: stance hips counter torso tilt (0: off)", R(controller.posture_kp));
+  real(kModelLater, "controller.posture_kd", "s", 0, 10, "balance reflex: stance hips counter torso tilt rate (0: off)", R(controller.posture_kd));
+  real(kModelLater, "controller.step_kv", "rad s/m", 0, 10, "balance reflex: swing hips step along the CoM velocity (0: off)", R(controller.step_kv));
   // trial
-  real("trial.duration", "s", 0.01, 3600, "simulated time of a trial", R(trial.duration));
-  real("trial.dt", "s", 1e-5, 0.05, "physics time step", R(trial.dt));
-  real("trial.control_dt", "s", 1e-5, 1, "controller period (a multiple of dt)", R(trial.control_dt));
-  integer("trial.solver_iterations", "", 1, 1000, "ODE QuickStep iterations", R(trial.solver_iterations));
-  real("trial.gravity", "m/s^2", 0, 100, "gravitational acceleration", R(trial.gravity));
-  boolean("trial.stop_on_fall", "end the trial when the robot falls", R(trial.stop_on_fall));
-  real("trial.fall_height_fraction", "", 0, 1, "fallen: torso below this fraction of its start height", R(trial.fall_height_fraction));
-  boolean("trial.fall_on_body_contact", "fallen: a body other than the feet touches the ground", R(trial.fall_on_body_contact));
-  real("trial.fall_tilt_deg", "deg", 1, 180, "fallen: torso tilted further than this", R(trial.fall_tilt_deg));
-  real("trial.diverge_speed", "m/s", 1, 1e6, "diverged: a body moves faster than this", R(trial.diverge_speed));
+  real(kCondition, "trial.duration", "s", 0.01, 3600, "simulated time of a trial", R(trial.duration));
+  real(kModel, "trial.dt", "s", 1e-5, 0.05, "physics time step", R(trial.dt));
+  real(kModel, "trial.control_dt", "s", 1e-5, 1, "controller period (a multiple of dt)", R(trial.control_dt));
+  integer(kModel, "trial.solver_iterations", "", 1, 1000, "ODE QuickStep iterations", R(trial.solver_iterations));
+  real(kModel, "trial.gravity", "m/s^2", 0, 100, "gravitational acceleration", R(trial.gravity));
+  boolean(kModel, "trial.stop_on_fall", "end the trial when the robot falls", R(trial.stop_on_fall));
+  real(kModel, "trial.fall_height_fraction", "", 0, 1, "fallen: torso below this fraction of its start height", R(trial.fall_height_fraction));
+  boolean(kModel, "trial.fall_on_body_contact", "fallen: a body other than the feet touches the ground", R(trial.fall_on_body_contact));
+  real(kModel, "trial.fall_tilt_deg", "deg", 1, 180, "fallen: torso tilted further than this", R(trial.fall_tilt_deg));
+  real(kModel, "trial.diverge_speed", "m/s", 1, 1e6, "diverged: a body moves faster than this", R(trial.diverge_speed));
   // fitness
-  choice("fitness.measure", {"euclidean", "forward"}, "distance measure", R(fitness.measure));
-  real("fitness.survival_weight", "m/s", 0, 100, "metres of fitness per second survived", R(fitness.survival_weight));
-  real("fitness.survival_power", "", 0, 10, "distance x (time survived / duration)^power", R(fitness.survival_power));
-  real("fitness.fallen_factor", "", 0, 1, "multiplies the fitness of a fallen robot", R(fitness.fallen_factor));
-  real("fitness.upright_weight", "", 0, 1, "share of fitness scaled by mean uprightness", R(fitness.upright_weight));
-  real("fitness.tilt_limit_deg", "deg", 0, 180, "torso tilt tolerated by the tilt penalty", R(fitness.tilt_limit_deg));
-  real("fitness.tilt_weight", "1/rad", 0, 1000, "fitness x exp(-weight x mean tilt beyond the limit)", R(fitness.tilt_weight));
-  integer("fitness.robust_trials", "", 1, 9, "trials per evaluation (plain + pushed); fitness = the smallest", R(fitness.robust_trials));
-  real("fitness.robust_push", "m/s", 0, 10, "start velocity of the pushed trials (lateral, then forward/back)", R(fitness.robust_push));
-  real("fitness.hold_s", "s", 0, 3600, "simulated after the trial; a fall in it lowers the survival fraction (0: off)", R(fitness.hold_s));
+  choice(kModel, "fitness.measure", {"euclidean", "forward"}, "distance measure", R(fitness.measure));
+  real(kModel, "fitness.survival_weight", "m/s", 0, 100, "metres of fitness per second survived", R(fitness.survival_weight));
+  real(kModel, "fitness.survival_power", "", 0, 10, "distance x (time survived / duration)^power", R(fitness.survival_power));
+  real(kModel, "fitness.fallen_factor", "", 0, 1, "multiplies the fitness of a fallen robot", R(fitness.fallen_factor));
+  real(kModel, "fitness.upright_weight", "", 0, 1, "share of fitness scaled by mean uprightness", R(fitness.upright_weight));
+  real(kModel, "fitness.tilt_limit_deg", "deg", 0, 180, "torso tilt tolerated by the tilt penalty", R(fitness.tilt_limit_deg));
+  real(kModel, "fitness.tilt_weight", "1/rad", 0, 1000, "fitness x exp(-weight x mean tilt beyond the limit)", R(fitness.tilt_weight));
+  integer(kModel, "fitness.robust_trials", "", 1, 9, "trials per evaluation (plain + pushed); fitness = the smallest", R(fitness.robust_trials));
+  real(kModel, "fitness.robust_push", "m/s", 0, 10, "start velocity of the pushed trials (lateral, then forward/back)", R(fitness.robust_push));
+  real(kModelLater, "fitness.hold_s", "s", 0, 3600, "simulated after the trial; a fall in it lowers the survival fraction (0: off)", R(fitness.hold_s));
   // ga
-  integer("ga.population", "genomes", 2, 100000, "population size (Table 2: 100)", R(ga.population));
-  integer("ga.generations", "", 1, 1000000, "generation limit (Table 2: up to 200)", R(ga.generations));
-  real("ga.elitism", "", 0, 1, "fraction passed on unchanged (Table 2: 0.2)", R(ga.elitism));
-  real("ga.crossover_rate", "", 0, 1, "single-point crossover probability (Table 2: 0.7)", R(ga.crossover_rate));
-  real("ga.mutation_rate", "", 0, 1, "per-gene mutation probability (Table 2: 0.01)", R(ga.mutation_rate));
-  real("ga.mutation_sigma", "", 0, 10, "Gaussian mutation standard deviation, gene units", R(ga.mutation_sigma));
-  choice("ga.mutation_bounds", {"clamp", "reflect"}, "how a mutated gene is kept in [0,1]", R(ga.mutation_bounds));
-  real("ga.scaling_c", "", 1, 100, "linear fitness scaling: best gets c x the mean weight", R(ga.scaling_c));
+  integer(kSearch, "ga.population", "genomes", 2, 100000, "population size (Table 2: 100)", R(ga.population));
+  integer(kSearch, "ga.generations", "", 1, 1000000, "generation limit (Table 2: up to 200)", R(ga.generations));
+  real(kSearch, "ga.elitism", "", 0, 1, "fraction passed on unchanged (Table 2: 0.2)", R(ga.elitism));
+  real(kSearch, "ga.crossover_rate", "", 0, 1, "single-point crossover probability (Table 2: 0.7)", R(ga.crossover_rate));
+  real(kSearch, "ga.mutation_rate", "", 0, 1, "per-gene mutation probability (Table 2: 0.01)", R(ga.mutation_rate));
+  real(kSearch, "ga.mutation_sigma", "", 0, 10, "Gaussian mutation standard deviation, gene units", R(ga.mutation_sigma));
+  choice(kSearch, "ga.mutation_bounds", {"clamp", "reflect"}, "how a mutated gene is kept in [0,1]", R(ga.mutation_bounds));
+  real(kSearch, "ga.scaling_c", "", 1, 100, "linear fitness scaling: best gets c x the mean weight", R(ga.scaling_c));
   {
-    Key k{{"ga.seed", "int", "", "seed of every random stream of the run", "", false},
+    Key k{{"ga.seed", "int", "", "seed of every random stream of the run", "", kSearch},
           [](Config& c) { return Key::Ref{&c.ga.seed}; }, 0, 9.2e18, {}};
     k.info.range = "[0, 2^63)";
     keys.push_back(k);
   }
   // run
-  integer("run.checkpoint_keep", "", 1, 1000, "newest checkpoints kept", R(run.checkpoint_keep));
-  integer("run.report_every", "generations", 0, 1000000, "report.html refresh period (0: only at the end)", R(run.report_every));
+  integer(kSearch, "run.checkpoint_keep", "", 1, 1000, "newest checkpoints kept", R(run.checkpoint_keep));
+  integer(kSearch, "run.report_every", "generations", 0, 1000000, "report.html refresh period (0: only at the end)", R(run.report_every));
 #undef R
   return keys;
 }
@@ -246,37 +259,41 @@ void set_from_node(const Key& k, Config& cfg, const toml::node& node, const std:
   }
 }
 
-std::string value_text(const Key& k, Config& cfg) {
+// How value_text writes floats.
+enum class Floats {
+  Shortest,  // the shortest text that reads back bit for bit: TOML files, listings, messages
+  G17,       // %.17g: the model text, which the fingerprints of existing genomes hash
+};
+
+std::string value_text(const Key& k, Config& cfg, Floats floats = Floats::Shortest) {
   auto ref = k.ref(cfg);
-  if (auto* d = std::get_if<double*>(&ref)) return as_toml_float(format_g17(**d));
+  if (auto* d = std::get_if<double*>(&ref))
+    return as_toml_float(floats == Floats::G17 ? format_g17(**d) : format_shortest(**d));
   if (auto* i = std::get_if<int*>(&ref)) return std::to_string(**i);
   if (auto* u = std::get_if<std::uint64_t*>(&ref)) return std::to_string(**u);
   if (auto* b = std::get_if<bool*>(&ref)) return **b ? "true" : "false";
   return "\"" + *std::get<std::string*>(ref) + "\"";
 }
 
-// Keys added after the model text of kModelVersion was fixed, whose default leaves the model
-// as it was: at their default they are left out of the fingerprint, so genomes and runs made
-// before the key existed keep their fingerprint.
-bool added_off_by_default(const std::string& key) {
-  return key == "fitness.hold_s" || key == "controller.posture_kp" || key == "controller.posture_kd" ||
-         key == "controller.step_kv";
-}
-
+// The whole configuration (to_toml), or the model text that model_fingerprint hashes: the
+// keys each key's KeyRule::fingerprint admits, floats as %.17g as they have always been.
 std::string emit(const Config& cfg_in, bool model_only) {
   Config cfg = cfg_in;
   Config defaults;
+  const Floats floats = model_only ? Floats::G17 : Floats::Shortest;
   std::string out, section;
   for (auto& k : keys()) {
-    if (model_only && !k.info.fitness_relevant) continue;
-    if (model_only && added_off_by_default(k.info.key) && value_text(k, cfg) == value_text(k, defaults)) continue;
+    if (model_only && k.info.rule.fingerprint == Fingerprint::Never) continue;
+    if (model_only && k.info.rule.fingerprint == Fingerprint::OmitAtDefault &&
+        value_text(k, cfg) == value_text(k, defaults))
+      continue;
     auto dot = k.info.key.find('.');
     std::string sec = k.info.key.substr(0, dot);
     if (sec != section) {
       out += (section.empty() ? "" : "\n") + ("[" + sec + "]\n");
       section = sec;
     }
-    out += k.info.key.substr(dot + 1) + " = " + value_text(k, cfg) + "\n";
+    out += k.info.key.substr(dot + 1) + " = " + value_text(k, cfg, floats) + "\n";
   }
   return out;
 }
@@ -290,6 +307,18 @@ const std::vector<KeyInfo>& config_keys() {
     return v;
   }();
   return infos;
+}
+
+const KeyInfo& config_key(const std::string& key) {
+  const Key* k = find_key(key);
+  if (!k) throw ConfigError("unknown key '" + key + "' (gaitevo config --defaults lists every key)");
+  return k->info;
+}
+
+std::string config_value_text(const Config& cfg_in, const std::string& key) {
+  config_key(key);  // throws for an unknown key
+  Config cfg = cfg_in;
+  return value_text(*find_key(key), cfg);
 }
 
 Config parse_config(const std::string& text, const std::string& origin, const Config& base) {
@@ -402,7 +431,7 @@ std::string describe_defaults() {
     std::string line = k.info.key.substr(dot + 1) + " = " + value_text(k, def);
     if (line.size() < 36) line.resize(36, ' ');
     out += line + "  # " + (k.info.unit.empty() ? "" : "[" + k.info.unit + "] ") + "range " + k.info.range +
-           "; " + k.info.help + "\n";
+           "; " + k.info.help + (k.info.rule.role == KeyRole::Condition ? " (a trial condition)" : "") + "\n";
   }
   return out;
 }
@@ -411,7 +440,7 @@ std::vector<std::string> differing_keys(const Config& a_in, const Config& b_in, 
   Config a = a_in, b = b_in;
   std::vector<std::string> out;
   for (auto& k : keys()) {
-    if (fitness_only && !k.info.fitness_relevant) continue;
+    if (fitness_only && !k.info.fitness_relevant()) continue;
     if (value_text(k, a) != value_text(k, b)) out.push_back(k.info.key);
   }
   return out;

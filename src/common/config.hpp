@@ -146,6 +146,30 @@ struct Config {
   RunConfig run;
 };
 
+// How a key enters model_toml(), the text that model_fingerprint() hashes.
+enum class Fingerprint {
+  Always,         // always: the keys of the model text as kModelVersion fixed it
+  OmitAtDefault,  // only when not at its default: for keys added later whose default leaves
+                  // every trial as it was, so genomes and runs made before the key existed
+                  // keep their fingerprint
+  Never,          // never: the GA and run settings
+};
+
+// What a key is to a genome.
+enum class KeyRole {
+  Model,      // what the genome was evolved as and for: robot, controller, fitness
+  Condition,  // what a trial runs under (trial.duration, robot.friction; slopes, pushes): a
+              // genome evaluated under other conditions is the same model, and `gaitevo eval`
+              // names the changed conditions without warning about the model
+  Search,     // how a run searches (ga., run.): changes no trial
+};
+
+// Every key declares its rule where config.cpp declares the key (build_keys).
+struct KeyRule {
+  Fingerprint fingerprint;
+  KeyRole role;
+};
+
 // One configuration key, for listing, parsing and checking.
 struct KeyInfo {
   std::string key;         // "section.name"
@@ -153,11 +177,18 @@ struct KeyInfo {
   std::string unit;        // "kg", "m", "s", "" ...
   std::string help;        // one line
   std::string range;       // human-readable valid range
-  bool fitness_relevant;   // changes what a trial computes
+  KeyRule rule;            // fingerprint and role
+
+  // Changes what a trial computes (model and condition keys).
+  bool fitness_relevant() const { return rule.role != KeyRole::Search; }
 };
 
 // Every key with its metadata, in file order.
 const std::vector<KeyInfo>& config_keys();
+// One key's metadata; throws ConfigError for an unknown key.
+const KeyInfo& config_key(const std::string& key);
+// The value of `key` in cfg as to_toml writes it ("0.9", "true", "\"rest\""), for messages.
+std::string config_value_text(const Config& cfg, const std::string& key);
 
 // Loads a TOML file over the defaults. Throws ConfigError naming key, value and range.
 Config load_config(const std::string& path);
@@ -169,9 +200,12 @@ void apply_override(Config& cfg, const std::string& assignment);
 // Checks every value against its range and cross-field rules; throws ConfigError.
 void validate(const Config& cfg);
 
-// The full configuration as TOML; parse_config(to_toml(c)) == c, bit for bit.
+// The full configuration as TOML, floats as the shortest decimal that reads back to the
+// same double; parse_config(to_toml(c)) == c, bit for bit.
 std::string to_toml(const Config& cfg);
-// Only the sections that change a trial's outcome (robot, controller, trial, fitness).
+// The model text: the keys that change a trial's outcome (robot, controller, trial,
+// fitness) as each key's Fingerprint rule admits them, floats as %.17g (the text that the
+// fingerprints of existing genomes were computed from; never change how it is written).
 std::string model_toml(const Config& cfg);
 // `gaitevo config --defaults`: every key, default, unit, range and meaning.
 std::string describe_defaults();

@@ -6,9 +6,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
-
-#include <toml++/toml.h>
 
 #include "elman.hpp"
 #include "errors.hpp"
@@ -69,19 +66,6 @@ void check_same_run(const Config& run_cfg, const Config& want, const std::string
 }
 
 }  // namespace
-
-std::string config_value_text(const Config& cfg, const std::string& key) {
-  try {
-    toml::table t = toml::parse(to_toml(cfg));
-    toml::node_view<toml::node> v = t.at_path(key);
-    if (!v) return "(unset)";
-    std::ostringstream os;
-    os << v;
-    return os.str();
-  } catch (const std::exception&) {
-    return "(?)";
-  }
-}
 
 EvolveRun::EvolveRun(const EvolveRequest& req) : dir_(req.out_dir) {
   // 1 - The folder: refuse another run's folder, create it, take the lock.

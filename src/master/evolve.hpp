@@ -54,7 +54,4 @@ class EvolveRun {
   std::unique_ptr<RunLock> lock_;
 };
 
-// Returns the text of `key` ("section.name") in cfg's TOML form, for messages.
-std::string config_value_text(const Config& cfg, const std::string& key);
-
 }  // namespace gaitevo

@@ -188,5 +188,6 @@ TEST(Cli, ConfigDefaultsListsEveryKey) {
   auto r = run_gaitevo("config --defaults");
   ASSERT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("[robot]"), std::string::npos);
-  EXPECT_NE(r.out.find("crossover_rate = 0.69999999999999996"), std::string::npos) << r.out.substr(0, 200);
+  EXPECT_NE(r.out.find("crossover_rate = 0.7 "), std::string::npos) << r.out.substr(0, 200);
+  EXPECT_NE(r.out.find("torso_width = 0.9 "), std::string::npos) << r.out.substr(0, 200);
 }

@@ -140,6 +140,36 @@ TEST(Config, ModelFingerprintsOfTheShippedConfigurationsAreUnchanged) {
   EXPECT_EQ(model_fingerprint(load_config(std::string(GAITEVO_SOURCE_DIR) + "/jobs/paper.toml")), "df6252d9ea91f116");
 }
 
+// The configuration files people read and write (run.toml, `gaitevo config`, genome files)
+// have the shortest decimals that read back exactly; the model text keeps %.17g.
+TEST(Config, TomlHasTheShortestDecimalsTheModelTextKeepsG17) {
+  const Config def;
+  EXPECT_NE(to_toml(def).find("\ntorso_width = 0.9\n"), std::string::npos);
+  EXPECT_NE(to_toml(def).find("\ncontact_cfm = 1e-05\n"), std::string::npos);
+  EXPECT_NE(to_toml(def).find("\nduration = 10.0\n"), std::string::npos);
+  EXPECT_NE(describe_defaults().find("\ntorso_width = 0.9 "), std::string::npos);
+  EXPECT_NE(model_toml(def).find("\ntorso_width = 0.90000000000000002\n"), std::string::npos);
+  EXPECT_EQ(config_value_text(def, "robot.torso_width"), "0.9");
+  EXPECT_EQ(config_value_text(def, "controller.output_mapping"), "\"range\"");
+  EXPECT_THROW(config_value_text(def, "robot.nothing"), ConfigError);
+}
+
+// Each key declares how it enters the fingerprint and what it is to a genome. The GA and
+// run settings never change a trial; trial.duration and robot.friction are conditions.
+TEST(Config, EveryKeyDeclaresItsRule) {
+  for (const KeyInfo& k : config_keys()) {
+    const bool search_section = k.key.rfind("ga.", 0) == 0 || k.key.rfind("run.", 0) == 0;
+    EXPECT_EQ(k.rule.role == KeyRole::Search, search_section) << k.key;
+    EXPECT_EQ(k.rule.fingerprint == Fingerprint::Never, search_section) << k.key;
+    EXPECT_EQ(k.fitness_relevant(), !search_section) << k.key;
+  }
+  EXPECT_EQ(config_key("trial.duration").rule.role, KeyRole::Condition);
+  EXPECT_EQ(config_key("robot.friction").rule.role, KeyRole::Condition);
+  EXPECT_EQ(config_key("robot.torso_mass").rule.role, KeyRole::Model);
+  EXPECT_EQ(config_key("fitness.hold_s").rule.fingerprint, Fingerprint::OmitAtDefault);
+  EXPECT_THROW(config_key("robot.nothing"), ConfigError);
+}
+
 // Keys added after the model text was fixed (the balance reflex, the hold) are left out of it at
 // their off default, so runs and genomes made before they existed keep their fingerprint; set,
 // they are part of the model like any other key.
