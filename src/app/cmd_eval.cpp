@@ -41,32 +41,23 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
   if (from_file) {
     genome = read_genome_file(o.genome_path);
     if (genome.config_toml) {
-      Config embedded;
       try {
-        embedded = parse_config(*genome.config_toml, o.genome_path + " (embedded config)");
+        cfg = parse_config(*genome.config_toml, o.genome_path + " (embedded config)");
       } catch (const ConfigError& e) {
         throw DataError(e.what());
       }
-      cfg = embedded;
       if (!o.config.config_path.empty()) cfg = load_config(o.config.config_path);
       for (auto& s : o.config.overrides) apply_override(cfg, s);
-      validate(cfg);
-      auto diff = differing_keys(embedded, cfg, true);
-      if (!diff.empty()) {
-        std::string keys;
-        for (auto& k : diff) keys += " " + k;
-        std::cerr << "gaitevo eval: warning: overriding the genome's embedded configuration changes "
-                     "fitness-relevant keys:" << keys << "\n";
-      }
     } else {
       cfg = build_config(o.config);
     }
   } else {
     cfg = build_config(o.config);
   }
+  // --duration is --set trial.duration=S.
   if (cmd.count("--duration")) {
     if (!(o.duration >= 0.01 && o.duration <= 3600))
-      throw ConfigError("--duration " + std::to_string(o.duration) + " is invalid; valid: [0.01, 3600] s");
+      throw ConfigError("--duration " + format_shortest(o.duration) + " is invalid; valid: [0.01, 3600] s");
     cfg.trial.duration = o.duration;
   }
   validate(cfg);
@@ -75,10 +66,8 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
   const ElmanTopology topo = topology_for(spec);
   if (from_file) {
     check_genome_fits(genome, topo.gene_count(), topo.fingerprint(), o.genome_path);
-    if (!genome.model_fingerprint.empty() && genome.model_fingerprint != model_fingerprint(cfg))
-      std::cerr << "gaitevo eval: warning: " << o.genome_path << " was written for model " << genome.model_fingerprint
-                << ", this configuration and gaitevo give model " << model_fingerprint(cfg)
-                << "; its recorded fitness may not reproduce\n";
+    for (const std::string& w : evaluation_warnings(genome, cfg, o.genome_path))
+      std::cerr << "gaitevo eval: warning: " << w << "\n";
   } else {
     genome.genes = random_genes(topo.gene_count(), o.random_seed);
     genome.topology = topo.fingerprint();

@@ -124,6 +124,48 @@ void check_genome_fits(const GenomeFile& g, int gene_count, const std::string& t
                     std::to_string(gene_count));
 }
 
+std::vector<std::string> evaluation_warnings(const GenomeFile& g, const Config& cfg,
+                                             const std::string& origin) {
+  std::vector<std::string> out;
+  const std::string fp = model_fingerprint(cfg);
+  if (!g.config_toml) {
+    if (!g.model_fingerprint.empty() && g.model_fingerprint != fp)
+      out.push_back(origin + " was written for model " + g.model_fingerprint + ", this configuration gives model " +
+                    fp + " (the genome carries no configuration that would name the keys that differ); its "
+                    "recorded fitness may not reproduce");
+    return out;
+  }
+  Config own;
+  try {
+    own = parse_config(*g.config_toml, origin + " (embedded config)");
+  } catch (const ConfigError& e) {
+    throw DataError(e.what());
+  }
+  const std::string own_fp = model_fingerprint(own);
+  if (!g.model_fingerprint.empty() && g.model_fingerprint != own_fp)
+    out.push_back(origin + " was written for model " + g.model_fingerprint + ", but its own configuration gives model " +
+                  own_fp + " with this gaitevo (" + kModelVersion + "): the simulation changed since, or the file was "
+                  "edited; its recorded fitness may not reproduce");
+  std::string changes;
+  std::vector<std::string> model_keys;
+  for (const std::string& key : differing_keys(own, cfg, true)) {
+    const bool condition = config_key(key).rule.role == KeyRole::Condition;
+    if (!condition) model_keys.push_back(key);
+    changes += (changes.empty() ? " " : ", ") + key + " " + config_value_text(own, key) + " -> " +
+               config_value_text(cfg, key) + (condition ? " (a trial condition)" : "");
+  }
+  if (changes.empty()) return out;
+  std::string msg = "overriding the genome's embedded configuration changes fitness-relevant keys:" + changes;
+  if (model_keys.empty()) {
+    msg += "; only trial conditions differ: the recorded fitness is for the genome's own conditions";
+  } else {
+    msg += "; the model differs from the one the genome was evolved for (model " + own_fp + " -> " + fp +
+           "): its recorded fitness does not apply";
+  }
+  out.push_back(msg);
+  return out;
+}
+
 Genes random_genes(int count, std::uint64_t seed) {
   boost::random::mt19937_64 engine(seed);
   boost::random::uniform_01<double> u;

@@ -31,6 +31,17 @@ GenomeFile genome_from_json(const std::string& text, const std::string& origin);
 void check_genome_fits(const GenomeFile& g, int gene_count, const std::string& topology,
                        const std::string& origin);
 
+// What to tell the user before genome g (read from `origin`) is evaluated with cfg, one
+// message per problem, none when the evaluation is the genome's own:
+// - the fitness-relevant keys whose values differ from the genome's embedded configuration,
+//   each with both values; the model is named only when a model key differs (condition
+//   keys, KeyRole::Condition, are what a trial runs under, not a different model);
+// - a model fingerprint that the genome's own configuration does not give (the simulation
+//   code changed since, or the file was edited), or, without an embedded configuration,
+//   one that cfg does not give.
+std::vector<std::string> evaluation_warnings(const GenomeFile& g, const Config& cfg,
+                                             const std::string& origin);
+
 // Uniform random genes in [0,1] from a seed (Boost.Random, portable).
 Genes random_genes(int count, std::uint64_t seed);
 

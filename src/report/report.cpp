@@ -187,11 +187,7 @@ json trial_report_data(const Config& cfg, const GenomeFile& genome, const std::s
   const TrialResult r = evaluate(spec, genome.genes, cfg, &rec);
 
   json warnings = json::array();
-  const std::string model = model_fingerprint(cfg);
-  if (!genome.model_fingerprint.empty() && genome.model_fingerprint != model)
-    warnings.push_back(origin + " was written for model " + genome.model_fingerprint +
-                       ", this gaitevo gives model " + model +
-                       ": the replay may differ from the evolved trial");
+  for (const std::string& w : evaluation_warnings(genome, cfg, origin)) warnings.push_back(w);
   if (genome.fitness &&
       std::abs(*genome.fitness - r.fitness) > 1e-9 * std::max(1.0, std::abs(r.fitness)))
     warnings.push_back("the replay's fitness " + format_shortest(r.fitness) +

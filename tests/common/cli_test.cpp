@@ -152,6 +152,33 @@ TEST(Cli, AModelFingerprintMismatchIsWarnedAbout) {
   EXPECT_NE(r.err.find("0123456789abcdef"), std::string::npos) << r.err;
 }
 
+// `eval --genome G --duration 30` runs the same genome under another condition: it says so,
+// with both values, and says nothing about another model; a model key does.
+TEST(Cli, EvalUnderAnotherConditionNamesItAndNotAModel) {
+  Config cfg;
+  cfg.trial.duration = 1;
+  const RobotSpec s = make_robot_spec(cfg);
+  GenomeFile g;
+  g.genes = random_genes(topology_for(s).gene_count(), 5);
+  g.topology = topology_for(s).fingerprint();
+  g.model_fingerprint = model_fingerprint(cfg);
+  g.config_toml = to_toml(cfg);
+  const std::string dir = test::temp_dir();
+  write_genome_file(dir + "/g.genome", g);
+  for (const char* args : {"--duration 2", "--set trial.duration=2"}) {
+    auto r = run_gaitevo("eval --genome " + dir + "/g.genome " + args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("trial.duration 1.0 -> 2.0"), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(r.err.find("model"), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+  }
+  auto r = run_gaitevo("eval --genome " + dir + "/g.genome --duration 2 --set robot.torso_mass=31");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("robot.torso_mass 30.0 -> 31.0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the model differs"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
 TEST(Cli, AConfigErrorWritesNothing) {
   const std::string dir = test::temp_dir();
   auto r = run_gaitevo("eval --random-genome 1 --trace " + dir + "/t.csv --set trial.dt=9");

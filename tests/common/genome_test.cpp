@@ -75,3 +75,76 @@ TEST(Genome, RefusesAGenomeThatDoesNotFitTheController) {
 }
 
 TEST(Genome, MissingFileIsADataError) { EXPECT_THROW(read_genome_file("/nonexistent/x.genome"), DataError); }
+
+// ---- evaluation_warnings: what differs between a genome's configuration and an evaluation's
+
+namespace {
+GenomeFile written_with(const Config& cfg) {
+  GenomeFile g;
+  g.model_fingerprint = model_fingerprint(cfg);
+  g.config_toml = to_toml(cfg);
+  return g;
+}
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& m : v) s += m + "\n";
+  return s;
+}
+}  // namespace
+
+TEST(EvaluationWarnings, NoneForTheGenomesOwnConfiguration) {
+  Config cfg;
+  cfg.robot.torso_mass = 31.0;
+  EXPECT_TRUE(evaluation_warnings(written_with(cfg), cfg, "g").empty());
+  Config other = cfg;
+  other.ga.population = 7;  // the GA's settings change no trial
+  EXPECT_TRUE(evaluation_warnings(written_with(cfg), other, "g").empty());
+}
+
+TEST(EvaluationWarnings, OtherConditionsAreNamedWithBothValuesButNoModel) {
+  const Config own;
+  Config longer = own;
+  longer.trial.duration = 30.0;
+  longer.robot.friction = 0.5;
+  const auto w = evaluation_warnings(written_with(own), longer, "g");
+  ASSERT_EQ(w.size(), 1u) << joined(w);
+  EXPECT_NE(w[0].find("trial.duration 10.0 -> 30.0"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("robot.friction 1.0 -> 0.5"), std::string::npos) << w[0];
+  EXPECT_EQ(w[0].find("model"), std::string::npos) << w[0];
+}
+
+TEST(EvaluationWarnings, AnotherModelIsNamedAsSuch) {
+  const Config own;
+  Config heavier = own;
+  heavier.trial.duration = 30.0;
+  heavier.robot.torso_mass = 31.0;
+  const auto w = evaluation_warnings(written_with(own), heavier, "g");
+  ASSERT_EQ(w.size(), 1u) << joined(w);
+  EXPECT_NE(w[0].find("robot.torso_mass 30.0 -> 31.0"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("trial.duration 10.0 -> 30.0 (a trial condition)"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("the model differs"), std::string::npos) << w[0];
+}
+
+// A fingerprint that the genome's own configuration does not give: another model version
+// wrote it (or the file was edited); nothing the evaluation changed explains it.
+TEST(EvaluationWarnings, AFingerprintItsOwnConfigurationDoesNotGive) {
+  const Config own;
+  GenomeFile g = written_with(own);
+  g.model_fingerprint = "0123456789abcdef";
+  const auto w = evaluation_warnings(g, own, "g.genome");
+  ASSERT_EQ(w.size(), 1u) << joined(w);
+  EXPECT_NE(w[0].find("g.genome was written for model 0123456789abcdef"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find(model_fingerprint(own)), std::string::npos) << w[0];
+}
+
+TEST(EvaluationWarnings, WithoutAnEmbeddedConfigurationOnlyTheFingerprintsCompare) {
+  const Config own;
+  GenomeFile g = written_with(own);
+  g.config_toml.reset();
+  EXPECT_TRUE(evaluation_warnings(g, own, "g").empty());
+  Config other = own;
+  other.robot.torso_mass = 31.0;
+  const auto w = evaluation_warnings(g, other, "g");
+  ASSERT_EQ(w.size(), 1u) << joined(w);
+  EXPECT_NE(w[0].find("no configuration"), std::string::npos) << w[0];
+}

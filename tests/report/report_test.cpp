@@ -354,6 +354,22 @@ TEST(ReportData, WarnsWhenTheReplayDiffersFromTheRecordedFitness) {
   EXPECT_NE(d["warnings"][0].get<std::string>().find("123"), std::string::npos);
 }
 
+// `eval --genome G --duration 2 --replay`: the page names the other duration, not a model.
+TEST(ReportData, AnotherConditionIsNamedButNotCalledAnotherModel) {
+  const Config own = short_config(1.0);
+  const RobotSpec spec = make_robot_spec(own);
+  GenomeFile g;
+  g.genes = random_genes(topology_for(spec).gene_count(), 4);
+  g.topology = topology_for(spec).fingerprint();
+  g.model_fingerprint = model_fingerprint(own);
+  g.config_toml = to_toml(own);
+  const json d = trial_report_data(short_config(2.0), g, "t", "test genome");
+  ASSERT_EQ(d["warnings"].size(), 1u) << d["warnings"].dump();
+  const std::string w = d["warnings"][0].get<std::string>();
+  EXPECT_NE(w.find("trial.duration 1.0 -> 2.0"), std::string::npos) << w;
+  EXPECT_EQ(w.find("model"), std::string::npos) << w;
+}
+
 TEST(ReportData, RefusesAGenomeThatDoesNotFitTheNetwork) {
   GenomeFile g;
   g.genes = Genes(5, 0.5);
