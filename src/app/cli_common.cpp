@@ -16,25 +16,4 @@ Config build_config(const ConfigOptions& opts) {
   return cfg;
 }
 
-nlohmann::ordered_json result_json(const TrialResult& r) {
-  nlohmann::ordered_json j;
-  j["fitness"] = r.fitness;
-  j["distance_m"] = r.distance_m;
-  j["forward_m"] = r.forward_m;
-  j["speed_mps"] = r.speed_mps;
-  j["fell"] = r.fell;
-  j["fall_time_s"] = r.fall_time_s;
-  j["time_s"] = r.time_s;
-  j["steps"] = r.steps;
-  j["status"] = r.status();
-  j["upright"] = r.upright;
-  j["gait"] = {{"class", r.gait.gait_class},
-               {"steps_left", r.gait.steps_left},
-               {"steps_right", r.gait.steps_right},
-               {"double_support", r.gait.double_support},
-               {"flight", r.gait.flight},
-               {"max_tilt_deg", r.gait.max_tilt_deg}};
-  return j;
-}
-
 }  // namespace gaitevo::cli

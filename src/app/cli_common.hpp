@@ -1,5 +1,5 @@
 #pragma once
-// Helpers shared by subcommands: building a Config from --config/--set, JSON of results.
+// Helpers shared by subcommands: building a Config from --config/--set.
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -12,7 +12,5 @@ namespace gaitevo::cli {
 
 // Defaults, then the --config file, then every --set, checked.
 Config build_config(const ConfigOptions& opts);
-// A TrialResult as the documented compact JSON object (booleans as booleans).
-nlohmann::ordered_json result_json(const TrialResult& r);
 
 }  // namespace gaitevo::cli

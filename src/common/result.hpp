@@ -1,7 +1,14 @@
 #pragma once
-// What a trial reports: TrialResult and its gait summary, and their transport form.
+// What a trial reports: TrialResult and its gait summary, and the one table of its fields
+// (kResultFields) from which its transport form (MPI messages, checkpoints) and its JSON
+// (`gaitevo eval`, the report page, `gaitevo summary`) are derived.
 #include <array>
+#include <span>
 #include <string>
+#include <string_view>
+#include <variant>
+
+#include <nlohmann/json.hpp>
 
 namespace gaitevo {
 
@@ -32,9 +39,88 @@ struct TrialResult {
   std::string status() const { return diverged ? "diverged" : "ok"; }
 };
 
-// TrialResult as a fixed array of doubles for MPI transport (gait class as its index).
-inline constexpr int kPackedResultSize = 17;
+// ---- the field table ----------------------------------------------------------------
+
+// A field of a TrialResult, as the table's accessor returns it.
+using ResultRef = std::variant<double*, int*, bool*, std::string*>;
+
+// The gait classes in their packed order (the packed gait class is an index into it):
+// append only, never reorder.
+inline constexpr std::string_view kGaitClasses[] = {"none", "stand", "walk", "skate", "hop", "lunge", "shuffle"};
+// The status labels of `diverged`: false, true.
+inline constexpr std::string_view kStatusLabels[] = {"ok", "diverged"};
+
+// One field: where it lives, what it means, and how each form writes it.
+//   packed (pack(), MPI, checkpoints): one double at index `slot`; an int or a flag as its
+//     value, a string as its index in `labels`.
+//   JSON (result_json): under `json_key` ("" = not written), inside the "gait" object for
+//     the gait.* fields, in table order; a number, an integer, a boolean, or for a flag
+//     with labels its label, for a string the string.
+struct ResultField {
+  std::string_view name;       // the member: "fitness", "gait.steps_left"
+  std::string_view unit;       // "m", "s", "m/s", "deg", "" ...
+  std::string_view help;       // one line
+  int slot;                    // index in the packed form: fixed for ever; a new field takes
+                               // the next one (kPackedResultSize before it was added)
+  std::string_view json_key;   // key in result_json; "" keeps the field out of the JSON
+  ResultRef (*ref)(TrialResult&);
+  std::span<const std::string_view> labels = {};
+};
+
+#define GAITEVO_RESULT_REF(member) [](TrialResult& r) -> ResultRef { return &r.member; }
+// Every field, in JSON order. Adding a field: the member above, one row here with the next
+// slot. The eval JSON's keys and order, and the slots of the first 17 fields, are fixed
+// (docs/FORMATS.md, "Trial results").
+inline constexpr ResultField kResultFields[] = {
+    {"fitness", "", "what the GA maximises (0 when diverged)", 8, "fitness", GAITEVO_RESULT_REF(fitness)},
+    {"distance_m", "m", "horizontal distance of the centre of mass, start to end or fall", 0, "distance_m",
+     GAITEVO_RESULT_REF(distance_m)},
+    {"forward_m", "m", "progress of the centre of mass along +x", 1, "forward_m", GAITEVO_RESULT_REF(forward_m)},
+    {"speed_mps", "m/s", "distance_m / trial.duration", 2, "speed_mps", GAITEVO_RESULT_REF(speed_mps)},
+    {"fell", "", "the fall criterion fired", 3, "fell", GAITEVO_RESULT_REF(fell)},
+    {"fall_time_s", "s", "simulated time of the fall (0 when it did not fall)", 4, "fall_time_s",
+     GAITEVO_RESULT_REF(fall_time_s)},
+    {"time_s", "s", "simulated time the trial ran, the hold (fitness.hold_s) included", 5, "time_s",
+     GAITEVO_RESULT_REF(time_s)},
+    {"steps", "", "physics steps taken", 6, "steps", GAITEVO_RESULT_REF(steps)},
+    {"diverged", "", "NaN or an exploding body ended the trial; JSON: status ok or diverged", 7, "status",
+     GAITEVO_RESULT_REF(diverged), kStatusLabels},
+    {"upright", "", "mean cos(torso tilt) over the trial, 0..1", 9, "upright", GAITEVO_RESULT_REF(upright)},
+    {"gait.gait_class", "", "walk, skate, hop, lunge, shuffle, stand or none", 10, "class",
+     GAITEVO_RESULT_REF(gait.gait_class), kGaitClasses},
+    {"gait.steps_left", "", "touch-downs of the left foot", 11, "steps_left", GAITEVO_RESULT_REF(gait.steps_left)},
+    {"gait.steps_right", "", "touch-downs of the right foot", 12, "steps_right", GAITEVO_RESULT_REF(gait.steps_right)},
+    {"gait.double_support", "", "fraction of control steps with both feet down", 13, "double_support",
+     GAITEVO_RESULT_REF(gait.double_support)},
+    {"gait.flight", "", "fraction of control steps with no foot down", 14, "flight", GAITEVO_RESULT_REF(gait.flight)},
+    {"gait.max_tilt_deg", "deg", "largest torso tilt from upright", 15, "max_tilt_deg",
+     GAITEVO_RESULT_REF(gait.max_tilt_deg)},
+    {"excess_tilt", "rad", "mean torso tilt beyond fitness.tilt_limit_deg (the tilt penalty's input)", 16, "",
+     GAITEVO_RESULT_REF(excess_tilt)},
+};
+#undef GAITEVO_RESULT_REF
+
+// ---- the forms derived from it ------------------------------------------------------
+
+// Doubles in the packed form: one per field.
+inline constexpr int kPackedResultSize = static_cast<int>(std::size(kResultFields));
+// Doubles in the packed form of the first version (commit 572e9d9, checkpoint format 1):
+// a stored result has at least these.
+inline constexpr int kPackedResultSizeV1 = 17;
+
+// TrialResult as doubles for MPI messages and checkpoints.
 std::array<double, kPackedResultSize> pack(const TrialResult& r);
-TrialResult unpack(const std::array<double, kPackedResultSize>& a);
+// Back from the packed form. `packed` may be shorter than kPackedResultSize (a checkpoint
+// written before later fields existed): the fields of the missing slots keep their
+// defaults. Values beyond kPackedResultSize are ignored; callers check the size.
+TrialResult unpack(std::span<const double> packed);
+
+// A packed result as a checkpoint stores it: its length is the number of fields its writer
+// knew. Throws DataError unless kPackedResultSizeV1 <= size <= kPackedResultSize (longer:
+// written by a newer gaitevo); fields the writer did not know keep their defaults.
+TrialResult unpack_stored(std::span<const double> stored);
+
+// The result as the documented JSON object of `gaitevo eval` (docs/FORMATS.md).
+nlohmann::ordered_json result_json(const TrialResult& r);
 
 }  // namespace gaitevo

@@ -33,6 +33,9 @@ std::uint64_t get_le(std::string_view s, std::size_t at, int bytes) {
 }
 
 // One function for both directions: Boost archives define operator& for saving and loading.
+// A trial result is its packed form (result.hpp) as a vector, whose stored length is the
+// number of fields the writer knew: a checkpoint written before later fields existed reads
+// with those fields at their defaults; one from a gaitevo with more fields is refused.
 template <class Ar>
 void io(Ar& ar, TrialResult& r) {
   std::vector<double> v;
@@ -41,12 +44,7 @@ void io(Ar& ar, TrialResult& r) {
     v.assign(p.begin(), p.end());
   }
   ar & v;
-  if constexpr (Ar::is_loading::value) {
-    if (v.size() != kPackedResultSize) throw DataError("trial result of wrong size");
-    std::array<double, kPackedResultSize> p{};
-    std::copy(v.begin(), v.end(), p.begin());
-    r = unpack(p);
-  }
+  if constexpr (Ar::is_loading::value) r = unpack_stored(v);
 }
 
 template <class Ar>

@@ -45,8 +45,6 @@ const char* shape_name(Shape s) {
   return "box";
 }
 
-json optional_json(const auto& v) { return v ? json(*v) : json(nullptr); }
-
 std::string html_escape(const std::string& s) {
   std::string out;
   out.reserve(s.size());
@@ -74,24 +72,14 @@ std::string html_escape(const std::string& s) {
   return out;
 }
 
-json result_json(const TrialResult& r) {
-  return {{"fitness", number(r.fitness, -1)},
-          {"distance_m", number(r.distance_m, -1)},
-          {"forward_m", number(r.forward_m, -1)},
-          {"speed_mps", number(r.speed_mps, -1)},
-          {"fell", r.fell},
-          {"fall_time_s", r.fell ? number(r.fall_time_s, -1) : json(nullptr)},
-          {"time_s", number(r.time_s, -1)},
-          {"steps", r.steps},
-          {"diverged", r.diverged},
-          {"upright", number(r.upright, -1)},
-          {"status", r.status()}};
-}
-
-json gait_json(const GaitSummary& g) {
-  return {{"gait_class", g.gait_class},     {"steps_left", g.steps_left},
-          {"steps_right", g.steps_right},   {"double_support", number(g.double_support, -1)},
-          {"flight", number(g.flight, -1)}, {"max_tilt_deg", number(g.max_tilt_deg, -1)}};
+// The page's "result" and "gait" objects: result_json's (docs/FORMATS.md), its gait object
+// beside the rest. "gait_class" repeats gait.class for viewer/, which reads that key.
+std::pair<json, json> page_result(const TrialResult& r) {
+  nlohmann::ordered_json result = result_json(r);
+  nlohmann::ordered_json gait = std::move(result["gait"]);
+  result.erase("gait");
+  gait["gait_class"] = gait["class"];
+  return {json(result), json(gait)};
 }
 
 }  // namespace
@@ -210,13 +198,14 @@ json trial_report_data(const Config& cfg, const GenomeFile& genome, const std::s
   if (genome.fitness) g["fitness"] = number(*genome.fitness, -1);
   if (genome.seed) g["seed"] = *genome.seed;
 
+  auto [result, gait] = page_result(r);
   return {{"format", "gaitevo-report"},
           {"version", 1},
           {"title", title},
           {"generated_by", std::string("gaitevo ") + kGaitevoVersion},
           {"config", to_toml(cfg)},
-          {"result", result_json(r)},
-          {"gait", gait_json(r.gait)},
+          {"result", std::move(result)},
+          {"gait", std::move(gait)},
           {"genome", std::move(g)},
           {"axes", std::move(axes)},
           {"trace", trace_json(rec, 5)},

@@ -42,9 +42,7 @@ inline std::array<double, kResultMessageSize> result_message(int job, const Tria
 }
 
 inline TrialResult result_from_message(const std::array<double, kResultMessageSize>& msg) {
-  std::array<double, kPackedResultSize> packed{};
-  for (int i = 0; i < kPackedResultSize; ++i) packed[i] = msg[i + 1];
-  return unpack(packed);
+  return unpack(std::span<const double>(msg).subspan(1));
 }
 
 }  // namespace gaitevo::mpi
