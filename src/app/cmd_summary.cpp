@@ -33,13 +33,6 @@ CsvTable read_run_csv(const std::string& path) {
   return t;
 }
 
-// Counts as walking (issue 5): class walk, at least 6 steps per foot, torso within 30
-// degrees of upright, no fall, and the target speed.
-bool walks(const TrialResult& r, double target) {
-  return r.gait.gait_class == "walk" && r.gait.steps_left >= 6 && r.gait.steps_right >= 6 &&
-         r.gait.max_tilt_deg <= 30.0 && !r.fell && r.speed_mps >= target;
-}
-
 nlohmann::ordered_json summarise(const std::string& dir, const SummaryOptions& o) {
   const GenomeFile champ = read_genome_file(dir + "/champion.genome");
   if (!champ.config_toml) throw DataError(dir + "/champion.genome carries no configuration");
@@ -86,7 +79,7 @@ nlohmann::ordered_json summarise(const std::string& dir, const SummaryOptions& o
   j["fall_time_s"] = r.fall_time_s;
   j["first_generation_at_target"] = first;
   j["gait"] = result_json(r)["gait"];
-  j["walks"] = walks(r, o.target_speed);
+  j["walks"] = walks(r, WalkCriterion{.target_speed_mps = o.target_speed});
   j["distance_30s_m"] = r30.distance_m;
   j["fell_30s"] = r30.fell;
   j["fall_time_30s"] = r30.fall_time_s;
@@ -128,8 +121,8 @@ void register_summary(CLI::App& app, int& exit_code) {
                     r["walks"].get<bool>() ? "yes" : "no", r["distance_30s_m"].get<double>(), fell30.c_str(),
                     r["wall_s"].get<double>(), r["ranks"].get<int>());
       }
-      std::printf("\n%d of %zu runs walk at >= %.2f m/s (class walk, >= 6 steps per foot, tilt <= 30 deg, no fall in %.0f s)\n",
-                  walking, rows.size(), o->target_speed, 10.0);
+      std::printf("\n%d of %zu runs walk (%s, in the configured trial)\n", walking, rows.size(),
+                  describe(WalkCriterion{.target_speed_mps = o->target_speed}).c_str());
     }
     exit_code = kExitOk;
   });

@@ -1,6 +1,7 @@
 #include "result.hpp"
 
 #include "errors.hpp"
+#include "text.hpp"
 
 namespace gaitevo {
 namespace {
@@ -93,6 +94,17 @@ nlohmann::ordered_json result_json(const TrialResult& r_in) {
       j[key] = json_value(f, r);
   }
   return j;
+}
+
+bool walks(const TrialResult& r, const WalkCriterion& c) {
+  return r.gait.gait_class == "walk" && r.gait.steps_left >= c.min_steps_per_foot &&
+         r.gait.steps_right >= c.min_steps_per_foot && r.gait.max_tilt_deg <= c.max_tilt_deg && !r.fell &&
+         r.speed_mps >= c.target_speed_mps;
+}
+
+std::string describe(const WalkCriterion& c) {
+  return "class walk, >= " + std::to_string(c.min_steps_per_foot) + " steps per foot, tilt <= " +
+         format_shortest(c.max_tilt_deg) + " deg, no fall, >= " + format_shortest(c.target_speed_mps) + " m/s";
 }
 
 }  // namespace gaitevo

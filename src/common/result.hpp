@@ -123,4 +123,18 @@ TrialResult unpack_stored(std::span<const double> stored);
 // The result as the documented JSON object of `gaitevo eval` (docs/FORMATS.md).
 nlohmann::ordered_json result_json(const TrialResult& r);
 
+// ---- judging a result ---------------------------------------------------------------
+
+// What counts as walking (issue 5, docs/RESULTS.md): gait class walk, at least
+// min_steps_per_foot touch-downs of each foot, the torso never tilted beyond max_tilt_deg,
+// no fall in the trial, and at least the target speed.
+struct WalkCriterion {
+  int min_steps_per_foot = 6;      // touch-downs of each foot
+  double max_tilt_deg = 30.0;      // degrees from upright
+  double target_speed_mps = 0.94;  // m/s, the paper's walking speed
+};
+bool walks(const TrialResult& r, const WalkCriterion& c = {});
+// "class walk, >= 6 steps per foot, tilt <= 30 deg, no fall, >= 0.94 m/s"
+std::string describe(const WalkCriterion& c);
+
 }  // namespace gaitevo

@@ -126,3 +126,26 @@ TEST(Result, EveryFieldIsDocumented) {
     EXPECT_NE(doc.find(row), std::string::npos) << row;
   }
 }
+
+// Walking needs every part of the criterion; each one alone failing makes it not walk.
+TEST(Result, WalkingNeedsEveryPartOfTheCriterion) {
+  TrialResult w;
+  w.gait.gait_class = "walk";
+  w.gait.steps_left = w.gait.steps_right = 6;
+  w.gait.max_tilt_deg = 30.0;
+  w.speed_mps = 0.94;
+  ASSERT_TRUE(walks(w));
+  auto without = [&](auto change) {
+    TrialResult r = w;
+    change(r);
+    return walks(r);
+  };
+  EXPECT_FALSE(without([](TrialResult& r) { r.gait.gait_class = "hop"; }));
+  EXPECT_FALSE(without([](TrialResult& r) { r.gait.steps_left = 5; }));
+  EXPECT_FALSE(without([](TrialResult& r) { r.gait.steps_right = 5; }));
+  EXPECT_FALSE(without([](TrialResult& r) { r.gait.max_tilt_deg = 30.5; }));
+  EXPECT_FALSE(without([](TrialResult& r) { r.fell = true; }));
+  EXPECT_FALSE(without([](TrialResult& r) { r.speed_mps = 0.93; }));
+  EXPECT_TRUE(walks(w, WalkCriterion{.target_speed_mps = 0.5}));
+  EXPECT_EQ(describe(WalkCriterion{}), "class walk, >= 6 steps per foot, tilt <= 30 deg, no fall, >= 0.94 m/s");
+}

@@ -1,7 +1,12 @@
 // The committed champions (results/*.genome, docs/RESULTS.md) under the current code: each
-// one's model fingerprint is what its own embedded configuration gives.
+// one's model fingerprint is what its own embedded configuration gives, its recorded fitness
+// reproduces bit for bit as `gaitevo eval` computes it, and each one listed in
+// results/WALKING still walks by issue 5's criterion (walks() in result.hpp, the one that
+// `gaitevo summary` applies).
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -9,6 +14,7 @@
 
 #include "config.hpp"
 #include "genome.hpp"
+#include "trial.hpp"
 
 using namespace gaitevo;
 namespace fs = std::filesystem;
@@ -36,4 +42,24 @@ TEST(Champions, FingerprintsFollowFromTheirOwnConfiguration) {
     ASSERT_EQ(g.model_fingerprint.size(), 16u) << f;
     EXPECT_EQ(model_fingerprint(parse_config(*g.config_toml, f.string())), g.model_fingerprint) << f;
   }
+}
+
+TEST(Champions, ReproduceTheirFitnessAndTheClaimedOnesWalk) {
+  std::set<std::string> claimed;
+  std::ifstream list(fs::path(GAITEVO_SOURCE_DIR) / "results/WALKING");
+  for (std::string line; std::getline(list, line);)
+    if (!line.empty() && line[0] != '#') claimed.insert(line);
+  ASSERT_FALSE(claimed.empty());
+  for (const fs::path& f : champions()) {
+    const GenomeFile g = read_genome_file(f.string());
+    ASSERT_TRUE(g.config_toml && g.fitness) << f;
+    const Config cfg = parse_config(*g.config_toml, f.string());
+    const TrialResult r = evaluate(make_robot_spec(cfg), g.genes, cfg);
+    EXPECT_EQ(r.fitness, *g.fitness) << f;
+    const bool walking = walks(r);
+    if (claimed.erase(f.filename().string()))
+      EXPECT_TRUE(walking) << f << " is listed in results/WALKING but no longer walks ("
+                           << describe(WalkCriterion{}) << "): " << result_json(r).dump();
+  }
+  EXPECT_TRUE(claimed.empty()) << "results/WALKING lists files that do not exist: " << *claimed.begin();
 }
