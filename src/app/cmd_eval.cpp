@@ -6,11 +6,9 @@
 #include "errors.hpp"
 #include "fsutil.hpp"
 #include "genome.hpp"
+#include "report.hpp"
 #include "robot.hpp"
 #include "text.hpp"
-#ifdef GAITEVO_HAVE_REPORT
-#include "report.hpp"
-#endif
 
 namespace gaitevo::cli {
 namespace {
@@ -76,20 +74,15 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
     genome.config_toml = to_toml(cfg);
   }
 
-#ifndef GAITEVO_HAVE_REPORT
-  // Refused before anything is simulated or written.
-  if (!o.trajectory_path.empty() || !o.replay_path.empty())
-    throw std::runtime_error("this gaitevo was built without the report library (GAITEVO_VIEWER=OFF)");
-#endif
+  // A page needs the report template: refused (exit 2) before anything is simulated or written.
+  if (!o.replay_path.empty()) report_template_path();
   TrialRecording rec;
   rec.want_trace = !o.trace_path.empty() || !o.replay_path.empty();
   rec.want_frames = !o.trajectory_path.empty() || !o.replay_path.empty();
   const TrialResult r = evaluate(spec, genome.genes, cfg, rec.want_trace || rec.want_frames ? &rec : nullptr);
   if (!o.trace_path.empty()) write_file_atomic(o.trace_path, trace_csv(rec));
-#ifdef GAITEVO_HAVE_REPORT
   if (!o.trajectory_path.empty()) write_file_atomic(o.trajectory_path, trajectory_json(spec, rec, r).dump() + "\n");
   if (!o.replay_path.empty()) write_genome_report(cfg, genome, o.replay_path);
-#endif
   std::cout << result_json(r).dump() << std::endl;
   return kExitOk;
 }

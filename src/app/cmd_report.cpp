@@ -1,13 +1,9 @@
 // gaitevo report RUN_DIR [--out FILE.html]: the run's self-contained HTML report.
-// Without the report library (GAITEVO_HAVE_REPORT unset) the weak placeholder of stubs.cpp
-// stays in place.
-#include "commands.hpp"
-
-#ifdef GAITEVO_HAVE_REPORT
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
+#include "commands.hpp"
 #include "errors.hpp"
 #include "report.hpp"
 #include "report_hook.hpp"
@@ -45,4 +41,3 @@ void register_report(CLI::App& app, int& exit_code) {
 }
 
 }  // namespace gaitevo::cli
-#endif  // GAITEVO_HAVE_REPORT

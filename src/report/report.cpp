@@ -226,7 +226,7 @@ std::string report_template_path() {
     p = (exe.parent_path() / GAITEVO_DATADIR_REL / "report_template.html").lexically_normal();
   }
   if (!fs::is_regular_file(p))
-    throw std::runtime_error(
+    throw ConfigError(
         "the report template " + p.string() +
         " does not exist; build with -DGAITEVO_VIEWER=ON (needs node and npm) and "
         "install, or set GAITEVO_DATA_DIR to the folder that holds report_template.html");
@@ -266,10 +266,6 @@ std::string fill_report_template(const std::string& template_html, const json& d
   return out;
 }
 
-std::string render_report(const json& data) {
-  return fill_report_template(read_file(report_template_path()), data);
-}
-
 void write_run_report(const std::string& run_dir, const std::string& out_html) {
   if (!fs::is_directory(run_dir)) throw DataError(run_dir + ": no such run folder");
   const fs::path dir(run_dir);
@@ -295,6 +291,7 @@ void write_run_report(const std::string& run_dir, const std::string& out_html) {
   std::string name = dir.lexically_normal().filename().string();
   if (name.empty() || name == ".")
     name = fs::absolute(dir).lexically_normal().parent_path().filename().string();
+  const std::string page = read_file(report_template_path());  // before the trial is re-run
   json data = trial_report_data(cfg, genome, "gaitevo run " + name, genome_path);
 
   // The champion should be the best of all generations.
@@ -307,15 +304,16 @@ void write_run_report(const std::string& run_dir, const std::string& out_html) {
     data["warnings"].push_back("stats.csv's best fitness " + format_shortest(best) +
                                " differs from the champion's " + format_shortest(*genome.fitness));
   data["stats"] = std::move(stats);
-  write_file_atomic(out_html, render_report(data));
+  write_file_atomic(out_html, fill_report_template(page, data));
 }
 
 void write_genome_report(const Config& cfg, const GenomeFile& genome, const std::string& out_html) {
   std::string title = "gaitevo genome";
   if (genome.generation) title += ", generation " + std::to_string(*genome.generation);
   if (genome.fitness) title += ", fitness " + format_g(*genome.fitness, 6);
+  const std::string page = read_file(report_template_path());  // before the trial is run
   const json data = trial_report_data(cfg, genome, title, "the genome");
-  write_file_atomic(out_html, render_report(data));
+  write_file_atomic(out_html, fill_report_template(page, data));
 }
 
 }  // namespace gaitevo

@@ -46,7 +46,8 @@ nlohmann::json trial_report_data(const Config& cfg, const GenomeFile& genome,
 
 // The report template: $GAITEVO_DATA_DIR/report_template.html when that variable is set,
 // else <folder of this executable>/../share/gaitevo/report_template.html (the build tree and
-// an installed prefix alike). Throws std::runtime_error when it does not exist.
+// an installed prefix alike). Throws ConfigError (exit 2) when it does not exist: a build with
+// -DGAITEVO_VIEWER=OFF, or an installation without it.
 std::string report_template_path();
 
 // Fills a template's two placeholders (@@GAITEVO_TITLE@@ with data["title"], HTML-escaped;
@@ -54,15 +55,14 @@ std::string report_template_path();
 // std::runtime_error when the template lacks a placeholder.
 std::string fill_report_template(const std::string& template_html, const nlohmann::json& data);
 
-// The page for `data` from the installed template (report_template_path()).
-std::string render_report(const nlohmann::json& data);
-
 // `gaitevo report RUN_DIR`: reads RUN_DIR/stats.csv and RUN_DIR/champion.genome (its
 // embedded configuration, else RUN_DIR/run.toml), re-runs the champion's trial with
-// recording, and writes the page to out_html atomically. Throws DataError for unusable files.
+// recording, and writes the page to out_html atomically. Throws DataError for unusable files,
+// and ConfigError when the template is missing (both before the trial is re-run).
 void write_run_report(const std::string& run_dir, const std::string& out_html);
 
 // `gaitevo eval --genome G --replay FILE.html`: the same page for one genome, without a run.
+// Throws ConfigError when the template is missing, before the trial is run.
 void write_genome_report(const Config& cfg, const GenomeFile& genome, const std::string& out_html);
 
 }  // namespace gaitevo

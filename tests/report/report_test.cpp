@@ -42,19 +42,22 @@ void write_text(const fs::path& p, const std::string& text) {
 struct CommandResult {
   int exit_code;
   std::string err;
+  std::string out;
 };
 
-// Runs the built gaitevo with a shell argument string; captures stderr.
+// Runs the built gaitevo with a shell argument string; captures stdout and stderr.
 CommandResult run_gaitevo(const std::string& args) {
-  const std::string err_path = temp_dir() + "/stderr";
-  const std::string cmd = std::string(GAITEVO_BIN) + " " + args + " >/dev/null 2>" + err_path;
+  const std::string dir = temp_dir();
+  const std::string cmd = std::string(GAITEVO_BIN) + " " + args + " >" + dir + "/stdout 2>" + dir + "/stderr";
   const int status = std::system(cmd.c_str());
-  std::string err;
-  try {
-    err = read_file(err_path);
-  } catch (const std::exception&) {
-  }
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, err};
+  auto text = [](const std::string& path) {
+    try {
+      return read_file(path);
+    } catch (const std::exception&) {
+      return std::string();
+    }
+  };
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text(dir + "/stderr"), text(dir + "/stdout")};
 }
 
 bool have_template() {
@@ -454,6 +457,31 @@ TEST(ReportCli, ACorruptChampionIsExit3) {
   const std::string dir = make_run_folder(3, short_config(1.0));
   write_text(dir + "/champion.genome", "{ not json");
   EXPECT_EQ(run_gaitevo("report " + dir).exit_code, 3);
+}
+
+// Without the template (a -DGAITEVO_VIEWER=OFF build, an installation without it) every command
+// that writes a page refuses with exit 2 before it simulates or writes anything: eval writes
+// its --trace and prints its JSON line right after the trial, so neither may appear.
+// --trajectory needs no template.
+TEST(ReportCli, WithoutTheTemplatePagesAreRefusedBeforeAnyWork) {
+  const std::string empty = temp_dir(), out = temp_dir(), other = temp_dir();
+  const std::string run = make_run_folder(3, short_config(1.0));
+  ::setenv("GAITEVO_DATA_DIR", empty.c_str(), 1);
+  const CommandResult eval = run_gaitevo("eval --random-genome 1 --set trial.stop_on_fall=false --trace " + out +
+                                         "/t.csv --trajectory " + out + "/t.json --replay " + out + "/r.html");
+  const bool eval_wrote_nothing = fs::is_empty(out);
+  const CommandResult report = run_gaitevo("report " + run);
+  const CommandResult trajectory = run_gaitevo("eval --random-genome 1 --duration 0.5 --trajectory " + other + "/t.json");
+  ::unsetenv("GAITEVO_DATA_DIR");
+  EXPECT_EQ(eval.exit_code, 2) << eval.err;
+  EXPECT_NE(eval.err.find("report template"), std::string::npos) << eval.err;
+  EXPECT_NE(eval.err.find("GAITEVO_VIEWER"), std::string::npos) << eval.err;
+  EXPECT_EQ(eval.out, "");
+  EXPECT_TRUE(eval_wrote_nothing);
+  EXPECT_EQ(report.exit_code, 2) << report.err;
+  EXPECT_FALSE(fs::exists(run + "/report.html"));
+  EXPECT_EQ(trajectory.exit_code, 0) << trajectory.err;
+  EXPECT_TRUE(fs::exists(other + "/t.json"));
 }
 
 TEST(ReportCli, ARunDirThatIsNoFolderIsAUsageError) {
