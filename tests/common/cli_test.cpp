@@ -42,11 +42,7 @@ TEST(Cli, AGenomeFileAloneReproducesItsFitness) {
   cfg.trial.duration = 4;
   cfg.robot.friction = 0.8;  // not the default: the embedded config must be used
   const RobotSpec s = make_robot_spec(cfg);
-  GenomeFile g;
-  g.genes = random_genes(topology_for(s).gene_count(), 5);
-  g.topology = topology_for(s).fingerprint();
-  g.model_fingerprint = model_fingerprint(cfg);
-  g.config_toml = to_toml(cfg);
+  GenomeFile g = test::genome_written_with(cfg, 5);
   const TrialResult want = run_trial(s, g.genes, cfg);
   g.fitness = want.fitness;
   const std::string dir = test::temp_dir();
@@ -139,12 +135,8 @@ TEST(Cli, GenomeFileRefusalsNameTheProblemAndExitThree) {
 TEST(Cli, AModelFingerprintMismatchIsWarnedAbout) {
   Config cfg;
   cfg.trial.duration = 1;
-  const RobotSpec s = make_robot_spec(cfg);
-  GenomeFile g;
-  g.genes = random_genes(topology_for(s).gene_count(), 5);
-  g.topology = topology_for(s).fingerprint();
+  GenomeFile g = test::genome_written_with(cfg, 5);
   g.model_fingerprint = "0123456789abcdef";
-  g.config_toml = to_toml(cfg);
   const std::string dir = test::temp_dir();
   write_genome_file(dir + "/g.genome", g);
   auto r = run_gaitevo("eval --genome " + dir + "/g.genome");
@@ -157,12 +149,7 @@ TEST(Cli, AModelFingerprintMismatchIsWarnedAbout) {
 TEST(Cli, EvalUnderAnotherConditionNamesItAndNotAModel) {
   Config cfg;
   cfg.trial.duration = 1;
-  const RobotSpec s = make_robot_spec(cfg);
-  GenomeFile g;
-  g.genes = random_genes(topology_for(s).gene_count(), 5);
-  g.topology = topology_for(s).fingerprint();
-  g.model_fingerprint = model_fingerprint(cfg);
-  g.config_toml = to_toml(cfg);
+  const GenomeFile g = test::genome_written_with(cfg, 5);
   const std::string dir = test::temp_dir();
   write_genome_file(dir + "/g.genome", g);
   for (const char* args : {"--duration 2", "--set trial.duration=2"}) {

@@ -79,12 +79,7 @@ TEST(Genome, MissingFileIsADataError) { EXPECT_THROW(read_genome_file("/nonexist
 // ---- evaluation_warnings: what differs between a genome's configuration and an evaluation's
 
 namespace {
-GenomeFile written_with(const Config& cfg) {
-  GenomeFile g;
-  g.model_fingerprint = model_fingerprint(cfg);
-  g.config_toml = to_toml(cfg);
-  return g;
-}
+GenomeFile written_with(const Config& cfg) { return test::genome_written_with(cfg, 1); }
 std::string joined(const std::vector<std::string>& v) {
   std::string s;
   for (const auto& m : v) s += m + "\n";

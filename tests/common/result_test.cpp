@@ -9,34 +9,12 @@
 #include <gtest/gtest.h>
 
 #include "errors.hpp"
+#include "test_util.hpp"
 
 using namespace gaitevo;
 
 namespace {
-
-// Every field away from its default.
-TrialResult sample() {
-  TrialResult r;
-  r.distance_m = 3.25;
-  r.forward_m = -1.5;
-  r.speed_mps = 0.325;
-  r.fell = true;
-  r.fall_time_s = 4.5;
-  r.time_s = 4.75;
-  r.steps = 900;
-  r.diverged = true;
-  r.fitness = 3.125;
-  r.upright = 0.75;
-  r.excess_tilt = 0.0625;
-  r.gait.gait_class = "hop";
-  r.gait.steps_left = 5;
-  r.gait.steps_right = 6;
-  r.gait.double_support = 0.125;
-  r.gait.flight = 0.25;
-  r.gait.max_tilt_deg = 33.0;
-  return r;
-}
-
+TrialResult sample() { return test::result_with_every_field(); }
 }  // namespace
 
 // What pack() of commit 572e9d9 wrote, slot by slot: MPI peers and checkpoints on disk read it.

@@ -10,6 +10,7 @@
 #include "config.hpp"
 #include "elman.hpp"
 #include "genome.hpp"
+#include "result.hpp"
 #include "robot.hpp"
 
 namespace gaitevo::test {
@@ -21,6 +22,41 @@ inline Genes constant_output_genes(const RobotSpec& spec, const std::vector<doub
   Genes g(static_cast<std::size_t>(t.gene_count()), 0.5);
   for (std::size_t i = 0; i < bias_genes.size(); ++i) g[g.size() - std::size_t(t.outputs) + i] = bias_genes[i];
   return g;
+}
+
+// A genome file of random genes (drawn from `seed`) as a run with cfg writes it: topology,
+// model fingerprint and the configuration embedded.
+inline GenomeFile genome_written_with(const Config& cfg, std::uint64_t seed) {
+  const ElmanTopology t = topology_for(make_robot_spec(cfg));
+  GenomeFile g;
+  g.genes = random_genes(t.gene_count(), seed);
+  g.topology = t.fingerprint();
+  g.model_fingerprint = model_fingerprint(cfg);
+  g.config_toml = to_toml(cfg);
+  return g;
+}
+
+// A trial result with every field away from its default (and exactly representable).
+inline TrialResult result_with_every_field() {
+  TrialResult r;
+  r.distance_m = 3.25;
+  r.forward_m = -1.5;
+  r.speed_mps = 0.325;
+  r.fell = true;
+  r.fall_time_s = 4.5;
+  r.time_s = 4.75;
+  r.steps = 900;
+  r.diverged = true;
+  r.fitness = 3.125;
+  r.upright = 0.75;
+  r.excess_tilt = 0.0625;
+  r.gait.gait_class = "hop";
+  r.gait.steps_left = 5;
+  r.gait.steps_right = 6;
+  r.gait.double_support = 0.125;
+  r.gait.flight = 0.25;
+  r.gait.max_tilt_deg = 33.0;
+  return r;
 }
 
 struct CommandResult {

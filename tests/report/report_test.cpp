@@ -19,6 +19,7 @@
 #include "fsutil.hpp"
 #include "genome.hpp"
 #include "robot.hpp"
+#include "../common/test_util.hpp"
 #include "trial.hpp"
 
 using namespace gaitevo;
@@ -359,13 +360,7 @@ TEST(ReportData, WarnsWhenTheReplayDiffersFromTheRecordedFitness) {
 
 // `eval --genome G --duration 2 --replay`: the page names the other duration, not a model.
 TEST(ReportData, AnotherConditionIsNamedButNotCalledAnotherModel) {
-  const Config own = short_config(1.0);
-  const RobotSpec spec = make_robot_spec(own);
-  GenomeFile g;
-  g.genes = random_genes(topology_for(spec).gene_count(), 4);
-  g.topology = topology_for(spec).fingerprint();
-  g.model_fingerprint = model_fingerprint(own);
-  g.config_toml = to_toml(own);
+  const GenomeFile g = test::genome_written_with(short_config(1.0), 4);
   const json d = trial_report_data(short_config(2.0), g, "t", "test genome");
   ASSERT_EQ(d["warnings"].size(), 1u) << d["warnings"].dump();
   const std::string w = d["warnings"][0].get<std::string>();

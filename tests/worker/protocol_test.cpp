@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/test_util.hpp"
 #include "mpi_session.hpp"
 
 namespace gaitevo {
@@ -19,28 +20,13 @@ TEST(Protocol, GenomeMessageCarriesIndexThenGenes) {
 }
 
 TEST(Protocol, ResultMessageRoundTrips) {
-  TrialResult r;
-  r.distance_m = 3.25;
-  r.forward_m = -1.5;
-  r.speed_mps = 0.325;
-  r.fell = true;
-  r.fall_time_s = 4.5;
-  r.time_s = 4.5;
-  r.steps = 900;
-  r.diverged = false;
-  r.fitness = 3.25;
-  r.upright = 0.75;
-  r.gait.gait_class = "walk";
-  r.gait.steps_left = 5;
-  r.gait.steps_right = 6;
-  r.gait.double_support = 0.125;
-  r.gait.flight = 0.0625;
-  r.gait.max_tilt_deg = 33.0;
+  const TrialResult r = test::result_with_every_field();
   const auto msg = mpi::result_message(41, r);
   EXPECT_EQ(msg[0], 41.0);
   const TrialResult back = mpi::result_from_message(msg);
   EXPECT_EQ(pack(back), pack(r));
-  EXPECT_EQ(back.gait.gait_class, "walk");
+  EXPECT_EQ(back.gait.gait_class, r.gait.gait_class);
+  EXPECT_EQ(result_json(back).dump(), result_json(r).dump());
 }
 
 TEST(Protocol, LauncherDetection) {
