@@ -1,5 +1,4 @@
 // gaitevo eval: one trial of one genome; one line of compact JSON on stdout.
-#include <cstdio>
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -7,10 +6,9 @@
 #include "errors.hpp"
 #include "fsutil.hpp"
 #include "genome.hpp"
-#include "robot.hpp"
-#ifdef GAITEVO_HAVE_REPORT
 #include "report.hpp"
-#endif
+#include "robot.hpp"
+#include "text.hpp"
 
 namespace gaitevo::cli {
 namespace {
@@ -27,12 +25,8 @@ std::string trace_csv(const TrialRecording& rec) {
   std::string out;
   for (std::size_t i = 0; i < rec.trace_columns.size(); ++i) out += (i ? "," : "") + rec.trace_columns[i];
   out += "\n";
-  char buf[32];
   for (auto& row : rec.trace) {
-    for (std::size_t i = 0; i < row.size(); ++i) {
-      std::snprintf(buf, sizeof buf, "%s%.9g", i ? "," : "", row[i]);
-      out += buf;
-    }
+    for (std::size_t i = 0; i < row.size(); ++i) out += (i ? "," : "") + format_g(row[i], 9);
     out += "\n";
   }
   return out;
@@ -45,32 +39,23 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
   if (from_file) {
     genome = read_genome_file(o.genome_path);
     if (genome.config_toml) {
-      Config embedded;
       try {
-        embedded = parse_config(*genome.config_toml, o.genome_path + " (embedded config)");
+        cfg = parse_config(*genome.config_toml, o.genome_path + " (embedded config)");
       } catch (const ConfigError& e) {
         throw DataError(e.what());
       }
-      cfg = embedded;
       if (!o.config.config_path.empty()) cfg = load_config(o.config.config_path);
       for (auto& s : o.config.overrides) apply_override(cfg, s);
-      validate(cfg);
-      auto diff = differing_keys(embedded, cfg, true);
-      if (!diff.empty()) {
-        std::string keys;
-        for (auto& k : diff) keys += " " + k;
-        std::cerr << "gaitevo eval: warning: overriding the genome's embedded configuration changes "
-                     "fitness-relevant keys:" << keys << "\n";
-      }
     } else {
       cfg = build_config(o.config);
     }
   } else {
     cfg = build_config(o.config);
   }
+  // --duration is --set trial.duration=S.
   if (cmd.count("--duration")) {
     if (!(o.duration >= 0.01 && o.duration <= 3600))
-      throw ConfigError("--duration " + std::to_string(o.duration) + " is invalid; valid: [0.01, 3600] s");
+      throw ConfigError("--duration " + format_shortest(o.duration) + " is invalid; valid: [0.01, 3600] s");
     cfg.trial.duration = o.duration;
   }
   validate(cfg);
@@ -79,10 +64,8 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
   const ElmanTopology topo = topology_for(spec);
   if (from_file) {
     check_genome_fits(genome, topo.gene_count(), topo.fingerprint(), o.genome_path);
-    if (!genome.model_fingerprint.empty() && genome.model_fingerprint != model_fingerprint(cfg))
-      std::cerr << "gaitevo eval: warning: " << o.genome_path << " was written for model " << genome.model_fingerprint
-                << ", this configuration and gaitevo give model " << model_fingerprint(cfg)
-                << "; its recorded fitness may not reproduce\n";
+    for (const std::string& w : evaluation_warnings(genome, cfg, o.genome_path))
+      std::cerr << "gaitevo eval: warning: " << w << "\n";
   } else {
     genome.genes = random_genes(topo.gene_count(), o.random_seed);
     genome.topology = topo.fingerprint();
@@ -91,20 +74,15 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
     genome.config_toml = to_toml(cfg);
   }
 
-#ifndef GAITEVO_HAVE_REPORT
-  // Refused before anything is simulated or written.
-  if (!o.trajectory_path.empty() || !o.replay_path.empty())
-    throw std::runtime_error("this gaitevo was built without the report library (GAITEVO_VIEWER=OFF)");
-#endif
+  // A page needs the report template: refused (exit 2) before anything is simulated or written.
+  if (!o.replay_path.empty()) report_template_path();
   TrialRecording rec;
   rec.want_trace = !o.trace_path.empty() || !o.replay_path.empty();
   rec.want_frames = !o.trajectory_path.empty() || !o.replay_path.empty();
   const TrialResult r = evaluate(spec, genome.genes, cfg, rec.want_trace || rec.want_frames ? &rec : nullptr);
   if (!o.trace_path.empty()) write_file_atomic(o.trace_path, trace_csv(rec));
-#ifdef GAITEVO_HAVE_REPORT
   if (!o.trajectory_path.empty()) write_file_atomic(o.trajectory_path, trajectory_json(spec, rec, r).dump() + "\n");
   if (!o.replay_path.empty()) write_genome_report(cfg, genome, o.replay_path);
-#endif
   std::cout << result_json(r).dump() << std::endl;
   return kExitOk;
 }

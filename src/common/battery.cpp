@@ -6,6 +6,7 @@
 #include <map>
 
 #include "fsutil.hpp"
+#include "hash.hpp"
 
 namespace gaitevo {
 namespace {
@@ -129,8 +130,8 @@ std::string battery_cache_path(const std::string& genome_path) {
 
 nlohmann::ordered_json battery_key(const Config& cfg, const std::vector<double>& genes, const std::string& engine) {
   nlohmann::ordered_json g = genes;
-  return {{"genes_fnv1a", fnv1a_hex(g.dump())},
-          {"config_fnv1a", fnv1a_hex(to_toml(cfg))},
+  return {{"genes_fnv1a", hex64(fnv1a64(g.dump()))},
+          {"config_fnv1a", hex64(fnv1a64(to_toml(cfg)))},
           {"battery_version", kBatteryVersion},
           {"engine", engine}};
 }

@@ -6,6 +6,7 @@
 
 #include "controller.hpp"
 #include "fitness.hpp"
+#include "hash.hpp"
 #include "metrics.hpp"
 #include "perturb.hpp"
 #include "recorder.hpp"
@@ -47,15 +48,12 @@ void servo(const RobotSpec& spec, const RobotConfig& rc, const State& s, std::sp
 // FNV-1a over the position and quaternion bytes of every body.
 void hash_poses(const State& s, std::uint64_t& h) {
   for (const BodyState& b : s.bodies) {
-    const double v[7] = {b.pos[0], b.pos[1], b.pos[2], b.quat[0], b.quat[1], b.quat[2], b.quat[3]};
-    const unsigned char* bytes = reinterpret_cast<const unsigned char*>(v);
-    for (std::size_t i = 0; i < sizeof v; ++i) {
-      h ^= bytes[i];
-      h *= 1099511628211ull;
-    }
+    const std::array<double, 7> v{b.pos[0], b.pos[1], b.pos[2], b.quat[0], b.quat[1], b.quat[2], b.quat[3]};
+    h = fnv1a64(std::as_bytes(std::span(v)), h);
   }
 }
-constexpr std::uint64_t kFnvOffset = 1469598103934665603ull;
+// The golden pose hash has always started here (hash.hpp).
+constexpr std::uint64_t kFnvOffset = kFingerprintOffset;
 
 // Everything one trial works on: the read-only model and scene, and the mutable state.
 struct TrialRun {

@@ -6,9 +6,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
-
-#include <toml++/toml.h>
 
 #include "elman.hpp"
 #include "errors.hpp"
@@ -16,6 +13,7 @@
 #include "report_hook.hpp"
 #include "robot.hpp"
 #include "signals.hpp"
+#include "text.hpp"
 
 namespace gaitevo {
 namespace fs = std::filesystem;
@@ -68,19 +66,6 @@ void check_same_run(const Config& run_cfg, const Config& want, const std::string
 }
 
 }  // namespace
-
-std::string config_value_text(const Config& cfg, const std::string& key) {
-  try {
-    toml::table t = toml::parse(to_toml(cfg));
-    toml::node_view<toml::node> v = t.at_path(key);
-    if (!v) return "(unset)";
-    std::ostringstream os;
-    os << v;
-    return os.str();
-  } catch (const std::exception&) {
-    return "(?)";
-  }
-}
 
 EvolveRun::EvolveRun(const EvolveRequest& req) : dir_(req.out_dir) {
   // 1 - The folder: refuse another run's folder, create it, take the lock.
@@ -307,7 +292,7 @@ int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
   if (!reported_last) call_report_hook(dir_);
   const Champion& c = ga.state().champion;
   std::cerr << "gaitevo: evolve finished: " << limit << " generations; champion fitness "
-            << fmt_double(c.result.fitness) << " (generation " << c.generation << ") in "
+            << format_shortest(c.result.fitness) << " (generation " << c.generation << ") in "
             << (fs::path(dir_) / "champion.genome").string() << "\n";
   return kExitOk;
 }

@@ -9,6 +9,7 @@
 #include "elman.hpp"
 #include "errors.hpp"
 #include "fsutil.hpp"
+#include "text.hpp"
 
 #ifndef GAITEVO_DATADIR_REL
 #define GAITEVO_DATADIR_REL "../share/gaitevo"
@@ -44,8 +45,6 @@ const char* shape_name(Shape s) {
   return "box";
 }
 
-json optional_json(const auto& v) { return v ? json(*v) : json(nullptr); }
-
 std::string html_escape(const std::string& s) {
   std::string out;
   out.reserve(s.size());
@@ -73,30 +72,14 @@ std::string html_escape(const std::string& s) {
   return out;
 }
 
-json result_json(const TrialResult& r) {
-  return {{"fitness", number(r.fitness, -1)},
-          {"distance_m", number(r.distance_m, -1)},
-          {"forward_m", number(r.forward_m, -1)},
-          {"speed_mps", number(r.speed_mps, -1)},
-          {"fell", r.fell},
-          {"fall_time_s", r.fell ? number(r.fall_time_s, -1) : json(nullptr)},
-          {"time_s", number(r.time_s, -1)},
-          {"steps", r.steps},
-          {"diverged", r.diverged},
-          {"upright", number(r.upright, -1)},
-          {"status", r.status()}};
-}
-
-json gait_json(const GaitSummary& g) {
-  return {{"gait_class", g.gait_class},     {"steps_left", g.steps_left},
-          {"steps_right", g.steps_right},   {"double_support", number(g.double_support, -1)},
-          {"flight", number(g.flight, -1)}, {"max_tilt_deg", number(g.max_tilt_deg, -1)}};
-}
-
-std::string fmt_double(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
+// The page's "result" and "gait" objects: result_json's (docs/FORMATS.md), its gait object
+// beside the rest. "gait_class" repeats gait.class for viewer/, which reads that key.
+std::pair<json, json> page_result(const TrialResult& r) {
+  nlohmann::ordered_json result = result_json(r);
+  nlohmann::ordered_json gait = std::move(result["gait"]);
+  result.erase("gait");
+  gait["gait_class"] = gait["class"];
+  return {json(result), json(gait)};
 }
 
 }  // namespace
@@ -251,16 +234,12 @@ json trial_report_data(const Config& cfg, const GenomeFile& genome, const std::s
   const TrialResult r = evaluate(spec, genome.genes, cfg, &rec);
 
   json warnings = json::array();
-  const std::string model = model_fingerprint(cfg);
-  if (!genome.model_fingerprint.empty() && genome.model_fingerprint != model)
-    warnings.push_back(origin + " was written for model " + genome.model_fingerprint +
-                       ", this gaitevo gives model " + model +
-                       ": the replay may differ from the evolved trial");
+  for (const std::string& w : evaluation_warnings(genome, cfg, origin)) warnings.push_back(w);
   if (genome.fitness &&
       std::abs(*genome.fitness - r.fitness) > 1e-9 * std::max(1.0, std::abs(r.fitness)))
-    warnings.push_back("the replay's fitness " + fmt_double(r.fitness) +
-                       " differs from the recorded fitness " + fmt_double(*genome.fitness));
-  if (r.diverged) warnings.push_back("the simulation diverged at " + fmt_double(r.time_s) + " s");
+    warnings.push_back("the replay's fitness " + format_shortest(r.fitness) +
+                       " differs from the recorded fitness " + format_shortest(*genome.fitness));
+  if (r.diverged) warnings.push_back("the simulation diverged at " + format_shortest(r.time_s) + " s");
 
   json axes = json::array();
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
@@ -278,13 +257,14 @@ json trial_report_data(const Config& cfg, const GenomeFile& genome, const std::s
   if (genome.fitness) g["fitness"] = number(*genome.fitness, -1);
   if (genome.seed) g["seed"] = *genome.seed;
 
+  auto [result, gait] = page_result(r);
   return {{"format", "gaitevo-report"},
           {"version", 1},
           {"title", title},
           {"generated_by", std::string("gaitevo ") + kGaitevoVersion},
           {"config", to_toml(cfg)},
-          {"result", result_json(r)},
-          {"gait", gait_json(r.gait)},
+          {"result", std::move(result)},
+          {"gait", std::move(gait)},
           {"genome", std::move(g)},
           {"axes", std::move(axes)},
           {"trace", trace_json(rec, 5)},
@@ -305,7 +285,7 @@ std::string report_template_path() {
     p = (exe.parent_path() / GAITEVO_DATADIR_REL / "report_template.html").lexically_normal();
   }
   if (!fs::is_regular_file(p))
-    throw std::runtime_error(
+    throw ConfigError(
         "the report template " + p.string() +
         " does not exist; build with -DGAITEVO_VIEWER=ON (needs node and npm) and "
         "install, or set GAITEVO_DATA_DIR to the folder that holds report_template.html");
@@ -345,10 +325,6 @@ std::string fill_report_template(const std::string& template_html, const json& d
   return out;
 }
 
-std::string render_report(const json& data) {
-  return fill_report_template(read_file(report_template_path()), data);
-}
-
 void write_run_report(const std::string& run_dir, const std::string& out_html) {
   if (!fs::is_directory(run_dir)) throw DataError(run_dir + ": no such run folder");
   const fs::path dir(run_dir);
@@ -374,6 +350,7 @@ void write_run_report(const std::string& run_dir, const std::string& out_html) {
   std::string name = dir.lexically_normal().filename().string();
   if (name.empty() || name == ".")
     name = fs::absolute(dir).lexically_normal().parent_path().filename().string();
+  const std::string page = read_file(report_template_path());  // before the trial is re-run
   json data = trial_report_data(cfg, genome, "gaitevo run " + name, genome_path);
 
   // The champion should be the best of all generations.
@@ -383,18 +360,19 @@ void write_run_report(const std::string& run_dir, const std::string& out_html) {
   double best = -1e300;
   for (const auto& row : stats["rows"]) best = std::max(best, row[best_at].get<double>());
   if (genome.fitness && std::abs(best - *genome.fitness) > 1e-6 * std::max(1.0, std::abs(best)))
-    data["warnings"].push_back("stats.csv's best fitness " + fmt_double(best) +
-                               " differs from the champion's " + fmt_double(*genome.fitness));
+    data["warnings"].push_back("stats.csv's best fitness " + format_shortest(best) +
+                               " differs from the champion's " + format_shortest(*genome.fitness));
   data["stats"] = std::move(stats);
-  write_file_atomic(out_html, render_report(data));
+  write_file_atomic(out_html, fill_report_template(page, data));
 }
 
 void write_genome_report(const Config& cfg, const GenomeFile& genome, const std::string& out_html) {
   std::string title = "gaitevo genome";
   if (genome.generation) title += ", generation " + std::to_string(*genome.generation);
-  if (genome.fitness) title += ", fitness " + fmt_double(*genome.fitness);
+  if (genome.fitness) title += ", fitness " + format_g(*genome.fitness, 6);
+  const std::string page = read_file(report_template_path());  // before the trial is run
   const json data = trial_report_data(cfg, genome, title, "the genome");
-  write_file_atomic(out_html, render_report(data));
+  write_file_atomic(out_html, fill_report_template(page, data));
 }
 
 }  // namespace gaitevo

@@ -42,11 +42,7 @@ TEST(Cli, AGenomeFileAloneReproducesItsFitness) {
   cfg.trial.duration = 4;
   cfg.robot.friction = 0.8;  // not the default: the embedded config must be used
   const RobotSpec s = make_robot_spec(cfg);
-  GenomeFile g;
-  g.genes = random_genes(topology_for(s).gene_count(), 5);
-  g.topology = topology_for(s).fingerprint();
-  g.model_fingerprint = model_fingerprint(cfg);
-  g.config_toml = to_toml(cfg);
+  GenomeFile g = test::genome_written_with(cfg, 5);
   const TrialResult want = run_trial(s, g.genes, cfg);
   g.fitness = want.fitness;
   const std::string dir = test::temp_dir();
@@ -139,17 +135,35 @@ TEST(Cli, GenomeFileRefusalsNameTheProblemAndExitThree) {
 TEST(Cli, AModelFingerprintMismatchIsWarnedAbout) {
   Config cfg;
   cfg.trial.duration = 1;
-  const RobotSpec s = make_robot_spec(cfg);
-  GenomeFile g;
-  g.genes = random_genes(topology_for(s).gene_count(), 5);
-  g.topology = topology_for(s).fingerprint();
+  GenomeFile g = test::genome_written_with(cfg, 5);
   g.model_fingerprint = "0123456789abcdef";
-  g.config_toml = to_toml(cfg);
   const std::string dir = test::temp_dir();
   write_genome_file(dir + "/g.genome", g);
   auto r = run_gaitevo("eval --genome " + dir + "/g.genome");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.err.find("0123456789abcdef"), std::string::npos) << r.err;
+}
+
+// `eval --genome G --duration 30` runs the same genome under another condition: it says so,
+// with both values, and says nothing about another model; a model key does.
+TEST(Cli, EvalUnderAnotherConditionNamesItAndNotAModel) {
+  Config cfg;
+  cfg.trial.duration = 1;
+  const GenomeFile g = test::genome_written_with(cfg, 5);
+  const std::string dir = test::temp_dir();
+  write_genome_file(dir + "/g.genome", g);
+  for (const char* args : {"--duration 2", "--set trial.duration=2"}) {
+    auto r = run_gaitevo("eval --genome " + dir + "/g.genome " + args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("trial.duration 1.0 -> 2.0"), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(r.err.find("model"), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+  }
+  auto r = run_gaitevo("eval --genome " + dir + "/g.genome --duration 2 --set robot.torso_mass=31");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("robot.torso_mass 30.0 -> 31.0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the model differs"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 TEST(Cli, AConfigErrorWritesNothing) {
@@ -188,5 +202,6 @@ TEST(Cli, ConfigDefaultsListsEveryKey) {
   auto r = run_gaitevo("config --defaults");
   ASSERT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("[robot]"), std::string::npos);
-  EXPECT_NE(r.out.find("crossover_rate = 0.69999999999999996"), std::string::npos) << r.out.substr(0, 200);
+  EXPECT_NE(r.out.find("crossover_rate = 0.7 "), std::string::npos) << r.out.substr(0, 200);
+  EXPECT_NE(r.out.find("torso_width = 0.9 "), std::string::npos) << r.out.substr(0, 200);
 }

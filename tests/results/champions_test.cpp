@@ -1,0 +1,65 @@
+// The committed champions (results/*.genome, docs/RESULTS.md) under the current code: each
+// one's model fingerprint is what its own embedded configuration gives, its recorded fitness
+// reproduces bit for bit as `gaitevo eval` computes it, and each one listed in
+// results/WALKING still walks by issue 5's criterion (walks() in result.hpp, the one that
+// `gaitevo summary` applies).
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "config.hpp"
+#include "genome.hpp"
+#include "trial.hpp"
+
+using namespace gaitevo;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<fs::path> champions() {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(fs::path(GAITEVO_SOURCE_DIR) / "results"))
+    if (e.path().extension() == ".genome") out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+// The fingerprint hashes the model text of the configuration; a change to how that text is
+// written (number format, key order, a new key) must leave every existing genome's alone.
+TEST(Champions, FingerprintsFollowFromTheirOwnConfiguration) {
+  const std::vector<fs::path> files = champions();
+  ASSERT_GE(files.size(), 6u);
+  for (const fs::path& f : files) {
+    const GenomeFile g = read_genome_file(f.string());
+    ASSERT_TRUE(g.config_toml) << f;
+    ASSERT_EQ(g.model_fingerprint.size(), 16u) << f;
+    EXPECT_EQ(model_fingerprint(parse_config(*g.config_toml, f.string())), g.model_fingerprint) << f;
+  }
+}
+
+TEST(Champions, ReproduceTheirFitnessAndTheClaimedOnesWalk) {
+  std::set<std::string> claimed;
+  std::ifstream list(fs::path(GAITEVO_SOURCE_DIR) / "results/WALKING");
+  for (std::string line; std::getline(list, line);)
+    if (!line.empty() && line[0] != '#') claimed.insert(line);
+  ASSERT_FALSE(claimed.empty());
+  for (const fs::path& f : champions()) {
+    const GenomeFile g = read_genome_file(f.string());
+    ASSERT_TRUE(g.config_toml && g.fitness) << f;
+    const Config cfg = parse_config(*g.config_toml, f.string());
+    const TrialResult r = evaluate(make_robot_spec(cfg), g.genes, cfg);
+    EXPECT_EQ(r.fitness, *g.fitness) << f;
+    const bool walking = walks(r);
+    if (claimed.erase(f.filename().string()))
+      EXPECT_TRUE(walking) << f << " is listed in results/WALKING but no longer walks ("
+                           << describe(WalkCriterion{}) << "): " << result_json(r).dump();
+  }
+  EXPECT_TRUE(claimed.empty()) << "results/WALKING lists files that do not exist: " << *claimed.begin();
+}
