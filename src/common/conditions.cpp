@@ -133,10 +133,7 @@ double aggregate_fitness(std::span<const double> f, const RandomizeConfig& rz) {
 TrialResult aggregate_result(std::span<const TrialResult> trials, const RandomizeConfig& rz) {
   TrialResult r = trials.front();
   std::vector<double> f;
-  for (const TrialResult& t : trials) {
-    f.push_back(t.fitness);
-    r.fell = r.fell || t.fell;
-  }
+  for (const TrialResult& t : trials) f.push_back(t.fitness);
   r.fitness = aggregate_fitness(f, rz);
   return r;
 }

@@ -43,8 +43,8 @@ using TaskFunction = std::function<TrialResult(const Config&, const TaskSpec&, s
 
 // The fitness of several trials, in trial-index order, by randomize.aggregate.
 double aggregate_fitness(std::span<const double> fitness, const RandomizeConfig& rz);
-// A genome's result over its trials: the first trial's metrics, the aggregate fitness, and
-// `fell` when any trial fell.
+// A genome's result over its trials: the first trial's metrics (its distance, fall and gait;
+// for the validation set the plain trial's) with the aggregate fitness.
 TrialResult aggregate_result(std::span<const TrialResult> trials, const RandomizeConfig& rz);
 
 }  // namespace gaitevo

@@ -213,6 +213,7 @@ std::vector<Key> build_keys() {
     keys.push_back(k);
   }
   integer(kConditionLater, "randomize.validate_top", "", 1, 1000, "best genomes of each generation judged on the validation set", R(randomize.validate_top));
+  boolean(kConditionLater, "randomize.champion_must_walk", "a champion that walks (plain validation trial) beats one that does not", R(randomize.champion_must_walk));
   // battery
   real(kSearch, "battery.push_impulse", "N s", 0, 1000, "impulse of the robustness battery's pushes", R(battery.push_impulse));
   // ga

@@ -172,6 +172,8 @@ struct RandomizeConfig {
   int validation_trials = 8;        // conditions of the validation set (the first: plain)
   std::uint64_t validation_seed = 1000003;  // seed of the validation set's draws
   int validate_top = 3;             // best genomes of each generation judged on the validation set
+  bool champion_must_walk = false;  // a champion whose plain validation trial walks (result.hpp,
+                                    // walks()) beats any that does not, whatever their fitness
 };
 
 // The robustness battery (battery.hpp): settings of `gaitevo robustness`, not of a trial.

@@ -10,6 +10,18 @@ std::vector<TrialResult> Evaluator::evaluate(const std::vector<Genes>& genomes) 
   return run(genomes, tasks);
 }
 
+Evaluator::Usage Evaluator::take_usage() {
+  Usage u = std::move(usage_);
+  usage_ = Usage{};
+  return u;
+}
+
+void Evaluator::account(const std::vector<long>& per_rank, const std::vector<TrialResult>& results) {
+  if (usage_.per_rank.size() < per_rank.size()) usage_.per_rank.resize(per_rank.size(), 0);
+  for (std::size_t r = 0; r < per_rank.size(); ++r) usage_.per_rank[r] += per_rank[r];
+  for (const TrialResult& t : results) usage_.simulated_s += t.time_s;
+}
+
 InProcessEvaluator::InProcessEvaluator(Config cfg, StopPredicate stop, TaskFunction trial)
     : cfg_(std::move(cfg)), stop_(std::move(stop)), trial_(std::move(trial)) {
   if (!trial_) trial_ = &run_task;
@@ -22,7 +34,7 @@ std::vector<TrialResult> InProcessEvaluator::run(const std::vector<Genes>& genom
     if (stop_ && stop_()) throw EvaluationInterrupted();
     results.push_back(trial_(cfg_, t.spec, genomes[std::size_t(t.genome)]));
   }
-  last_count_ = static_cast<long>(tasks.size());
+  account({static_cast<long>(tasks.size())}, results);
   return results;
 }
 

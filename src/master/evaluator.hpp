@@ -32,10 +32,23 @@ class Evaluator {
   virtual std::vector<TrialResult> run(const std::vector<Genes>& genomes, const std::vector<Task>& tasks) = 0;
   // The plain evaluation of every genome: results[i] belongs to genomes[i].
   std::vector<TrialResult> evaluate(const std::vector<Genes>& genomes);
-  // Trials each rank ran during the last evaluate() (rank 0 first); for timing.csv.
-  virtual std::vector<long> last_counts() const { return {}; }
   // Ranks (processes) that evaluate.
   virtual int ranks() const { return 1; }
+
+  // What the evaluator did since the previous call (for timing.csv): trials per rank (rank 0
+  // first) and the simulated seconds of all of them.
+  struct Usage {
+    std::vector<long> per_rank;
+    double simulated_s = 0.0;
+  };
+  Usage take_usage();
+
+ protected:
+  // Adds one run()'s trials per rank and their results to the usage.
+  void account(const std::vector<long>& per_rank, const std::vector<TrialResult>& results);
+
+ private:
+  Usage usage_;
 };
 
 // Returns true once the run should stop (signals.hpp provides the usual one).
@@ -47,13 +60,11 @@ class InProcessEvaluator : public Evaluator {
  public:
   explicit InProcessEvaluator(Config cfg, StopPredicate stop = {}, TaskFunction trial = {});
   std::vector<TrialResult> run(const std::vector<Genes>& genomes, const std::vector<Task>& tasks) override;
-  std::vector<long> last_counts() const override { return {last_count_}; }
 
  private:
   Config cfg_;
   StopPredicate stop_;
   TaskFunction trial_;
-  long last_count_ = 0;
 };
 
 }  // namespace gaitevo

@@ -216,7 +216,7 @@ void EvolveRun::prepare_files() {
   write_file_atomic(timing_path, timing_);
 }
 
-void EvolveRun::write_generation(const GaState& st, double wall_s, const std::vector<long>& per_rank) {
+void EvolveRun::write_generation(const GaState& st, double wall_s, const Evaluator::Usage& usage) {
   const GenerationStats& s = st.history.back();
   const fs::path d(dir_);
   // Hall of fame, champion and statistics first, the checkpoint last: a checkpoint of
@@ -236,7 +236,7 @@ void EvolveRun::write_generation(const GaState& st, double wall_s, const std::ve
   ck.state = st;
   save_checkpoint((d / "checkpoints").string(), ck, cfg_.run.checkpoint_keep);
   const double ck_s = seconds_since(t0);
-  timing_ += timing_csv_row(s.generation, wall_s, s.evaluations, ck_s, per_rank);
+  timing_ += timing_csv_row(s.generation, wall_s, s.evaluations, ck_s, usage.per_rank, usage.simulated_s);
   write_file_atomic((d / "timing.csv").string(), timing_);
 }
 
@@ -272,7 +272,7 @@ int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
     const double wall = seconds_since(t0);
     const GaState& st = ga.state();
     const GenerationStats& s = st.history.back();
-    write_generation(st, wall, evaluator.last_counts());
+    write_generation(st, wall, evaluator.take_usage());
     // Progress: generation, fitness, speed, throughput, time left.
     const double elapsed = seconds_since(session_start);
     const int done_here = ga.generation() - first;

@@ -39,7 +39,7 @@ class EvolveRun {
 
  private:
   void prepare_files();
-  void write_generation(const GaState& st, double wall_s, const std::vector<long>& per_rank);
+  void write_generation(const GaState& st, double wall_s, const Evaluator::Usage& usage);
   GenomeFile genome_file(const Genes& genes, const TrialResult& r, int generation) const;
 
   std::string dir_;

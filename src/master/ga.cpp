@@ -317,8 +317,13 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
     evaluations += static_cast<int>(candidates.size()) * rz_.validation_trials;
     best_judged = judged.front();
   }
+  // With randomize.champion_must_walk, walking comes first, then fitness.
+  auto better = [&](const TrialResult& a, const TrialResult& b) {
+    if (rz_.champion_must_walk && walks(a) != walks(b)) return walks(a);
+    return a.fitness > b.fitness;
+  };
   for (std::size_t c = 0; c < candidates.size(); ++c) {
-    if (champion.generation == 0 || judged[c].fitness > champion.result.fitness) {
+    if (champion.generation == 0 || better(judged[c], champion.result)) {
       champion.genes = pop[std::size_t(candidates[c])];
       champion.result = judged[c];
       champion.generation = s.generation;

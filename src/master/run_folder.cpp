@@ -111,11 +111,11 @@ std::string stats_csv(const std::vector<GenerationStats>& history) {
 }
 
 std::string timing_csv_header() {
-  return "generation,wall_s,evaluations,evals_per_s,checkpoint_s,ranks,per_rank_evaluations\n";
+  return "generation,wall_s,evaluations,evals_per_s,checkpoint_s,ranks,per_rank_evaluations,simulated_s\n";
 }
 
 std::string timing_csv_row(int generation, double wall_s, int evaluations, double checkpoint_s,
-                           const std::vector<long>& per_rank) {
+                           const std::vector<long>& per_rank, double simulated_s) {
   char buf[160];
   const double rate = wall_s > 0 ? evaluations / wall_s : 0.0;
   std::snprintf(buf, sizeof buf, "%d,%.6f,%d,%.3f,%.6f,%zu,", generation, wall_s, evaluations, rate,
@@ -125,7 +125,8 @@ std::string timing_csv_row(int generation, double wall_s, int evaluations, doubl
     if (i) row += ';';
     row += std::to_string(per_rank[i]);
   }
-  return row + '\n';
+  std::snprintf(buf, sizeof buf, ",%.3f", simulated_s);
+  return row + buf + '\n';
 }
 
 std::string timing_csv_truncate(const std::string& text, int last) {

@@ -38,7 +38,7 @@ std::string stats_csv(const std::vector<GenerationStats>& history);
 // timing.csv (informational, not compared between runs).
 std::string timing_csv_header();
 std::string timing_csv_row(int generation, double wall_s, int evaluations, double checkpoint_s,
-                           const std::vector<long>& per_rank);
+                           const std::vector<long>& per_rank, double simulated_s);
 // Keeps the header and the rows of generations <= last of an existing timing.csv text.
 std::string timing_csv_truncate(const std::string& text, int last);
 

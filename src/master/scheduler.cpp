@@ -22,7 +22,6 @@ MpiEvaluator::MpiEvaluator(MPI_Comm comm, const Config& cfg, StopPredicate stop,
     : comm_(comm), cfg_(cfg), stop_(std::move(stop)), trial_(std::move(local_trial)) {
   if (!trial_) trial_ = TrialFunction(&run_task);
   MPI_Comm_size(comm_, &size_);
-  counts_.assign(static_cast<std::size_t>(size_), 0);
   std::string text = to_toml(cfg_);
   for (int w = 1; w < size_; ++w) {
     MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, w, static_cast<int>(Tag::Config), comm_);
@@ -187,7 +186,7 @@ std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, co
   if (local_error_) std::rethrow_exception(local_error_);
   const long done = counts[0] + remote_done;
   if (done < n) throw EvaluationInterrupted();
-  counts_ = std::move(counts);
+  account(counts, results);
   return results;
 }
 

@@ -34,7 +34,6 @@ class MpiEvaluator : public Evaluator {
   // On a stop request: dispatches nothing more, waits for the trials in flight, throws
   // EvaluationInterrupted.
   std::vector<TrialResult> run(const std::vector<Genes>& genomes, const std::vector<Task>& tasks) override;
-  std::vector<long> last_counts() const override { return counts_; }
   int ranks() const override { return size_; }
 
  private:
@@ -45,7 +44,6 @@ class MpiEvaluator : public Evaluator {
   Config cfg_;
   StopPredicate stop_;
   TrialFunction trial_;
-  std::vector<long> counts_;
 
   // Shared with the local thread.
   std::mutex mutex_;

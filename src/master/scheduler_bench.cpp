@@ -67,7 +67,7 @@ nlohmann::ordered_json bench_master(const Config& base, int generations, Evaluat
     const GenerationStats& s = ga.step(evaluator);
     eval_s += std::chrono::duration<double>(Clock::now() - t0).count();
     evaluations += s.evaluations;
-    const auto counts = evaluator.last_counts();
+    const auto counts = evaluator.take_usage().per_rank;
     for (std::size_t r = 0; r < counts.size() && r < per_rank.size(); ++r) per_rank[r] += counts[r];
     Checkpoint ck;
     ck.config_toml = cfg_toml;

@@ -7,7 +7,8 @@ set(GAITEVO_MPI_TESTS
   checkpoint_fallback
   refusals
   worker_death
-  bench_scheduler)
+  bench_scheduler
+  randomised)
 foreach(t IN LISTS GAITEVO_MPI_TESTS)
   add_test(NAME mpi.${t}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.sh $<TARGET_FILE:gaitevo>)
