@@ -30,6 +30,7 @@ TrialMetrics::TrialMetrics(const RobotSpec& spec, const WorldSpec& scene, const 
       com_fall_(start.com) {
   const long ctrl_every = std::max(1L, std::lround(tc_.control_dt / tc_.dt));
   lunge_window_ = long(std::size_t(kLungeWindowS / (tc_.dt * double(ctrl_every))));
+  weight_ = total_mass(spec) * cfg.trial.gravity;
 }
 
 bool TrialMetrics::fallen(const State& s) {
@@ -82,7 +83,9 @@ TrialResult TrialMetrics::result(int steps) const {
   r.upright = samples_ > 0 ? upright_sum_ / n : 0.0;
   r.excess_tilt = samples_ > 0 ? excess_sum_ / n : 0.0;
   r.gait = gait(r, end);
-  if (r.diverged) r.distance_m = r.forward_m = r.speed_mps = 0.0;
+  r.energy_j = energy_;
+  r.cost_of_transport = r.distance_m >= 0.01 && weight_ > 0 ? energy_ / (weight_ * r.distance_m) : 0.0;
+  if (r.diverged) r.distance_m = r.forward_m = r.speed_mps = r.cost_of_transport = 0.0;
   return r;
 }
 

@@ -30,6 +30,8 @@ class TrialMetrics {
   bool fallen(const State& s);
   // At the end of each control period within the trial: tilt, CoM path and gait phases.
   void sample(const State& s);
+  // Every physics step within the trial: the joints' work.
+  void work(const State& s, double dt) { energy_ += s.joint_power * dt; }
   // Records the first fall (time and CoM); returns whether this call was the first.
   bool mark_fall(const State& s);
   void mark_diverged() { diverged_ = true; }
@@ -56,6 +58,8 @@ class TrialMetrics {
   int steps_of_[2] = {0, 0};
   long samples_ = 0, both_down_ = 0, none_down_ = 0;
   double upright_sum_ = 0, max_tilt_ = 0, excess_sum_ = 0;
+  double energy_ = 0.0;    // J
+  double weight_ = 0.0;    // N
   std::vector<std::array<double, 2>> com_history_;  // horizontal CoM per control period
 };
 

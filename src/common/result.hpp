@@ -35,6 +35,8 @@ struct TrialResult {
   double upright = 0.0;       // mean of cos(torso tilt) over the trial, 0..1
   double excess_tilt = 0.0;   // mean tilt beyond fitness.tilt_limit_deg over the trial, rad
   GaitSummary gait;
+  double energy_j = 0.0;            // mechanical work of the joints, |power| integrated, J
+  double cost_of_transport = 0.0;   // energy_j / (weight x distance_m); 0 below 1 cm
 
   std::string status() const { return diverged ? "diverged" : "ok"; }
 };
@@ -97,6 +99,10 @@ inline constexpr ResultField kResultFields[] = {
      GAITEVO_RESULT_REF(gait.max_tilt_deg)},
     {"excess_tilt", "rad", "mean torso tilt beyond fitness.tilt_limit_deg (the tilt penalty's input)", 16, "",
      GAITEVO_RESULT_REF(excess_tilt)},
+    {"energy_j", "J", "mechanical work of the joints over the trial (absolute power integrated)", 17, "energy_j",
+     GAITEVO_RESULT_REF(energy_j)},
+    {"cost_of_transport", "", "energy_j / (total weight x distance_m); 0 below 1 cm", 18, "cost_of_transport",
+     GAITEVO_RESULT_REF(cost_of_transport)},
 };
 #undef GAITEVO_RESULT_REF
 

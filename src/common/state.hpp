@@ -34,6 +34,8 @@ struct State {
   std::array<double, 3> com{0, 0, 0};      // m, centre of mass of the robot
   std::array<double, 3> com_vel{0, 0, 0};  // m/s
   Contacts touch;                    // of the physics step being taken
+  double joint_power = 0.0;          // W: sum over the actuated joints of |mechanical power|
+                                     // in the step just taken (for the energy and cost of transport)
 };
 
 // Orientation of a body from its rotation matrix R (row-major), radians.

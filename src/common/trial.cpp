@@ -149,6 +149,7 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
     run.world->actuate(speed);
     perturb.push(*run.world, step);
     run.advance(step, pose_hash, hash);
+    if (!run.clock.in_hold(step)) metrics.work(s, run.clock.dt);
     // 4 - Bookkeeping at the end of each control period: divergence, fall, gait, recording.
     if (run.clock.period_end(step) && !end_of_period(run, step, metrics, recorder ? &*recorder : nullptr, controller)) {
       ++step;  // this step was taken

@@ -130,6 +130,14 @@ class OdeWorld final : public World {
   std::vector<dGeomID> robot_geoms_;   // per body
   std::vector<dJointID> joints_;       // per JointSpec
   std::vector<dJointID> motors_;       // AMotor per ball JointSpec
+  // Constraint forces of the actuated joints (hinges, AMotors) in the last step, for the
+  // joint power; reading them back does not change the simulation.
+  struct Powered {
+    dJointID joint;
+    dBodyID body1, body2;
+    std::unique_ptr<dJointFeedback> feedback;
+  };
+  std::vector<Powered> powered_;
   double damping_ = 0.0;
   double inv_mass_ = 1.0;              // 1 / total mass, 1/kg
   std::size_t current_ = 0;            // robot geom being collided
@@ -229,6 +237,11 @@ void OdeWorld::build_joints(double yaw) {
         break;
       }
     }
+    dJointID actuated = js.type == JointType::Hinge ? joints_[j] : js.type == JointType::Ball ? motors_[j] : nullptr;
+    if (actuated) {
+      powered_.push_back({actuated, p, c, std::make_unique<dJointFeedback>()});
+      dJointSetFeedback(actuated, powered_.back().feedback.get());
+    }
   }
 }
 
@@ -323,6 +336,16 @@ void OdeWorld::observe(State& s) const {
     b.rot = {R[0], R[1], R[2], R[4], R[5], R[6], R[8], R[9], R[10]};  // ODE rows are padded to 4
     b.vel = {v[0], v[1], v[2]};
     b.omega = {w[0], w[1], w[2]};
+  }
+  // Mechanical power of the joints: the work rate of their forces and torques on both bodies.
+  s.joint_power = 0.0;
+  for (const Powered& j : powered_) {
+    const dJointFeedback& f = *j.feedback;
+    const dReal *v1 = dBodyGetLinearVel(j.body1), *w1 = dBodyGetAngularVel(j.body1);
+    const dReal *v2 = dBodyGetLinearVel(j.body2), *w2 = dBodyGetAngularVel(j.body2);
+    double p = 0.0;
+    for (int k = 0; k < 3; ++k) p += f.f1[k] * v1[k] + f.t1[k] * w1[k] + f.f2[k] * v2[k] + f.t2[k] * w2[k];
+    s.joint_power += std::fabs(p);
   }
   // The centre of mass: the mass-weighted mean of the bodies' positions and velocities.
   s.com = {0, 0, 0};

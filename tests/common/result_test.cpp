@@ -79,8 +79,10 @@ TEST(Result, EvalJsonKeepsItsKeysAndOrder) {
   std::vector<std::string> keys, gait;
   for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
   for (auto it = j["gait"].begin(); it != j["gait"].end(); ++it) gait.push_back(it.key());
+  // The keys of 572e9d9 in their order, then the ones added since.
   EXPECT_EQ(keys, (std::vector<std::string>{"fitness", "distance_m", "forward_m", "speed_mps", "fell", "fall_time_s",
-                                            "time_s", "steps", "status", "upright", "gait"}));
+                                            "time_s", "steps", "status", "upright", "gait", "energy_j",
+                                            "cost_of_transport"}));
   EXPECT_EQ(gait, (std::vector<std::string>{"class", "steps_left", "steps_right", "double_support", "flight",
                                             "max_tilt_deg"}));
   EXPECT_EQ(j["status"], "diverged");
@@ -91,7 +93,8 @@ TEST(Result, EvalJsonKeepsItsKeysAndOrder) {
   EXPECT_EQ(j.dump(),
             R"({"fitness":3.125,"distance_m":3.25,"forward_m":-1.5,"speed_mps":0.325,"fell":true,"fall_time_s":4.5,)"
             R"("time_s":4.75,"steps":900,"status":"diverged","upright":0.75,"gait":{"class":"hop","steps_left":5,)"
-            R"("steps_right":6,"double_support":0.125,"flight":0.25,"max_tilt_deg":33.0}})");
+            R"("steps_right":6,"double_support":0.125,"flight":0.25,"max_tilt_deg":33.0},"energy_j":812.5,)"
+            R"("cost_of_transport":0.375})");
 }
 
 // Every field is documented in docs/FORMATS.md ("Trial results"), with its slot.

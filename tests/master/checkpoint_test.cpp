@@ -219,12 +219,22 @@ TEST(Checkpoint, FileNameMustMatchItsGeneration) {
 
 const fs::path kOld = fs::path(GAITEVO_SOURCE_DIR) / "tests/data/resume-572e9d9";
 
-TEST(Checkpoint, AFileOfCommit572e9d9ReadsAndWritesBackByteForByte) {
+// Its results have the 17 fields of that version; written again they carry the later fields
+// (at their defaults) and read back to the same results.
+TEST(Checkpoint, AFileOfCommit572e9d9ReadsAndWritesBackTheSameState) {
   const std::string bytes = read_file((kOld / "checkpoints/gen-000002.ckpt").string());
   const Checkpoint c = decode_checkpoint(bytes, "572e9d9");
   EXPECT_EQ(c.state.generation, 2);
-  EXPECT_EQ(c.state.results.size(), 10u);
-  EXPECT_EQ(encode_checkpoint(c), bytes);
+  ASSERT_EQ(c.state.results.size(), 10u);
+  const Checkpoint again = decode_checkpoint(encode_checkpoint(c), "re-encoded");
+  EXPECT_EQ(again.config_toml, c.config_toml);
+  EXPECT_EQ(again.state.population, c.state.population);
+  EXPECT_EQ(again.state.engine, c.state.engine);
+  for (std::size_t i = 0; i < c.state.results.size(); ++i) {
+    EXPECT_EQ(pack(again.state.results[i]), pack(c.state.results[i]));
+    EXPECT_EQ(c.state.results[i].energy_j, 0.0);  // a field 572e9d9 did not know
+  }
+  EXPECT_EQ(encode_checkpoint(again), encode_checkpoint(c));
 }
 
 // The gate for changes that must keep runs bit-identical: simulation, GA, statistics,
