@@ -90,7 +90,7 @@ bool randomised_generation(const RandomizeConfig& rz, int generation) {
 Config task_config(const Config& cfg, const TaskSpec& task) {
   Config c = cfg;
   const RandomizeConfig& rz = cfg.randomize;
-  if (task.kind == TrialKind::Training) {
+  if (task.kind == TrialKind::Training && !(rz.include_plain && task.trial == 0)) {
     Draw d(derive_seed({cfg.ga.seed, std::uint64_t(task.generation), std::uint64_t(task.trial), kTrainingStream}));
     const double scale = rz.ramp_generations > 0
                              ? double(task.generation - rz.start_generation + 1) / double(rz.ramp_generations)

@@ -191,6 +191,7 @@ std::vector<Key> build_keys() {
   // randomize
   integer(kConditionLater, "randomize.trials", "", 0, 64, "trials per genome under randomised conditions (0: the plain trial)", R(randomize.trials));
   integer(kConditionLater, "randomize.start_generation", "", 1, 1000000, "first generation with randomised trials", R(randomize.start_generation));
+  boolean(kConditionLater, "randomize.include_plain", "trial 0 of every generation is the plain trial", R(randomize.include_plain));
   integer(kConditionLater, "randomize.ramp_generations", "", 0, 1000000, "generations over which the ranges grow to full (0: at once)", R(randomize.ramp_generations));
   choice(kConditionLater, "randomize.aggregate", {"mean", "min", "quantile"}, "how a genome's trials make its fitness", R(randomize.aggregate));
   real(kConditionLater, "randomize.quantile", "", 0, 1, "for aggregate = quantile: the fraction q", R(randomize.quantile));

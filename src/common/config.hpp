@@ -153,6 +153,8 @@ struct PerturbConfig {
 struct RandomizeConfig {
   int trials = 0;                   // trials per genome under randomised conditions (0 = off)
   int start_generation = 1;         // first generation with randomised trials (before: plain)
+  bool include_plain = false;       // trial 0 of every generation is the plain trial (the
+                                    // nominal condition keeps being selected for), the rest drawn
   int ramp_generations = 0;         // the ranges grow linearly from nothing to full over this
                                     // many generations from start_generation (0: full at once)
   std::string aggregate = "mean";   // "mean", "min" or "quantile" of the trials' fitness

@@ -101,6 +101,15 @@ TEST(Conditions, TheRampWidensTheRangesLinearly) {
   EXPECT_TRUE(randomised_generation(c.randomize, 10));
 }
 
+// randomize.include_plain: trial 0 of every generation is the plain trial, the others drawn.
+TEST(Conditions, IncludePlainMakesTheFirstTrialThePlainOne) {
+  Config c = randomised();
+  c.randomize.include_plain = true;
+  EXPECT_EQ(text(task_config(c, {TrialKind::Training, 5, 0})), text(c));
+  EXPECT_NE(text(task_config(c, {TrialKind::Training, 5, 1})), text(c));
+  EXPECT_EQ(text(task_config(c, {TrialKind::Training, 5, 1})), text(task_config(randomised(), {TrialKind::Training, 5, 1})) );
+}
+
 TEST(Conditions, AggregatesAreMeanMinAndTheLowerQuantile) {
   RandomizeConfig rz;
   const std::vector<double> f{4, 1, 3, 2};
