@@ -107,7 +107,9 @@ TEST(Conditions, IncludePlainMakesTheFirstTrialThePlainOne) {
   c.randomize.include_plain = true;
   EXPECT_EQ(text(task_config(c, {TrialKind::Training, 5, 0})), text(c));
   EXPECT_NE(text(task_config(c, {TrialKind::Training, 5, 1})), text(c));
-  EXPECT_EQ(text(task_config(c, {TrialKind::Training, 5, 1})), text(task_config(randomised(), {TrialKind::Training, 5, 1})) );
+  Config drawn = task_config(c, {TrialKind::Training, 5, 1});
+  drawn.randomize.include_plain = false;  // the other draws are as without the plain trial
+  EXPECT_EQ(text(drawn), text(task_config(randomised(), {TrialKind::Training, 5, 1})));
 }
 
 TEST(Conditions, AggregatesAreMeanMinAndTheLowerQuantile) {
