@@ -140,9 +140,9 @@ TrialResult aggregate_result(std::span<const TrialResult> trials, const Randomiz
 
 TrialResult evaluate(const RobotSpec& spec, std::span<const double> genes, const Config& cfg,
                      TrialRecording* recording) {
-  if (cfg.randomize.trials <= 0) return evaluate_plain(spec, genes, cfg, recording);
+  if (cfg.randomize.trials <= 0) return evaluate_plain(spec, genes, cfg, recording, true);
   std::vector<TrialResult> trials;
-  trials.push_back(evaluate_plain(spec, genes, cfg, recording));
+  trials.push_back(evaluate_plain(spec, genes, cfg, recording, true));
   for (int v = 1; v < cfg.randomize.validation_trials; ++v)
     trials.push_back(run_task(cfg, {TrialKind::Validation, 0, v}, genes));
   return aggregate_result(trials, cfg.randomize);

@@ -67,7 +67,8 @@ struct TrialRun {
   TrialRun(const RobotSpec& sp, const Config& c, const TrialOptions& options)
       : spec(sp), cfg(c), scene(make_world_spec(c)), clock(c) {
     ode_prepare_trial();
-    const StartPose start = stand_on_terrain(spec, c.world, perturbed_start(c.perturb, options.push_velocity));
+    StartPose start = stand_on_terrain(spec, c.world, perturbed_start(c.perturb, options.push_velocity));
+    start.joint_power = options.measure_energy;
     world = make_ode_world(spec, scene, cfg, start);
     world->observe(state);
   }
@@ -174,8 +175,10 @@ TrialResult run_trial(const RobotSpec& spec, std::span<const double> genes, cons
 }
 
 TrialResult evaluate_plain(const RobotSpec& spec, std::span<const double> genes, const Config& cfg,
-                           TrialRecording* recording) {
-  TrialResult r = run_trial(spec, genes, cfg, recording);
+                           TrialRecording* recording, bool measure_energy) {
+  TrialOptions plain;
+  plain.measure_energy = measure_energy;
+  TrialResult r = run_trial(spec, genes, cfg, recording, plain);
   const double p = cfg.fitness.robust_push;
   const std::array<std::array<double, 3>, 8> pushes{{{0, p, 0}, {0, -p, 0}, {p, 0, 0}, {-p, 0, 0},
                                                       {p, p, 0}, {p, -p, 0}, {-p, p, 0}, {-p, -p, 0}}};

@@ -36,6 +36,10 @@ struct TrialOptions {
   const std::vector<std::vector<double>>* replay_commands = nullptr;
   // Linear velocity given to every body at the start, m/s (a push; tests of the fall check).
   std::array<double, 3> push_velocity{0, 0, 0};
+  // Measure the joints' work (TrialResult::energy_j, cost_of_transport): about 2% of the
+  // trial's cost, so only where a gait is judged (evaluate, eval), not in evolution's trials.
+  // The simulation is the same bits either way.
+  bool measure_energy = false;
 };
 
 class Controller;
@@ -56,11 +60,12 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
 // right, forward, back, ...). The result is the plain trial's, with the smallest fitness of
 // all. With robust_trials = 1 it is run_trial.
 TrialResult evaluate_plain(const RobotSpec& spec, std::span<const double> genes, const Config& cfg,
-                           TrialRecording* recording = nullptr);
+                           TrialRecording* recording = nullptr, bool measure_energy = false);
 
 // How a genome is judged, as its genome file records it: the plain evaluation, or with
 // randomize.trials > 0 the validation set (conditions.hpp; its first, plain trial is the one
-// recorded and whose metrics the result carries, with the set's aggregate fitness).
+// recorded and whose metrics the result carries, with the set's aggregate fitness). The plain
+// trial measures the energy.
 TrialResult evaluate(const RobotSpec& spec, std::span<const double> genes, const Config& cfg,
                      TrialRecording* recording = nullptr);
 

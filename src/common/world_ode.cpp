@@ -63,6 +63,7 @@ class OdeWorld final : public World {
     build_scene();
     build_bodies(start.yaw_rad);
     build_joints(start.yaw_rad);
+    if (start.joint_power) watch_power();
     place(start);
     set_limits();
     for (dBodyID b : bodies_) dBodySetLinearVel(b, start.velocity[0], start.velocity[1], start.velocity[2]);
@@ -110,6 +111,7 @@ class OdeWorld final : public World {
   void build_bodies(double yaw);
   void build_joints(double yaw);
   void place(const StartPose& start);
+  void watch_power();
   void set_limits();
   void apply_damping();
   void set_param(const AxisSpec& a, int param, double value) {
@@ -237,11 +239,18 @@ void OdeWorld::build_joints(double yaw) {
         break;
       }
     }
+  }
+}
+
+// Feedback on the actuated joints (hinges, AMotors): their forces and torques in each step.
+void OdeWorld::watch_power() {
+  for (std::size_t j = 0; j < spec_.joints.size(); ++j) {
+    const JointSpec& js = spec_.joints[j];
     dJointID actuated = js.type == JointType::Hinge ? joints_[j] : js.type == JointType::Ball ? motors_[j] : nullptr;
-    if (actuated) {
-      powered_.push_back({actuated, p, c, std::make_unique<dJointFeedback>()});
-      dJointSetFeedback(actuated, powered_.back().feedback.get());
-    }
+    if (!actuated) continue;
+    powered_.push_back({actuated, bodies_[std::size_t(js.parent)], bodies_[std::size_t(js.child)],
+                        std::make_unique<dJointFeedback>()});
+    dJointSetFeedback(actuated, powered_.back().feedback.get());
   }
 }
 
