@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
-#include "elman.hpp"
+#include "controller.hpp"
 #include "errors.hpp"
 #include "genome.hpp"
 #include "robot.hpp"
@@ -31,7 +31,7 @@ int trial_bench(const BenchOptions& o) {
   Config cfg = build_config(o.config);
   cfg.trial.stop_on_fall = false;  // full-length trials: the figure is the cost per step
   const RobotSpec spec = make_robot_spec(cfg);
-  const int genes = topology_for(spec).gene_count();
+  const int genes = controller_layout(spec).gene_count;
   std::vector<Genes> genomes;
   std::vector<std::vector<std::vector<double>>> commands;
   bool identical = true;

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
-#include "elman.hpp"
+#include "controller.hpp"
 #include "errors.hpp"
 #include "fsutil.hpp"
 #include "genome.hpp"
@@ -61,14 +61,14 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
   validate(cfg);
 
   const RobotSpec spec = make_robot_spec(cfg);
-  const ElmanTopology topo = topology_for(spec);
+  const ControllerLayout layout = controller_layout(spec);
   if (from_file) {
-    check_genome_fits(genome, topo.gene_count(), topo.fingerprint(), o.genome_path);
+    check_genome_fits(genome, layout.gene_count, layout.topology, o.genome_path);
     for (const std::string& w : evaluation_warnings(genome, cfg, o.genome_path))
       std::cerr << "gaitevo eval: warning: " << w << "\n";
   } else {
-    genome.genes = random_genes(topo.gene_count(), o.random_seed);
-    genome.topology = topo.fingerprint();
+    genome.genes = random_genes(layout.gene_count, o.random_seed);
+    genome.topology = layout.topology;
     genome.model_fingerprint = model_fingerprint(cfg);
     genome.seed = o.random_seed;
     genome.config_toml = to_toml(cfg);

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
-#include "elman.hpp"
+#include "controller.hpp"
 #include "errors.hpp"
 #include "evaluator.hpp"
 #include "genome.hpp"
@@ -38,8 +38,8 @@ std::pair<GenomeFile, Config> genome_and_config(const RobustnessOptions& o) {
   }
   for (const std::string& s : o.config.overrides) apply_override(cfg, s);
   validate(cfg);
-  const ElmanTopology topo = topology_for(make_robot_spec(cfg));
-  check_genome_fits(genome, topo.gene_count(), topo.fingerprint(), o.genome_path);
+  const ControllerLayout layout = controller_layout(make_robot_spec(cfg));
+  check_genome_fits(genome, layout.gene_count, layout.topology, o.genome_path);
   return {genome, cfg};
 }
 

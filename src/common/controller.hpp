@@ -34,11 +34,25 @@ class Controller {
   virtual std::span<const double> outputs() const = 0;
 };
 
+// What the configured controller needs of a genome: its gene count and topology name (the
+// name a genome file records, e.g. "elman-i18-h20-o14"). Everything that sizes or checks a
+// genome asks this, not a particular controller.
+struct ControllerLayout {
+  int gene_count = 0;
+  std::string topology;
+};
+ControllerLayout controller_layout(const RobotSpec& spec);
+
 // The configured controller for `genes`: the Elman network (mirrored when
 // controller.mirrored), under the balance reflex when any of its gains is set. control_period
 // is the simulated time between two act() calls (s), for the output filter.
 std::unique_ptr<Controller> make_controller(const RobotSpec& spec, const ControllerConfig& cc,
                                             std::span<const double> genes, double control_period);
+
+// The Elman network of section 3.2 (elman.hpp), plain or mirrored, with the output filter and
+// mapping to target angles (controller_elman.cpp).
+std::unique_ptr<Controller> make_elman_controller(const RobotSpec& spec, const ControllerConfig& cc,
+                                                  std::span<const double> genes, double control_period);
 
 // The balance reflex around another controller (docs/MODEL.md): after the inner controller,
 // a hip whose foot is on the ground counters torso pitch and roll; a swing hip steps along the

@@ -88,11 +88,9 @@ class ElmanController final : public Controller {
 
 }  // namespace
 
-std::unique_ptr<Controller> make_controller(const RobotSpec& spec, const ControllerConfig& cc,
-                                            std::span<const double> genes, double control_period) {
-  std::unique_ptr<Controller> c = std::make_unique<ElmanController>(spec, cc, genes, control_period);
-  if (cc.posture_kp != 0 || cc.posture_kd != 0 || cc.step_kv != 0) c = with_balance_reflex(std::move(c), spec, cc);
-  return c;
+std::unique_ptr<Controller> make_elman_controller(const RobotSpec& spec, const ControllerConfig& cc,
+                                                  std::span<const double> genes, double control_period) {
+  return std::make_unique<ElmanController>(spec, cc, genes, control_period);
 }
 
 }  // namespace gaitevo

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "elman.hpp"
+#include "controller.hpp"
 #include "errors.hpp"
 #include "fsutil.hpp"
 #include "report_hook.hpp"
@@ -143,9 +143,9 @@ EvolveRun::EvolveRun(const EvolveRequest& req) : dir_(req.out_dir) {
     }
   }
   cfg_toml_ = to_toml(cfg_);
-  const ElmanTopology topo = topology_for(make_robot_spec(cfg_));
-  gene_count_ = topo.gene_count();
-  topology_ = topo.fingerprint();
+  const ControllerLayout layout = controller_layout(make_robot_spec(cfg_));
+  gene_count_ = layout.gene_count;
+  topology_ = layout.topology;
   model_fp_ = model_fingerprint(cfg_);
 }
 

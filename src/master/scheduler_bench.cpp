@@ -13,7 +13,7 @@
 #include <unistd.h>
 
 #include "checkpoint.hpp"
-#include "elman.hpp"
+#include "controller.hpp"
 #include "errors.hpp"
 #include "fsutil.hpp"
 #include "ga.hpp"
@@ -50,8 +50,8 @@ double cpu_seconds() {
 nlohmann::ordered_json bench_master(const Config& base, int generations, Evaluator& evaluator) {
   Config cfg = base;
   cfg.trial.stop_on_fall = false;
-  const ElmanTopology topo = topology_for(make_robot_spec(cfg));
-  GeneticAlgorithm ga(cfg.ga, topo.gene_count(), cfg.randomize);
+  const ControllerLayout layout = controller_layout(make_robot_spec(cfg));
+  GeneticAlgorithm ga(cfg.ga, layout.gene_count, cfg.randomize);
   // Checkpoints go to a scratch folder that is removed afterwards.
   char tmpl[] = "/tmp/gaitevo-bench-XXXXXX";
   const char* scratch = ::mkdtemp(tmpl);
@@ -72,8 +72,8 @@ nlohmann::ordered_json bench_master(const Config& base, int generations, Evaluat
     Checkpoint ck;
     ck.config_toml = cfg_toml;
     ck.model_fingerprint = model_fingerprint(cfg);
-    ck.topology = topo.fingerprint();
-    ck.gene_count = topo.gene_count();
+    ck.topology = layout.topology;
+    ck.gene_count = layout.gene_count;
     ck.state = ga.state();
     const auto t1 = Clock::now();
     save_checkpoint(scratch, ck, 1);

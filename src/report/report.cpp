@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "elman.hpp"
+#include "controller.hpp"
 #include "errors.hpp"
 #include "fsutil.hpp"
 #include "text.hpp"
@@ -225,8 +225,8 @@ json trace_json(const TrialRecording& rec, int decimals) {
 json trial_report_data(const Config& cfg, const GenomeFile& genome, const std::string& title,
                        const std::string& origin) {
   const RobotSpec spec = make_robot_spec(cfg);
-  const ElmanTopology topo = topology_for(spec);
-  check_genome_fits(genome, topo.gene_count(), topo.fingerprint(), origin);
+  const ControllerLayout layout = controller_layout(spec);
+  check_genome_fits(genome, layout.gene_count, layout.topology, origin);
 
   TrialRecording rec;
   rec.want_trace = true;

@@ -1,0 +1,22 @@
+// Which controller a configuration asks for, composed from the implementations (the Elman
+// network, the balance reflex around it). A new controller type is a new file with its class
+// and a case here.
+#include "controller.hpp"
+
+#include "elman.hpp"
+
+namespace gaitevo {
+
+ControllerLayout controller_layout(const RobotSpec& spec) {
+  const ElmanTopology t = topology_for(spec);
+  return {t.gene_count(), t.fingerprint()};
+}
+
+std::unique_ptr<Controller> make_controller(const RobotSpec& spec, const ControllerConfig& cc,
+                                            std::span<const double> genes, double control_period) {
+  std::unique_ptr<Controller> c = make_elman_controller(spec, cc, genes, control_period);
+  if (cc.posture_kp != 0 || cc.posture_kd != 0 || cc.step_kv != 0) c = with_balance_reflex(std::move(c), spec, cc);
+  return c;
+}
+
+}  // namespace gaitevo
