@@ -1,6 +1,7 @@
 // gaitevo eval: one trial of one genome; one line of compact JSON on stdout.
 #include <iostream>
 
+#include "battery.hpp"
 #include "cli_common.hpp"
 #include "controller.hpp"
 #include "errors.hpp"
@@ -18,8 +19,20 @@ struct EvalOptions {
   std::string genome_path;
   std::uint64_t random_seed = 0;
   double duration = 0;
+  std::string condition;  // a robustness battery condition by name
   std::string trace_path, trajectory_path, replay_path;
 };
+
+// cfg under the robustness battery's condition `name` (battery.hpp); a usage error naming the
+// valid names when there is none.
+Config battery_condition(const Config& cfg, const std::string& name) {
+  std::string names;
+  for (const BatteryCondition& c : robustness_battery(cfg)) {
+    if (c.name == name) return battery_config(cfg, c);
+    names += " " + c.name;
+  }
+  throw ConfigError("--condition " + name + " is not a condition of the robustness battery; valid:" + names);
+}
 
 std::string trace_csv(const TrialRecording& rec) {
   std::string out;
@@ -59,12 +72,14 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
     cfg.trial.duration = o.duration;
   }
   validate(cfg);
+  const Config judged = cfg;  // what the genome is judged under, before a battery condition
+  if (!o.condition.empty()) cfg = battery_condition(cfg, o.condition);
 
   const RobotSpec spec = make_robot_spec(cfg);
   const ControllerLayout layout = controller_layout(spec);
   if (from_file) {
     check_genome_fits(genome, layout.gene_count, layout.topology, o.genome_path);
-    for (const std::string& w : evaluation_warnings(genome, cfg, o.genome_path))
+    for (const std::string& w : evaluation_warnings(genome, judged, o.genome_path))
       std::cerr << "gaitevo eval: warning: " << w << "\n";
   } else {
     genome.genes = random_genes(layout.gene_count, o.random_seed);
@@ -82,7 +97,7 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
   const TrialResult r = evaluate(spec, genome.genes, cfg, rec.want_trace || rec.want_frames ? &rec : nullptr);
   if (!o.trace_path.empty()) write_file_atomic(o.trace_path, trace_csv(rec));
   if (!o.trajectory_path.empty()) write_file_atomic(o.trajectory_path, trajectory_json(spec, rec, r).dump() + "\n");
-  if (!o.replay_path.empty()) write_genome_report(cfg, genome, o.replay_path);
+  if (!o.replay_path.empty()) write_genome_report(cfg, genome, o.replay_path, from_file && o.condition.empty() ? o.genome_path : "");
   std::cout << result_json(r).dump() << std::endl;
   return kExitOk;
 }
@@ -98,6 +113,8 @@ void register_eval(CLI::App& app, int& exit_code) {
   g->excludes(r);
   add_config_options(*cmd, o->config);
   cmd->add_option("--duration", o->duration, "simulated seconds (overrides trial.duration)");
+  cmd->add_option("--condition", o->condition,
+                  "one condition of the robustness battery by name (gaitevo robustness lists them), e.g. push-090-3");
   cmd->add_option("--trace", o->trace_path, "write one CSV row per control step (joint angles, outputs, CoM, contacts)");
   cmd->add_option("--trajectory", o->trajectory_path, "write body poses per frame as JSON (docs/REPORT.md)");
   cmd->add_option("--replay", o->replay_path, "write a self-contained HTML replay of the trial");

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "battery.hpp"
 #include "controller.hpp"
 #include "errors.hpp"
 #include "fsutil.hpp"
@@ -363,15 +364,26 @@ void write_run_report(const std::string& run_dir, const std::string& out_html) {
     data["warnings"].push_back("stats.csv's best fitness " + format_shortest(best) +
                                " differs from the champion's " + format_shortest(*genome.fitness));
   data["stats"] = std::move(stats);
+  attach_robustness(data, cfg, genome, genome_path);
   write_file_atomic(out_html, fill_report_template(page, data));
 }
 
-void write_genome_report(const Config& cfg, const GenomeFile& genome, const std::string& out_html) {
+void attach_robustness(json& data, const Config& cfg, const GenomeFile& genome, const std::string& genome_path) {
+  if (genome_path.empty()) return;
+  if (auto b = load_battery_cache(battery_cache_path(genome_path), battery_key(cfg, genome.genes, "ode"))) {
+    data["robustness"] = json::parse(b->dump());
+    data["robustness"]["genome_path"] = genome_path;
+  }
+}
+
+void write_genome_report(const Config& cfg, const GenomeFile& genome, const std::string& out_html,
+                         const std::string& genome_path) {
   std::string title = "gaitevo genome";
   if (genome.generation) title += ", generation " + std::to_string(*genome.generation);
   if (genome.fitness) title += ", fitness " + format_g(*genome.fitness, 6);
   const std::string page = read_file(report_template_path());  // before the trial is run
-  const json data = trial_report_data(cfg, genome, title, "the genome");
+  json data = trial_report_data(cfg, genome, title, "the genome");
+  attach_robustness(data, cfg, genome, genome_path);
   write_file_atomic(out_html, fill_report_template(page, data));
 }
 

@@ -11,6 +11,7 @@ import { api, problem, safely } from './page.js';
 import { initFitness, initTraces, noteMissingContacts, resizePlots, showPlotTime } from './plots.js';
 import { initReplay } from './replay/index.js';
 import { initHeader, initSummary, initWarnings } from './summary.js';
+import { initRobustness } from './robustness.js';
 
 window.gaitevoReport = api;  // what the browser tests read (and handy in the console)
 
@@ -32,6 +33,7 @@ function start(data) {
   noteMissingContacts();
   if (replay) replay.notify();  // the plots' time lines at the replay's time
   safely('Summary', null, () => initSummary(data));
+  safely('Robustness battery', document.getElementById('robustness-summary'), () => initRobustness(data.robustness));
 
   let resizeTimer = 0;
   window.addEventListener('resize', () => {
