@@ -12,8 +12,12 @@
 
 #include <gtest/gtest.h>
 
+#include "battery.hpp"
 #include "config.hpp"
+#include "evaluator.hpp"
+#include "fsutil.hpp"
 #include "genome.hpp"
+#include "robustness.hpp"
 #include "trial.hpp"
 
 using namespace gaitevo;
@@ -62,4 +66,24 @@ TEST(Champions, ReproduceTheirFitnessAndTheClaimedOnesWalk) {
                            << describe(WalkCriterion{}) << "): " << result_json(r).dump();
   }
   EXPECT_TRUE(claimed.empty()) << "results/WALKING lists files that do not exist: " << *claimed.begin();
+}
+
+// Each champion with a committed battery (FILE.robustness.json) passes it as recorded: the
+// battery run again under the current code gives the same JSON, condition by condition.
+TEST(Champions, PassTheRobustnessBatteryAtTheirRecordedRate) {
+  int checked = 0;
+  for (const fs::path& f : champions()) {
+    const std::string cache = battery_cache_path(f.string());
+    if (!fs::exists(cache)) continue;
+    const GenomeFile g = read_genome_file(f.string());
+    const Config cfg = parse_config(*g.config_toml, f.string());
+    InProcessEvaluator evaluator(cfg);
+    const nlohmann::ordered_json now = run_battery(evaluator, cfg, g.genes);
+    const nlohmann::ordered_json recorded = nlohmann::ordered_json::parse(read_file(cache));
+    EXPECT_EQ(now["key"], recorded["key"]) << f << ": the cache is for another genome or configuration";
+    EXPECT_EQ(now["passed"], recorded["passed"]) << f;
+    EXPECT_EQ(now.dump(), recorded.dump()) << f;
+    ++checked;
+  }
+  EXPECT_GE(checked, 6);
 }
