@@ -228,8 +228,11 @@ TEST(Trial, RobustFitnessIsTheSmallestOverThePushedTrials) {
   Config c;
   const RobotSpec s = make_robot_spec(c);
   const Genes g = genes_for(c, 9);
+  TrialOptions energy;
+  energy.measure_energy = true;
   const TrialResult plain = evaluate(s, g, c);
-  EXPECT_TRUE(same(plain, run_trial(s, g, c)));  // one trial: exactly run_trial
+  EXPECT_TRUE(same(plain, run_trial(s, g, c, nullptr, energy)));  // one trial: exactly run_trial
+  EXPECT_TRUE(same(evaluate_genes(c, g), run_trial(s, g, c)));    // evaluators skip the energy
   c.fitness.robust_trials = 3;
   c.fitness.robust_push = 0.5;
   const TrialResult robust = evaluate(s, g, c);
@@ -241,7 +244,11 @@ TEST(Trial, RobustFitnessIsTheSmallestOverThePushedTrials) {
   }
   EXPECT_EQ(robust.fitness, smallest);
   EXPECT_EQ(robust.distance_m, run_trial(s, g, c).distance_m);  // the plain trial's result
-  EXPECT_TRUE(same(evaluate_genes(c, g), robust));
+  EXPECT_TRUE(same(evaluate_plain(s, g, c, nullptr, true), robust));
+  TrialResult unmeasured = evaluate_genes(c, g);  // the same but for the energy fields
+  unmeasured.energy_j = robust.energy_j;
+  unmeasured.cost_of_transport = robust.cost_of_transport;
+  EXPECT_TRUE(same(unmeasured, robust));
 }
 
 TEST(Trial, MirroredControllerDrivesBothSidesFromOneSideOfGenes) {
