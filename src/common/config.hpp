@@ -2,16 +2,88 @@
 // The configuration of an experiment: robot, controller, trial, fitness, GA and run
 // settings. Defaults are the reference configuration of docs/MODEL.md. Every field is a
 // TOML key `section.name`; `gaitevo config --defaults` lists them with unit and range.
+// Adding a key: its field in a section struct below and its row in that struct's keys(),
+// nothing else (parsing, checks, listing, TOML and the model text follow from the row); a key
+// added to a trial takes kModelLater or kConditionLater and a default that changes no trial.
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace gaitevo {
 
+// How a key enters model_toml(), the text that model_fingerprint() hashes.
+enum class Fingerprint {
+  Always,         // always: the keys of the model text as kModelVersion fixed it
+  OmitAtDefault,  // only when not at its default: for keys added later whose default leaves
+                  // every trial as it was, so genomes and runs made before the key existed
+                  // keep their fingerprint
+  Never,          // never: the GA and run settings
+};
+
+// What a key is to a genome.
+enum class KeyRole {
+  Model,      // what the genome was evolved as and for: robot, controller, fitness
+  Condition,  // what a trial runs under (trial.duration, robot.friction; slopes, pushes): a
+              // genome evaluated under other conditions is the same model, and `gaitevo eval`
+              // names the changed conditions without warning about the model
+  Search,     // how a run searches (ga., run.): changes no trial
+};
+
+// Every key names its rule as the first argument of its row in its section's keys().
+struct KeyRule {
+  Fingerprint fingerprint;
+  KeyRole role;
+};
+
+// The model as the text of kModelVersion fixed it (robot, controller, trial, fitness).
+inline constexpr KeyRule kModel{Fingerprint::Always, KeyRole::Model};
+// A model key added later: in the fingerprint only away from its default, a default that must
+// leave every trial as it was (the balance reflex, fitness.hold_s).
+inline constexpr KeyRule kModelLater{Fingerprint::OmitAtDefault, KeyRole::Model};
+// A trial condition that was in the model text from the start (trial.duration,
+// robot.friction): stays in the fingerprint, but eval does not call a change of it a
+// different model.
+inline constexpr KeyRule kCondition{Fingerprint::Always, KeyRole::Condition};
+// A trial condition added later (world.slope_deg, perturb.*): in the fingerprint only away
+// from its default, and not a model difference.
+inline constexpr KeyRule kConditionLater{Fingerprint::OmitAtDefault, KeyRole::Condition};
+// The GA and run settings: never in the fingerprint.
+inline constexpr KeyRule kSearch{Fingerprint::Never, KeyRole::Search};
+
+struct Config;
+struct ConfigKey;  // a key bound to its field of Config (config.cpp)
+
 // Joint range in degrees; the servo and the joint stops keep the angle inside it.
 struct JointRange {
   double min_deg;  // degrees
   double max_deg;  // degrees
+};
+
+// The key rows of one section, S its struct: each row names a key "section.name" (its TOML
+// name), its rule, unit, valid range (inclusive) and one line of help, and the field of S it
+// sets. The rows' order is that of the TOML files and of the model text: never move a row.
+template <class S>
+class KeyTable {
+ public:
+  KeyTable(std::vector<ConfigKey>& keys, std::string section, S Config::*of);
+  void real(KeyRule rule, std::string key, std::string unit, double lo, double hi,
+            std::string help, double S::*field);
+  void integer(KeyRule rule, std::string key, std::string unit, double lo, double hi,
+               std::string help, int S::*field);
+  void boolean(KeyRule rule, std::string key, std::string help, bool S::*field);
+  void choice(KeyRule rule, std::string key, std::vector<std::string> choices, std::string help,
+              std::string S::*field);
+  // Two keys, section.NAME_min_deg and section.NAME_max_deg, in degrees in [lo, hi].
+  void joint(KeyRule rule, std::string name, double lo, double hi, std::string what,
+             JointRange S::*field);
+  // A seed: any integer in [0, 2^63).
+  void seed(KeyRule rule, std::string key, std::string help, std::uint64_t S::*field);
+
+ private:
+  void add(ConfigKey key);
+  std::vector<ConfigKey>& keys_;
+  std::string section_;  // "robot": every key of the table starts with "robot."
+  S Config::*of_;        // where the section's struct sits in a Config
 };
 
 struct RobotConfig {
@@ -59,6 +131,81 @@ struct RobotConfig {
   double friction = 1.0;            // Coulomb friction coefficient, feet and ground
   double contact_erp = 0.2;         // ODE error reduction of the contact, 0..1
   double contact_cfm = 1e-5;        // ODE constraint force mixing of the contact
+
+  // The keys of [robot], in the order of the TOML files.
+  static void keys(KeyTable<RobotConfig>& t) {
+    t.real(kModel, "robot.torso_mass", "kg", 0.1, 1000, "torso mass", &RobotConfig::torso_mass);
+    t.real(kModel, "robot.head_mass", "kg", 0.1, 1000, "head mass", &RobotConfig::head_mass);
+    t.real(kModel, "robot.upper_arm_mass", "kg", 0.01, 1000, "upper arm mass, each",
+           &RobotConfig::upper_arm_mass);
+    t.real(kModel, "robot.lower_arm_mass", "kg", 0.01, 1000, "lower arm mass, each",
+           &RobotConfig::lower_arm_mass);
+    t.real(kModel, "robot.thigh_mass", "kg", 0.01, 1000, "thigh mass, each",
+           &RobotConfig::thigh_mass);
+    t.real(kModel, "robot.shank_mass", "kg", 0.01, 1000, "shank mass, each",
+           &RobotConfig::shank_mass);
+    t.real(kModel, "robot.foot_mass", "kg", 0.01, 1000, "foot mass, each", &RobotConfig::foot_mass);
+    t.real(kModel, "robot.head_radius", "m", 0.01, 2, "head sphere radius (Table 1)",
+           &RobotConfig::head_radius);
+    t.real(kModel, "robot.torso_depth", "m", 0.01, 3, "torso box depth, along x (Table 1)",
+           &RobotConfig::torso_depth);
+    t.real(kModel, "robot.torso_width", "m", 0.01, 3, "torso box width, along y (Table 1)",
+           &RobotConfig::torso_width);
+    t.real(kModel, "robot.torso_height", "m", 0.01, 3, "torso box height (Table 1)",
+           &RobotConfig::torso_height);
+    t.real(kModel, "robot.arm_radius", "m", 0.005, 1, "arm capsule radius (Table 1)",
+           &RobotConfig::arm_radius);
+    t.real(kModel, "robot.arm_length", "m", 0.02, 3, "upper and lower arm length, joint to joint",
+           &RobotConfig::arm_length);
+    t.real(kModel, "robot.leg_radius", "m", 0.005, 1, "thigh and shank capsule radius (Table 1)",
+           &RobotConfig::leg_radius);
+    t.real(kModel, "robot.thigh_length", "m", 0.02, 3, "thigh length, hip to knee (Table 1)",
+           &RobotConfig::thigh_length);
+    t.real(kModel, "robot.shank_length", "m", 0.02, 3, "shank length, knee to ankle (Table 1)",
+           &RobotConfig::shank_length);
+    t.real(kModel, "robot.foot_length", "m", 0.02, 3, "foot box length, along x (Table 1)",
+           &RobotConfig::foot_length);
+    t.real(kModel, "robot.foot_width", "m", 0.02, 3, "foot box width, along y (Table 1)",
+           &RobotConfig::foot_width);
+    t.real(kModel, "robot.foot_height", "m", 0.01, 1, "foot box height (Table 1)",
+           &RobotConfig::foot_height);
+    t.real(kModel, "robot.hip_spacing", "m", 0.02, 3, "lateral distance between the hip joints",
+           &RobotConfig::hip_spacing);
+    t.real(kModel, "robot.ankle_forward", "m", -1, 1, "foot centre ahead of the ankle",
+           &RobotConfig::ankle_forward);
+    t.joint(kModel, "hip_flexion", -120, 120, "hip flexion (+ leg forward)",
+            &RobotConfig::hip_flexion);
+    t.joint(kModel, "hip_abduction", -60, 60, "hip abduction (+ leg outward)",
+            &RobotConfig::hip_abduction);
+    t.joint(kModel, "hip_rotation", -60, 60, "hip rotation (+ toes outward)",
+            &RobotConfig::hip_rotation);
+    t.joint(kModel, "knee", -10, 160, "knee flexion (+ foot back)", &RobotConfig::knee);
+    t.joint(kModel, "ankle", -80, 80, "ankle (+ toes up)", &RobotConfig::ankle);
+    t.joint(kModel, "shoulder", -180, 180, "shoulder (+ arm forward)", &RobotConfig::shoulder);
+    t.joint(kModel, "elbow", -10, 160, "elbow (+ forearm forward)", &RobotConfig::elbow);
+    t.real(kModel, "robot.servo_gain", "1/s", 0.01, 1000,
+           "servo: commanded speed = gain x angle error", &RobotConfig::servo_gain);
+    t.real(kModel, "robot.max_joint_speed", "rad/s", 0.01, 100, "cap on commanded joint speed",
+           &RobotConfig::max_joint_speed);
+    t.real(kModel, "robot.hip_torque", "N m", 0, 10000, "torque limit per hip axis",
+           &RobotConfig::hip_torque);
+    t.real(kModel, "robot.knee_torque", "N m", 0, 10000, "knee torque limit",
+           &RobotConfig::knee_torque);
+    t.real(kModel, "robot.ankle_torque", "N m", 0, 10000, "ankle torque limit",
+           &RobotConfig::ankle_torque);
+    t.real(kModel, "robot.shoulder_torque", "N m", 0, 10000, "shoulder torque limit",
+           &RobotConfig::shoulder_torque);
+    t.real(kModel, "robot.elbow_torque", "N m", 0, 10000, "elbow torque limit",
+           &RobotConfig::elbow_torque);
+    t.real(kModel, "robot.joint_damping", "N m s/rad", 0, 1000,
+           "passive viscous damping per joint axis", &RobotConfig::joint_damping);
+    t.real(kCondition, "robot.friction", "", 0, 10, "Coulomb friction, feet on ground",
+           &RobotConfig::friction);
+    t.real(kModel, "robot.contact_erp", "", 0, 1, "ODE contact error reduction",
+           &RobotConfig::contact_erp);
+    t.real(kModel, "robot.contact_cfm", "", 0, 1, "ODE contact constraint force mixing",
+           &RobotConfig::contact_cfm);
+  }
 };
 
 struct ControllerConfig {
@@ -86,6 +233,43 @@ struct ControllerConfig {
   double posture_kp = 0.0;          // rad of hip target per rad of torso tilt
   double posture_kd = 0.0;          // rad of hip target per rad/s of torso tilt rate (s)
   double step_kv = 0.0;             // rad of swing-hip target per m/s of CoM velocity (rad s/m)
+
+  // The keys of [controller], in the order of the TOML files.
+  static void keys(KeyTable<ControllerConfig>& t) {
+    t.integer(kModel, "controller.hidden", "neurons", 1, 500, "hidden (= context) neurons",
+              &ControllerConfig::hidden);
+    t.real(kModel, "controller.weight_range", "", 0.001, 1000,
+           "genes map to weights in [-range, range]", &ControllerConfig::weight_range);
+    t.real(kModel, "controller.sigmoid_alpha", "", 0.001, 100, "slope a of the bipolar sigmoid",
+           &ControllerConfig::sigmoid_alpha);
+    t.real(kModel, "controller.angular_velocity_scale", "rad/s", 0.001, 1000,
+           "angular speed that maps to input 1", &ControllerConfig::angular_velocity_scale);
+    t.boolean(kModel, "controller.tilt_inputs", "torso pitch and roll as inputs",
+              &ControllerConfig::tilt_inputs);
+    t.real(kModel, "controller.tilt_scale_deg", "deg", 1, 180, "torso tilt that maps to input 1",
+           &ControllerConfig::tilt_scale_deg);
+    t.boolean(kModel, "controller.gyro_inputs", "torso pitch and roll rates as inputs",
+              &ControllerConfig::gyro_inputs);
+    t.boolean(kModel, "controller.clock_inputs", "sin and cos of a clock phase as inputs",
+              &ControllerConfig::clock_inputs);
+    t.real(kModel, "controller.clock_hz", "Hz", 0.01, 100, "frequency of the clock inputs",
+           &ControllerConfig::clock_hz);
+    t.boolean(kModel, "controller.mirrored",
+              "one network per side, shared weights, mirrored inputs", &ControllerConfig::mirrored);
+    t.real(kModel, "controller.output_tau", "s", 0, 10,
+           "low-pass time constant on the outputs (0: none)", &ControllerConfig::output_tau);
+    t.choice(kModel, "controller.output_mapping", {"range", "rest"},
+             "how outputs map to target angles", &ControllerConfig::output_mapping);
+    t.real(kModelLater, "controller.posture_kp", "rad/rad", 0, 10,
+           "balance reflex: stance hips counter torso tilt (0: off)",
+           &ControllerConfig::posture_kp);
+    t.real(kModelLater, "controller.posture_kd", "s", 0, 10,
+           "balance reflex: stance hips counter torso tilt rate (0: off)",
+           &ControllerConfig::posture_kd);
+    t.real(kModelLater, "controller.step_kv", "rad s/m", 0, 10,
+           "balance reflex: swing hips step along the CoM velocity (0: off)",
+           &ControllerConfig::step_kv);
+  }
 };
 
 struct TrialConfig {
@@ -100,6 +284,31 @@ struct TrialConfig {
   bool fall_on_body_contact = true;   // fallen when any body but the feet touches the ground
   double fall_tilt_deg = 60.0;      // degrees: fallen when the torso tilts further
   double diverge_speed = 100.0;     // m/s: any body faster than this has diverged
+
+  // The keys of [trial], in the order of the TOML files.
+  static void keys(KeyTable<TrialConfig>& t) {
+    t.real(kCondition, "trial.duration", "s", 0.01, 3600, "simulated time of a trial",
+           &TrialConfig::duration);
+    t.real(kModel, "trial.dt", "s", 1e-5, 0.05, "physics time step", &TrialConfig::dt);
+    t.real(kModel, "trial.control_dt", "s", 1e-5, 1, "controller period (a multiple of dt)",
+           &TrialConfig::control_dt);
+    t.integer(kModel, "trial.solver_iterations", "", 1, 1000, "ODE QuickStep iterations",
+              &TrialConfig::solver_iterations);
+    t.real(kModel, "trial.gravity", "m/s^2", 0, 100, "gravitational acceleration",
+           &TrialConfig::gravity);
+    t.boolean(kModel, "trial.stop_on_fall", "end the trial when the robot falls",
+              &TrialConfig::stop_on_fall);
+    t.real(kModel, "trial.fall_height_fraction", "", 0, 1,
+           "fallen: torso below this fraction of its start height",
+           &TrialConfig::fall_height_fraction);
+    t.boolean(kModel, "trial.fall_on_body_contact",
+              "fallen: a body other than the feet touches the ground",
+              &TrialConfig::fall_on_body_contact);
+    t.real(kModel, "trial.fall_tilt_deg", "deg", 1, 180, "fallen: torso tilted further than this",
+           &TrialConfig::fall_tilt_deg);
+    t.real(kModel, "trial.diverge_speed", "m/s", 1, 1e6, "diverged: a body moves faster than this",
+           &TrialConfig::diverge_speed);
+  }
 };
 
 struct FitnessConfig {
@@ -118,12 +327,45 @@ struct FitnessConfig {
   double hold_s = 0.0;              // s simulated after the trial: distance, gait and the fall
                                     // are the trial's, but the survival fraction counts a fall
                                     // in the hold too (0 = the paper's trial only)
+
+  // The keys of [fitness], in the order of the TOML files.
+  static void keys(KeyTable<FitnessConfig>& t) {
+    t.choice(kModel, "fitness.measure", {"euclidean", "forward"}, "distance measure",
+             &FitnessConfig::measure);
+    t.real(kModel, "fitness.survival_weight", "m/s", 0, 100,
+           "metres of fitness per second survived", &FitnessConfig::survival_weight);
+    t.real(kModel, "fitness.survival_power", "", 0, 10,
+           "distance x (time survived / duration)^power", &FitnessConfig::survival_power);
+    t.real(kModel, "fitness.fallen_factor", "", 0, 1, "multiplies the fitness of a fallen robot",
+           &FitnessConfig::fallen_factor);
+    t.real(kModel, "fitness.upright_weight", "", 0, 1,
+           "share of fitness scaled by mean uprightness", &FitnessConfig::upright_weight);
+    t.real(kModel, "fitness.tilt_limit_deg", "deg", 0, 180,
+           "torso tilt tolerated by the tilt penalty", &FitnessConfig::tilt_limit_deg);
+    t.real(kModel, "fitness.tilt_weight", "1/rad", 0, 1000,
+           "fitness x exp(-weight x mean tilt beyond the limit)", &FitnessConfig::tilt_weight);
+    t.integer(kModel, "fitness.robust_trials", "", 1, 9,
+              "trials per evaluation (plain + pushed); fitness = the smallest",
+              &FitnessConfig::robust_trials);
+    t.real(kModel, "fitness.robust_push", "m/s", 0, 10,
+           "start velocity of the pushed trials (lateral, then forward/back)",
+           &FitnessConfig::robust_push);
+    t.real(kModelLater, "fitness.hold_s", "s", 0, 3600,
+           "simulated after the trial; a fall in it lowers the survival fraction (0: off)",
+           &FitnessConfig::hold_s);
+  }
 };
 
 // The terrain of a trial (a trial condition: genomes are not bound to it).
 struct WorldConfig {
   double slope_deg = 0.0;           // deg: the ground inclined about the lateral axis, + uphill
                                     // along +x (the walking direction); 0 = the flat plane
+
+  // The keys of [world], in the order of the TOML files.
+  static void keys(KeyTable<WorldConfig>& t) {
+    t.real(kConditionLater, "world.slope_deg", "deg", -20, 20,
+           "ground inclined about the lateral axis, + uphill along +x", &WorldConfig::slope_deg);
+  }
 };
 
 // Disturbances during a trial (trial conditions; all off by default). docs/MODEL.md,
@@ -143,6 +385,38 @@ struct PerturbConfig {
   double start_yaw_deg = 0.0;       // deg: the robot's heading at the start (+ turns left)
   double start_speed = 0.0;         // m/s: every body's velocity at the start (a push at t = 0)
   double start_dir_deg = 0.0;       // deg: direction of start_speed, world frame (0 = +x, 90 = +y)
+
+  // The keys of [perturb], in the order of the TOML files.
+  static void keys(KeyTable<PerturbConfig>& t) {
+    t.real(kConditionLater, "perturb.push_impulse", "N s", 0, 1000,
+           "horizontal push on the torso's centre of mass (0: none)", &PerturbConfig::push_impulse);
+    t.real(kConditionLater, "perturb.push_time", "s", 0, 3600, "when the push starts",
+           &PerturbConfig::push_time);
+    t.real(kConditionLater, "perturb.push_duration", "s", 1e-4, 10,
+           "how long the push lasts (force = impulse / duration)", &PerturbConfig::push_duration);
+    t.real(kConditionLater, "perturb.push_dir_deg", "deg", -360, 360,
+           "push direction, world frame: 0 = +x (forward), 90 = +y (left)",
+           &PerturbConfig::push_dir_deg);
+    t.real(kConditionLater, "perturb.motor_noise", "", 0, 1,
+           "Gaussian noise on each target, std as a fraction of the axis range, per control step",
+           &PerturbConfig::motor_noise);
+    t.real(kConditionLater, "perturb.sensor_noise", "", 0, 10,
+           "Gaussian noise on each input, std in input units, per control step",
+           &PerturbConfig::sensor_noise);
+    t.seed(kConditionLater, "perturb.seed", "seed of the noise streams", &PerturbConfig::seed);
+    t.real(kConditionLater, "perturb.torso_mass_scale", "", 0.1, 10, "the torso's mass x this",
+           &PerturbConfig::torso_mass_scale);
+    t.real(kConditionLater, "perturb.motor_delay_s", "s", 0, 1,
+           "targets reach the servos this late (whole control periods)",
+           &PerturbConfig::motor_delay_s);
+    t.real(kConditionLater, "perturb.start_yaw_deg", "deg", -180, 180,
+           "the robot's heading at the start (+ turns left)", &PerturbConfig::start_yaw_deg);
+    t.real(kConditionLater, "perturb.start_speed", "m/s", 0, 10,
+           "every body's velocity at the start (a push at t = 0)", &PerturbConfig::start_speed);
+    t.real(kConditionLater, "perturb.start_dir_deg", "deg", -360, 360,
+           "direction of start_speed, world frame (0 = +x, 90 = +y)",
+           &PerturbConfig::start_dir_deg);
+  }
 };
 
 // Robust evaluation (docs/MODEL.md, "Randomised trials"): each genome runs `trials` trials
@@ -176,11 +450,68 @@ struct RandomizeConfig {
   int validate_top = 3;             // best genomes of each generation judged on the validation set
   bool champion_must_walk = false;  // a champion whose plain validation trial walks (result.hpp,
                                     // walks()) beats any that does not, whatever their fitness
+
+  // The keys of [randomize], in the order of the TOML files.
+  static void keys(KeyTable<RandomizeConfig>& t) {
+    t.integer(kConditionLater, "randomize.trials", "", 0, 64,
+              "trials per genome under randomised conditions (0: the plain trial)",
+              &RandomizeConfig::trials);
+    t.integer(kConditionLater, "randomize.start_generation", "", 1, 1000000,
+              "first generation with randomised trials", &RandomizeConfig::start_generation);
+    t.boolean(kConditionLater, "randomize.include_plain",
+              "trial 0 of every generation is the plain trial", &RandomizeConfig::include_plain);
+    t.integer(kConditionLater, "randomize.ramp_generations", "", 0, 1000000,
+              "generations over which the ranges grow to full (0: at once)",
+              &RandomizeConfig::ramp_generations);
+    t.choice(kConditionLater, "randomize.aggregate", {"mean", "min", "quantile"},
+             "how a genome's trials make its fitness", &RandomizeConfig::aggregate);
+    t.real(kConditionLater, "randomize.quantile", "", 0, 1,
+           "for aggregate = quantile: the fraction q", &RandomizeConfig::quantile);
+    t.real(kConditionLater, "randomize.duration_min", "s", 0.01, 3600,
+           "shortest horizon of a randomised trial", &RandomizeConfig::duration_min);
+    t.real(kConditionLater, "randomize.duration_max", "s", 0.01, 3600,
+           "longest horizon of a randomised trial", &RandomizeConfig::duration_max);
+    t.real(kConditionLater, "randomize.friction_min", "", 0.01, 100,
+           "smallest factor on robot.friction", &RandomizeConfig::friction_min);
+    t.real(kConditionLater, "randomize.friction_max", "", 0.01, 100,
+           "largest factor on robot.friction", &RandomizeConfig::friction_max);
+    t.real(kConditionLater, "randomize.slope_deg", "deg", 0, 20,
+           "world.slope_deg drawn in [-this, this]", &RandomizeConfig::slope_deg);
+    t.real(kConditionLater, "randomize.push_impulse", "N s", 0, 1000,
+           "one push per trial, impulse in [0, this]", &RandomizeConfig::push_impulse);
+    t.real(kConditionLater, "randomize.motor_noise", "", 0, 1,
+           "perturb.motor_noise drawn in [0, this]", &RandomizeConfig::motor_noise);
+    t.real(kConditionLater, "randomize.sensor_noise", "", 0, 10,
+           "perturb.sensor_noise drawn in [0, this]", &RandomizeConfig::sensor_noise);
+    t.real(kConditionLater, "randomize.torso_mass", "", 0, 0.9,
+           "perturb.torso_mass_scale drawn in [1 - this, 1 + this]", &RandomizeConfig::torso_mass);
+    t.real(kConditionLater, "randomize.start_yaw_deg", "deg", 0, 180,
+           "perturb.start_yaw_deg drawn in [-this, this]", &RandomizeConfig::start_yaw_deg);
+    t.real(kConditionLater, "randomize.start_speed", "m/s", 0, 10,
+           "perturb.start_speed drawn in [0, this], any direction", &RandomizeConfig::start_speed);
+    t.integer(kConditionLater, "randomize.validation_trials", "", 1, 256,
+              "conditions of the validation set that judges the champion",
+              &RandomizeConfig::validation_trials);
+    t.seed(kConditionLater, "randomize.validation_seed", "seed of the validation set's draws",
+           &RandomizeConfig::validation_seed);
+    t.integer(kConditionLater, "randomize.validate_top", "", 1, 1000,
+              "best genomes of each generation judged on the validation set",
+              &RandomizeConfig::validate_top);
+    t.boolean(kConditionLater, "randomize.champion_must_walk",
+              "a champion that walks (plain validation trial) beats one that does not",
+              &RandomizeConfig::champion_must_walk);
+  }
 };
 
 // The robustness battery (battery.hpp): settings of `gaitevo robustness`, not of a trial.
 struct BatteryConfig {
   double push_impulse = 20.0;       // N s of the battery's push conditions
+
+  // The keys of [battery], in the order of the TOML files.
+  static void keys(KeyTable<BatteryConfig>& t) {
+    t.real(kSearch, "battery.push_impulse", "N s", 0, 1000,
+           "impulse of the robustness battery's pushes", &BatteryConfig::push_impulse);
+  }
 };
 
 struct GaConfig {
@@ -193,11 +524,40 @@ struct GaConfig {
   std::string mutation_bounds = "clamp";  // "clamp" or "reflect" a mutated gene into [0,1]
   double scaling_c = 2.0;           // linear scaling: the best gets c times the mean weight
   std::uint64_t seed = 1;           // seed of every random stream of the run
+
+  // The keys of [ga], in the order of the TOML files.
+  static void keys(KeyTable<GaConfig>& t) {
+    t.integer(kSearch, "ga.population", "genomes", 2, 100000, "population size (Table 2: 100)",
+              &GaConfig::population);
+    t.integer(kSearch, "ga.generations", "", 1, 1000000, "generation limit (Table 2: up to 200)",
+              &GaConfig::generations);
+    t.real(kSearch, "ga.elitism", "", 0, 1, "fraction passed on unchanged (Table 2: 0.2)",
+           &GaConfig::elitism);
+    t.real(kSearch, "ga.crossover_rate", "", 0, 1,
+           "single-point crossover probability (Table 2: 0.7)", &GaConfig::crossover_rate);
+    t.real(kSearch, "ga.mutation_rate", "", 0, 1, "per-gene mutation probability (Table 2: 0.01)",
+           &GaConfig::mutation_rate);
+    t.real(kSearch, "ga.mutation_sigma", "", 0, 10,
+           "Gaussian mutation standard deviation, gene units", &GaConfig::mutation_sigma);
+    t.choice(kSearch, "ga.mutation_bounds", {"clamp", "reflect"},
+             "how a mutated gene is kept in [0,1]", &GaConfig::mutation_bounds);
+    t.real(kSearch, "ga.scaling_c", "", 1, 100,
+           "linear fitness scaling: best gets c x the mean weight", &GaConfig::scaling_c);
+    t.seed(kSearch, "ga.seed", "seed of every random stream of the run", &GaConfig::seed);
+  }
 };
 
 struct RunConfig {
   int checkpoint_keep = 3;          // newest checkpoints kept in OUT/checkpoints
   int report_every = 10;            // generations between refreshes of OUT/report.html (0: off)
+
+  // The keys of [run], in the order of the TOML files.
+  static void keys(KeyTable<RunConfig>& t) {
+    t.integer(kSearch, "run.checkpoint_keep", "", 1, 1000, "newest checkpoints kept",
+              &RunConfig::checkpoint_keep);
+    t.integer(kSearch, "run.report_every", "generations", 0, 1000000,
+              "report.html refresh period (0: only at the end)", &RunConfig::report_every);
+  }
 };
 
 struct Config {
@@ -211,30 +571,6 @@ struct Config {
   BatteryConfig battery;
   GaConfig ga;
   RunConfig run;
-};
-
-// How a key enters model_toml(), the text that model_fingerprint() hashes.
-enum class Fingerprint {
-  Always,         // always: the keys of the model text as kModelVersion fixed it
-  OmitAtDefault,  // only when not at its default: for keys added later whose default leaves
-                  // every trial as it was, so genomes and runs made before the key existed
-                  // keep their fingerprint
-  Never,          // never: the GA and run settings
-};
-
-// What a key is to a genome.
-enum class KeyRole {
-  Model,      // what the genome was evolved as and for: robot, controller, fitness
-  Condition,  // what a trial runs under (trial.duration, robot.friction; slopes, pushes): a
-              // genome evaluated under other conditions is the same model, and `gaitevo eval`
-              // names the changed conditions without warning about the model
-  Search,     // how a run searches (ga., run.): changes no trial
-};
-
-// Every key declares its rule where config.cpp declares the key (build_keys).
-struct KeyRule {
-  Fingerprint fingerprint;
-  KeyRole role;
 };
 
 // One configuration key, for listing, parsing and checking.

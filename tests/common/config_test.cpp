@@ -1,8 +1,14 @@
 // Configuration: defaults, round trip, and every error names key, value and range.
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "config.hpp"
 #include "errors.hpp"
+#include "text.hpp"
 
 using namespace gaitevo;
 
@@ -14,6 +20,44 @@ std::string error_of(const std::function<void()>& f) {
     return e.what();
   }
   return "";
+}
+
+// Values next to `value` (the text of key k) in k's type: the other boolean, the other
+// choices, the next integers, the next doubles up and down. Some may be out of range.
+std::vector<std::string> neighbours(const KeyInfo& k, const std::string& value) {
+  if (k.type == "bool") return {value == "true" ? "false" : "true"};
+  std::vector<std::string> out;
+  if (k.type == "string") {  // range: one of "a" "b" ...
+    for (std::size_t a = k.range.find('"'); a != std::string::npos;) {
+      const std::size_t b = k.range.find('"', a + 1);
+      const std::string choice = k.range.substr(a, b - a + 1);
+      if (choice != value) out.push_back(choice);
+      a = k.range.find('"', b + 1);
+    }
+    return out;
+  }
+  if (k.type == "int") {
+    const long long v = std::stoll(value);
+    return {std::to_string(v + 1), std::to_string(v - 1)};
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  for (double towards : {inf, -inf})
+    out.push_back(as_toml_float(format_shortest(std::nextafter(std::stod(value), towards))));
+  return out;
+}
+
+// `cfg` with key k set to the first of its neighbours that validate() accepts along with the
+// rest of cfg; false when there is none.
+bool change_key(Config& cfg, const KeyInfo& k) {
+  for (const std::string& v : neighbours(k, config_value_text(cfg, k.key))) {
+    Config changed = cfg;
+    if (!error_of([&] { apply_override(changed, k.key + "=" + v); validate(changed); }).empty())
+      continue;
+    EXPECT_EQ(config_value_text(changed, k.key), v) << k.key;
+    cfg = changed;
+    return true;
+  }
+  return false;
 }
 }  // namespace
 
@@ -40,6 +84,35 @@ TEST(Config, TomlRoundTripsBitForBit) {
   EXPECT_EQ(d.robot.torso_mass, c.robot.torso_mass);
   EXPECT_EQ(d.trial.dt, c.trial.dt);
   EXPECT_EQ(d.ga.seed, c.ga.seed);
+  EXPECT_TRUE(differing_keys(c, d, false).empty());
+}
+
+// Each key, changed alone to the next value its range allows, reads back bit for bit, is the
+// only key that differs, and moves the fingerprint exactly when its rule puts it in the model.
+TEST(Config, EveryKeyChangedAloneRoundTrips) {
+  const Config def;
+  for (const KeyInfo& k : config_keys()) {
+    Config c = def;
+    ASSERT_TRUE(change_key(c, k)) << k.key << ": no neighbouring value is valid";
+    const Config d = parse_config(to_toml(c), "test");
+    EXPECT_EQ(to_toml(d), to_toml(c)) << k.key;
+    EXPECT_EQ(differing_keys(def, d, false), std::vector<std::string>{k.key});
+    const bool in_model = k.rule.fingerprint != Fingerprint::Never;
+    EXPECT_EQ(model_fingerprint(d) != model_fingerprint(def), in_model) << k.key;
+  }
+}
+
+// All keys changed at once, as far as the cross-field rules allow (fitness.robust_trials > 1
+// excludes randomize.trials > 0), read back bit for bit.
+TEST(Config, EveryKeyChangedTogetherRoundTrips) {
+  Config c;
+  std::size_t changed = 0;
+  for (const KeyInfo& k : config_keys()) changed += change_key(c, k);
+  EXPECT_GE(changed + 1, config_keys().size());
+  const Config d = parse_config(to_toml(c), "test");
+  EXPECT_EQ(to_toml(d), to_toml(c));
+  EXPECT_EQ(model_toml(d), model_toml(c));
+  EXPECT_EQ(differing_keys(Config{}, d, false).size(), changed);
   EXPECT_TRUE(differing_keys(c, d, false).empty());
 }
 
