@@ -87,3 +87,19 @@ TEST(Champions, PassTheRobustnessBatteryAtTheirRecordedRate) {
   }
   EXPECT_GE(checked, 6);
 }
+
+// The robust champions (results/robust-seed*.genome, issue 11) meet its other two targets as
+// well: 60 s on flat ground without a fall (`eval --duration 60` of the plain trial), and at
+// least 90% of the robustness battery as recorded beside them.
+TEST(Champions, RobustOnesStayUpSixtySecondsAndPassNinetyPercent) {
+  for (const fs::path& f : champions()) {
+    if (f.filename().string().rfind("robust-", 0) != 0) continue;
+    const GenomeFile g = read_genome_file(f.string());
+    Config cfg = parse_config(*g.config_toml, f.string());
+    cfg.trial.duration = 60;
+    const TrialResult r = run_trial(make_robot_spec(cfg), g.genes, cfg);
+    EXPECT_FALSE(r.fell) << f << " falls at " << r.fall_time_s << " s of 60";
+    const auto recorded = nlohmann::ordered_json::parse(read_file(battery_cache_path(f.string())));
+    EXPECT_GE(recorded["pass_rate"].get<double>(), 0.9) << f;
+  }
+}
