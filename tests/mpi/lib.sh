@@ -48,6 +48,24 @@ same_run() {
   cmp "$1/run.toml" "$2/run.toml" || fail "run.toml differs between $1 and $2"
 }
 
+# A run on NP ranks that must succeed, its stderr shown on failure: evolve_np NP DIR args...
+evolve_np() {
+  local np=$1 dir=$2; shift 2
+  note "mpirun -np $np"
+  mpi "$np" "$BIN" evolve --out "$dir" "$@" 2>"$dir.err" || { cat "$dir.err"; fail "mpirun -np $np"; }
+}
+
+# The champion file alone reproduces its recorded fitness: champion_reproduces GENOME
+champion_reproduces() {
+  "$BIN" eval --genome "$1" >"$WORK/eval.json" 2>/dev/null || fail "eval of the champion $1"
+  python3 - "$1" "$WORK/eval.json" <<'PY' || fail "eval of $1 does not reproduce its fitness"
+import json, sys
+g = json.load(open(sys.argv[1]))
+e = json.loads(open(sys.argv[2]).read().splitlines()[-1])
+assert g["fitness"] == e["fitness"], (g["fitness"], e["fitness"])
+PY
+}
+
 # A listing with checksums of every file in a folder (to check that nothing changed).
 snapshot() { (cd "$1" && find . -type f -print0 | sort -z | xargs -0 sha256sum); }
 

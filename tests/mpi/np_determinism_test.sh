@@ -8,9 +8,7 @@ note "in-process reference"
 "$BIN" evolve --out "$WORK/ref" "${SMALL[@]}" --generations 4 2>"$WORK/ref.err" || { cat "$WORK/ref.err"; fail "reference run"; }
 [ "$(rows "$WORK/ref")" -eq 4 ] || fail "reference has $(rows "$WORK/ref") rows"
 for np in 1 2 3 4; do
-  note "mpirun -np $np"
-  mpi "$np" "$BIN" evolve --out "$WORK/np$np" "${SMALL[@]}" --generations 4 2>"$WORK/np$np.err" ||
-    { cat "$WORK/np$np.err"; fail "mpirun -np $np"; }
+  evolve_np "$np" "$WORK/np$np" "${SMALL[@]}" --generations 4
   same_run "$WORK/ref" "$WORK/np$np"
   # timing.csv records every rank's share.
   last=$(tail -1 "$WORK/np$np/timing.csv")
@@ -19,11 +17,5 @@ done
 # With two or more ranks, the workers did evaluate.
 tail -1 "$WORK/np2/timing.csv" | cut -d, -f7 | grep -Eq '^[0-9]+;[1-9]' || fail "rank 1 evaluated nothing with -np 2"
 # The champion file alone reproduces its fitness (it carries the run's configuration).
-"$BIN" eval --genome "$WORK/np2/champion.genome" >"$WORK/eval.json" 2>/dev/null || fail "eval of the champion"
-python3 - "$WORK/np2/champion.genome" "$WORK/eval.json" <<'PY' || fail "eval of champion.genome does not reproduce its fitness"
-import json, sys
-g = json.load(open(sys.argv[1]))
-e = json.loads(open(sys.argv[2]).read().splitlines()[-1])
-assert g["fitness"] == e["fitness"], (g["fitness"], e["fitness"])
-PY
+champion_reproduces "$WORK/np2/champion.genome"
 echo "PASS: identical results for in-process and -np 1..4"

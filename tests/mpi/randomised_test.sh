@@ -15,9 +15,7 @@ RAND=(--population 10 --set trial.duration=2 --set randomize.trials=2 --set rand
 note "in-process reference"
 "$BIN" evolve --out "$WORK/ref" "${RAND[@]}" --generations 4 2>"$WORK/ref.err" || { cat "$WORK/ref.err"; fail "reference run"; }
 for np in 2 3; do
-  note "mpirun -np $np"
-  mpi "$np" "$BIN" evolve --out "$WORK/np$np" "${RAND[@]}" --generations 4 2>"$WORK/np$np.err" ||
-    { cat "$WORK/np$np.err"; fail "mpirun -np $np"; }
+  evolve_np "$np" "$WORK/np$np" "${RAND[@]}" --generations 4
   same_run "$WORK/ref" "$WORK/np$np"
 done
 # Every genome ran 2 trials in generations 2..4, elites included, plus 2 x 3 validation trials.
@@ -31,13 +29,7 @@ note "resume after generation 2"
 "$BIN" evolve --out "$WORK/res" --resume --generations 4 2>/dev/null || fail "resume"
 same_run "$WORK/ref" "$WORK/res"
 
-"$BIN" eval --genome "$WORK/np2/champion.genome" >"$WORK/eval.json" 2>/dev/null || fail "eval of the champion"
-python3 - "$WORK/np2/champion.genome" "$WORK/eval.json" <<'PY' || fail "eval of champion.genome does not reproduce its fitness"
-import json, sys
-g = json.load(open(sys.argv[1]))
-e = json.loads(open(sys.argv[2]).read().splitlines()[-1])
-assert g["fitness"] == e["fitness"], (g["fitness"], e["fitness"])
-PY
+champion_reproduces "$WORK/np2/champion.genome"
 
 note "robustness battery: in-process and on 2 ranks"
 cp "$WORK/np2/champion.genome" "$WORK/c.genome"
