@@ -7,6 +7,7 @@ endif()
 
 option(GAITEVO_TESTS "Build the test suite" ON)
 option(GAITEVO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GAITEVO_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; implies GAITEVO_SANITIZE)" OFF)
 option(GAITEVO_WERROR "Treat warnings as errors" OFF)
 option(GAITEVO_VIEWER "Build the HTML report template (needs node/npm)" ON)
 

@@ -1,5 +1,6 @@
 // gaitevo evolve: the GA on rank 0, workers on the other ranks (or everything in-process
 // without mpirun). Only the role is decided here; src/master and src/worker do the work.
+#include <cmath>
 #include <csignal>
 #include <iostream>
 #include <memory>
@@ -10,6 +11,7 @@
 #include "errors.hpp"
 #include "evaluator.hpp"
 #include "evolve.hpp"
+#include "failpoint.hpp"
 #include "mpi_session.hpp"
 #include "scheduler.hpp"
 #include "scheduler_bench.hpp"
@@ -46,6 +48,16 @@ EvolveRequest make_request(const EvolveOptions& o) {
   return req;
 }
 
+// A worker's trials; with GAITEVO_FAILPOINT=result.send.nan[:N] its N-th result carries a
+// NaN fitness, which the master must refuse (docs/RELIABILITY.md).
+TrialFunction worker_trial() {
+  return [](const Config& cfg, const TaskSpec& task, std::span<const double> genes) {
+    TrialResult r = run_task(cfg, task, genes);
+    if (failpoint("result", "send") == FailAction::Nan) r.fitness = std::nan("");
+    return r;
+  };
+}
+
 int evolve_in_process(const EvolveOptions& o) {
   install_stop_handlers(true);
   EvolveRun run(make_request(o));
@@ -62,7 +74,7 @@ int evolve_mpi(const EvolveOptions& o) {
   mpi::Session session;
   if (session.rank() != 0) {
     try {
-      return run_worker(session.comm());
+      return run_worker(session.comm(), worker_trial());
     } catch (const std::exception& e) {
       // Never MPI_Finalize here: the master would wait for this rank forever.
       std::cerr << "gaitevo: worker rank " << session.rank() << " failed: " << e.what() << "\n";

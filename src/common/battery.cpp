@@ -140,10 +140,49 @@ std::optional<nlohmann::ordered_json> load_battery_cache(const std::string& path
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return std::nullopt;
   try {
-    nlohmann::ordered_json j = nlohmann::ordered_json::parse(read_file(path));
-    if (j.is_object() && j.contains("key") && j["key"] == key && j.contains("entries")) return j;
+    return battery_cache_from_text(read_file(path), key);
   } catch (const std::exception&) {
   }
+  return std::nullopt;
+}
+
+namespace {
+using Json = nlohmann::ordered_json;
+
+bool has(const Json& o, const char* name, bool (Json::*is)() const noexcept) {
+  return o.contains(name) && (o.at(name).*is)();
+}
+
+// passed <= conditions, both whole numbers >= 0 (what a count read as int needs).
+bool counts_ok(const Json& o) {
+  if (!has(o, "passed", &Json::is_number_unsigned) || !has(o, "conditions", &Json::is_number_unsigned)) return false;
+  const auto passed = o.at("passed").get<std::uint64_t>(), conditions = o.at("conditions").get<std::uint64_t>();
+  return conditions <= 1'000'000 && passed <= conditions;
+}
+
+// Every field battery_table and the report read, with its type: a cache edited by hand or
+// damaged is stale, not a crash (found by the battery_cache fuzzer, docs/RELIABILITY.md).
+bool well_formed(const Json& b) {
+  if (!counts_ok(b) || !has(b, "pass_rate", &Json::is_number) || !has(b, "entries", &Json::is_array) ||
+      !has(b, "groups", &Json::is_object))
+    return false;
+  for (const Json& e : b.at("entries")) {
+    if (!e.is_object() || !has(e, "name", &Json::is_string) || !has(e, "group", &Json::is_string) ||
+        !has(e, "fell", &Json::is_boolean) || !has(e, "passed", &Json::is_boolean) ||
+        !has(e, "fall_time_s", &Json::is_number) || !has(e, "forward_m", &Json::is_number) ||
+        !has(e, "speed_mps", &Json::is_number))
+      return false;
+  }
+  for (const auto& [name, g] : b.at("groups").items()) {
+    if (!g.is_object() || !counts_ok(g)) return false;
+  }
+  return true;
+}
+}  // namespace
+
+std::optional<nlohmann::ordered_json> battery_cache_from_text(const std::string& text, const nlohmann::ordered_json& key) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(text, nullptr, false);
+  if (j.is_object() && j.contains("key") && j["key"] == key && well_formed(j)) return j;
   return std::nullopt;
 }
 

@@ -46,6 +46,8 @@ nlohmann::ordered_json battery_key(const Config& cfg, const std::vector<double>&
 // The cached battery at `path` when its "key" equals `key`; nullopt otherwise (missing,
 // unreadable, or stale).
 std::optional<nlohmann::ordered_json> load_battery_cache(const std::string& path, const nlohmann::ordered_json& key);
+// The same for the cache file's text; never throws.
+std::optional<nlohmann::ordered_json> battery_cache_from_text(const std::string& text, const nlohmann::ordered_json& key);
 
 // The table `robustness` prints.
 std::string battery_table(const nlohmann::ordered_json& battery);

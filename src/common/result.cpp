@@ -1,5 +1,8 @@
 #include "result.hpp"
 
+#include <cmath>
+#include <limits>
+
 #include "errors.hpp"
 #include "text.hpp"
 
@@ -31,16 +34,24 @@ double encode(const ResultField& f, TrialResult& r) {
   return 0.0;
 }
 
+// v as an int when it is a whole number in int's range (every value pack() writes), else 0
+// (packed_result_problem refuses such values first; the cast alone would be undefined).
+int whole_int(double v) {
+  const bool ok = std::isfinite(v) && v == std::trunc(v) && v >= std::numeric_limits<int>::min() &&
+                  v <= std::numeric_limits<int>::max();
+  return ok ? static_cast<int>(v) : 0;
+}
+
 void decode(const ResultField& f, TrialResult& r, double v) {
   const ResultRef ref = f.ref(r);
   if (auto* d = std::get_if<double*>(&ref)) {
     **d = v;
   } else if (auto* i = std::get_if<int*>(&ref)) {
-    **i = static_cast<int>(v);
+    **i = whole_int(v);
   } else if (auto* b = std::get_if<bool*>(&ref)) {
     **b = v != 0.0;
   } else {
-    const int at = static_cast<int>(v);
+    const int at = whole_int(v);
     const bool known = at >= 0 && at < static_cast<int>(f.labels.size());
     *std::get<std::string*>(ref) = known ? f.labels[std::size_t(at)] : f.labels.empty() ? "" : f.labels[0];
   }
@@ -73,12 +84,49 @@ TrialResult unpack(std::span<const double> packed) {
   return r;
 }
 
+namespace {
+// The problem of one field's packed value v, "" when there is none.
+std::string field_problem(const ResultField& f, double v, bool require_finite, bool diverged) {
+  TrialResult probe;
+  const ResultRef ref = f.ref(probe);
+  const std::string name(f.name);
+  const bool whole = std::isfinite(v) && v == std::trunc(v);
+  if (std::holds_alternative<int*>(ref) && !(whole && whole_int(v) == v))
+    return name + " = " + format_shortest(v) + " is not a whole number in int's range";
+  if (std::holds_alternative<bool*>(ref) && v != 0.0 && v != 1.0) return name + " = " + format_shortest(v) + " is not 0 or 1";
+  if (std::holds_alternative<std::string*>(ref) && !(whole && v >= 0 && v < double(f.labels.size())))
+    return name + " = " + format_shortest(v) + " is no index of its " + std::to_string(f.labels.size()) + " labels";
+  const bool must_be_finite = require_finite && (f.name == "fitness" || !diverged);
+  if (must_be_finite && !std::isfinite(v))
+    return name + " is " + format_shortest(v) + (f.name == "fitness" ? "" : " in a trial that did not diverge");
+  return "";
+}
+}  // namespace
+
+std::string packed_result_problem(std::span<const double> packed, bool require_finite) {
+  const auto slot_of = [](std::string_view name) {
+    for (const ResultField& f : kResultFields)
+      if (f.name == name) return std::size_t(f.slot);
+    return std::size_t(0);
+  };
+  const std::size_t d = slot_of("diverged");
+  const bool diverged = d < packed.size() && packed[d] == 1.0;
+  for (const ResultField& f : kResultFields) {
+    if (std::size_t(f.slot) >= packed.size()) continue;
+    const std::string p = field_problem(f, packed[std::size_t(f.slot)], require_finite, diverged);
+    if (!p.empty()) return p;
+  }
+  return "";
+}
+
 TrialResult unpack_stored(std::span<const double> stored) {
   const std::size_t n = stored.size();
   if (n < std::size_t(kPackedResultSizeV1) || n > std::size_t(kPackedResultSize))
     throw DataError("a trial result has " + std::to_string(n) + " fields; this gaitevo reads " +
                     std::to_string(kPackedResultSizeV1) + " to " + std::to_string(kPackedResultSize) +
                     (n > std::size_t(kPackedResultSize) ? " (written by a newer gaitevo)" : ""));
+  if (const std::string p = packed_result_problem(stored, false); !p.empty())
+    throw DataError("a trial result is malformed: " + p);
   return unpack(stored);
 }
 

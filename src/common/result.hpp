@@ -123,8 +123,16 @@ TrialResult unpack(std::span<const double> packed);
 
 // A packed result as a checkpoint stores it: its length is the number of fields its writer
 // knew. Throws DataError unless kPackedResultSizeV1 <= size <= kPackedResultSize (longer:
-// written by a newer gaitevo); fields the writer did not know keep their defaults.
+// written by a newer gaitevo) and packed_result_problem(stored, false) is ""; fields the
+// writer did not know keep their defaults.
 TrialResult unpack_stored(std::span<const double> stored);
+
+// Why `packed` cannot be a trial's result, "" when it can: an int field that is not a whole
+// number in int's range, a flag that is not 0 or 1, a gait class that is no index of
+// kGaitClasses; with `require_finite` also a NaN or infinite fitness, or any non-finite value
+// of a trial that did not diverge (a diverged trial's values are data). `packed` may be a
+// stored prefix (unpack_stored).
+std::string packed_result_problem(std::span<const double> packed, bool require_finite);
 
 // The result as the documented JSON object of `gaitevo eval` (docs/FORMATS.md).
 nlohmann::ordered_json result_json(const TrialResult& r);

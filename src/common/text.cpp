@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <system_error>
 
+#include <nlohmann/json.hpp>
+
 namespace gaitevo {
 
 std::string format_shortest(double v) {
@@ -24,6 +26,14 @@ std::string format_g(double v, int significant) {
 std::string as_toml_float(std::string text) {
   if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
   return text;
+}
+
+bool is_utf8(const std::string& text) {
+  try {
+    return !nlohmann::json(text).dump().empty();  // the JSON writer's own UTF-8 check
+  } catch (const nlohmann::json::type_error&) {
+    return false;
+  }
 }
 
 }  // namespace gaitevo

@@ -1,5 +1,6 @@
 #pragma once
-// Numbers as text: one function per convention of gaitevo's files and messages.
+// Numbers as text: one function per convention of gaitevo's files and messages; and the
+// check that text read from a file may go into JSON.
 #include <string>
 
 namespace gaitevo {
@@ -20,5 +21,9 @@ std::string format_g(double v, int significant);
 // `text` of a number as a TOML float: ".0" appended when it has neither '.', an exponent,
 // "inf" nor "nan" ("3" -> "3.0", "1e-05" and "0.9" unchanged).
 std::string as_toml_float(std::string text);
+
+// Whether `text` is valid UTF-8, as every string that goes into JSON (genome files, the
+// report) must be; loaders refuse other text with a DataError instead of failing later.
+bool is_utf8(const std::string& text);
 
 }  // namespace gaitevo

@@ -6,14 +6,66 @@
 #include <filesystem>
 #include <sstream>
 
-#include <boost/archive/binary_iarchive.hpp>
+#include <boost/archive/binary_iarchive_impl.hpp>
 #include <boost/archive/binary_oarchive.hpp>
+#include <boost/archive/impl/archive_serializer_map.ipp>
+#include <boost/archive/impl/basic_binary_iarchive.ipp>
+#include <boost/archive/impl/basic_binary_iprimitive.ipp>
+#include <boost/serialization/array_optimization.hpp>
 #include <boost/serialization/string.hpp>
 #include <boost/serialization/vector.hpp>
 
 #include "errors.hpp"
 #include "fsutil.hpp"
 #include "hash.hpp"
+#include "text.hpp"
+
+namespace gaitevo {
+namespace {
+// Boost's binary_iarchive, except that every length prefix (a string's size, an element
+// count) must not exceed the payload's size: a corrupt or
+// hostile prefix is refused before anything is allocated for it, instead of asking for
+// gigabytes (found by the checkpoint fuzzer, docs/RELIABILITY.md). Reads what
+// binary_oarchive wrote, byte for byte.
+class BoundedIarchive
+    : public boost::archive::binary_iarchive_impl<BoundedIarchive, char, std::char_traits<char>> {
+  using Base = boost::archive::binary_iarchive_impl<BoundedIarchive, char, std::char_traits<char>>;
+  friend class boost::archive::detail::interface_iarchive<BoundedIarchive>;
+  friend class boost::archive::basic_binary_iarchive<BoundedIarchive>;
+  friend class boost::archive::basic_binary_iprimitive<BoundedIarchive, char, std::char_traits<char>>;
+  friend class boost::archive::load_access;
+
+ public:
+  BoundedIarchive(std::istream& is, std::size_t payload_bytes) : Base(is, 0), limit_(payload_bytes) {
+    init(0);  // the archive header, as binary_iarchive's constructor reads it
+  }
+
+ private:
+  template <class T>
+  void load(T& t) {
+    Base::load(t);
+  }
+  void load(std::size_t& n) {
+    Base::load(n);
+    check(n);
+  }
+  void load(boost::serialization::collection_size_type& n) {
+    Base::load(n);
+    check(std::size_t(n));
+  }
+  void check(std::size_t n) const {
+    if (n > limit_) {
+      throw DataError("a length prefix of " + std::to_string(n) + " exceeds the payload's " +
+                      std::to_string(limit_) + " bytes");
+    }
+  }
+  std::size_t limit_;
+};
+}  // namespace
+}  // namespace gaitevo
+
+// Vectors of numbers as one block, as binary_iarchive reads (and binary_oarchive wrote) them.
+BOOST_SERIALIZATION_USE_ARRAY_OPTIMIZATION(gaitevo::BoundedIarchive)
 
 namespace gaitevo {
 namespace {
@@ -78,6 +130,13 @@ void io(Ar& ar, Checkpoint& c) {
 
 void check_consistent(const Checkpoint& c) {
   const GaState& s = c.state;
+  // Strings that end up in JSON (champion, hall of fame, report): found by the checkpoint fuzzer.
+  for (const std::string* t : {&c.config_toml, &c.model_fingerprint, &c.topology, &s.engine}) {
+    if (!is_utf8(*t)) throw DataError("a text field is not UTF-8");
+  }
+  for (const GenerationStats& g : s.history) {
+    if (!is_utf8(g.best_gait)) throw DataError("generation " + std::to_string(g.generation) + ": gait is not UTF-8 text");
+  }
   if (s.generation < 1) throw DataError("generation " + std::to_string(s.generation) + " is not positive");
   if (s.population.empty()) throw DataError("empty population");
   if (s.results.size() != s.population.size()) throw DataError("result count differs from population size");
@@ -130,7 +189,7 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& origin) 
   Checkpoint c;
   try {
     std::istringstream is(std::string(payload), std::ios::binary);
-    boost::archive::binary_iarchive ia(is);
+    BoundedIarchive ia(is, payload.size());
     io(ia, c);
   } catch (const DataError& e) {
     throw fail(e.what());
@@ -218,3 +277,8 @@ std::optional<LoadedCheckpoint> load_latest_checkpoint(const std::string& dir) {
 }
 
 }  // namespace gaitevo
+
+// The archive's code, which Boost instantiates in its library only for its own archives.
+template class boost::archive::basic_binary_iprimitive<gaitevo::BoundedIarchive, char, std::char_traits<char>>;
+template class boost::archive::basic_binary_iarchive<gaitevo::BoundedIarchive>;
+template class boost::archive::detail::archive_serializer_map<gaitevo::BoundedIarchive>;

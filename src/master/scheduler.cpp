@@ -12,6 +12,7 @@
 
 #include "mpi_session.hpp"
 #include "protocol.hpp"
+#include "result_check.hpp"
 
 namespace gaitevo {
 
@@ -34,6 +35,7 @@ MpiEvaluator::~MpiEvaluator() {
     std::lock_guard<std::mutex> lk(mutex_);
     quit_ = true;
   }
+  halt_.store(true);  // a batch abandoned by an exception: the local thread claims no more
   wake_.notify_all();
   if (thread_.joinable()) thread_.join();
 }
@@ -75,16 +77,22 @@ void MpiEvaluator::local_loop() {
   }
 }
 
+void MpiEvaluator::abandon_batch(int batch, std::list<PendingSend>& sends) noexcept {
+  halt_.store(true);
+  while (finished_batch_.load(std::memory_order_acquire) != batch) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::lock_guard<std::mutex> lk(mutex_);
+  genomes_ = nullptr;
+  tasks_ = nullptr;
+  results_ = nullptr;
+  abandoned_sends_.splice(abandoned_sends_.end(), sends);
+}
+
 std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, const std::vector<Task>& tasks) {
   const int n = static_cast<int>(tasks.size());
   const int workers = size_ - 1;
   std::vector<TrialResult> results(static_cast<std::size_t>(n));
   std::vector<long> counts(static_cast<std::size_t>(size_), 0);
   std::vector<int> in_flight(static_cast<std::size_t>(size_), 0);
-  struct PendingSend {
-    MPI_Request request;
-    std::vector<double> buffer;
-  };
   std::list<PendingSend> sends;  // buffers must stay put until their send completes
 
   // 1 - Start the batch: the local thread claims genomes from the same counter.
@@ -101,6 +109,17 @@ std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, co
     batch = ++batch_;
   }
   wake_.notify_all();
+  // Until the batch completes normally, leaving run() (a malformed result message, an MPI
+  // error) first takes the local thread out of the batch (found by ASan, docs/RELIABILITY.md).
+  struct Guard {
+    MpiEvaluator& ev;
+    int batch;
+    std::list<PendingSend>& sends;
+    bool completed = false;
+    ~Guard() {
+      if (!completed) ev.abandon_batch(batch, sends);
+    }
+  } guard{*this, batch, sends};
 
   bool stopping = false;
   int remote_done = 0;
@@ -151,11 +170,8 @@ std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, co
     MPI_Status status;
     MPI_Iprobe(MPI_ANY_SOURCE, static_cast<int>(Tag::Result), comm_, &flag, &status);
     if (flag) {
-      MPI_Recv(msg.data(), mpi::kResultMessageSize, MPI_DOUBLE, status.MPI_SOURCE,
-               static_cast<int>(Tag::Result), comm_, MPI_STATUS_IGNORE);
       const int w = status.MPI_SOURCE;
-      const int i = static_cast<int>(msg[0]);
-      if (i < 0 || i >= n) throw std::runtime_error("rank " + std::to_string(w) + " returned a result for unknown genome " + std::to_string(i));
+      const int i = mpi::receive_result(comm_, status, n, msg);  // size, job, values checked
       results[static_cast<std::size_t>(i)] = mpi::result_from_message(msg);
       --in_flight[static_cast<std::size_t>(w)];
       ++counts[static_cast<std::size_t>(w)];
@@ -175,6 +191,7 @@ std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, co
     if (progress) backoff.reset(); else backoff.wait();
   }
   for (auto& s : sends) MPI_Wait(&s.request, MPI_STATUS_IGNORE);
+  guard.completed = true;
 
   {
     std::lock_guard<std::mutex> lk(mutex_);

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <exception>
+#include <list>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -37,7 +38,16 @@ class MpiEvaluator : public Evaluator {
   int ranks() const override { return size_; }
 
  private:
+  // A genome message in flight: its buffer must stay put until the send completes.
+  struct PendingSend {
+    MPI_Request request;
+    std::vector<double> buffer;
+  };
   void local_loop();
+  // run() left by an exception: halts the local thread and waits until it is out of the
+  // batch (it writes into run()'s results), and keeps the buffers of unfinished sends alive
+  // with the evaluator (MPI may still read them).
+  void abandon_batch(int batch, std::list<PendingSend>& sends) noexcept;
 
   MPI_Comm comm_;
   int size_ = 1;
@@ -61,6 +71,7 @@ class MpiEvaluator : public Evaluator {
   std::atomic<long long> local_trial_ns_{0};  // wall time of every local trial so far
   std::atomic<long> local_trials_{0};
   std::exception_ptr local_error_;
+  std::list<PendingSend> abandoned_sends_;
   std::thread thread_;
 };
 

@@ -42,6 +42,8 @@ nlohmann::json trace_json(const TrialRecording& rec, int decimals = -1);
 // numbers in those columns and increasing generations; throws DataError naming the file,
 // the line and the problem otherwise. Other cells are numbers where they parse, else strings.
 nlohmann::json read_stats_csv(const std::string& path);
+// The same for stats.csv's text, `path` naming it in messages.
+nlohmann::json stats_csv_json(const std::string& text, const std::string& path);
 
 // Everything the page shows about one trial: re-runs `genes` with recording on and returns
 // the page data without stats (title, config, result, gait, genome, axes, trace, trajectory,

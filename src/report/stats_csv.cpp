@@ -4,12 +4,18 @@
 
 #include "csv.hpp"
 #include "errors.hpp"
+#include "fsutil.hpp"
 #include "report.hpp"
+#include "text.hpp"
 
 namespace gaitevo {
 
-nlohmann::json read_stats_csv(const std::string& path) {
-  const CsvTable table = read_csv(path);
+nlohmann::json read_stats_csv(const std::string& path) { return stats_csv_json(read_file(path), path); }
+
+nlohmann::json stats_csv_json(const std::string& text, const std::string& path) {
+  // The report embeds every cell in JSON (found by the stats_csv fuzzer).
+  if (!is_utf8(text)) throw DataError(path + ": not UTF-8 text (a binary or damaged file?)");
+  const CsvTable table = parse_csv(text);
   if (!table.header) throw DataError(path + ": the file is empty (no header, no generations)");
   const CsvRow& header = *table.header;
   const std::vector<std::string>& columns = header.fields;

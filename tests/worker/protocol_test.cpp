@@ -1,12 +1,14 @@
 // The master/worker messages (src/worker/protocol.hpp) and the launcher detection.
 #include "protocol.hpp"
 
+#include <cmath>
 #include <cstdlib>
 
 #include <gtest/gtest.h>
 
 #include "../common/test_util.hpp"
 #include "mpi_session.hpp"
+#include "result_check.hpp"
 
 namespace gaitevo {
 namespace {
@@ -33,6 +35,37 @@ TEST(Protocol, ResultMessageRoundTrips) {
   EXPECT_EQ(pack(back), pack(r));
   EXPECT_EQ(back.gait.gait_class, r.gait.gait_class);
   EXPECT_EQ(result_json(back).dump(), result_json(r).dump());
+}
+
+// The master refuses a worker's result that is garbage: wrong size, unknown job, a NaN
+// fitness, an int that is no int, a flag that is no flag; a diverged trial's values are data.
+TEST(Protocol, MalformedResultMessagesAreRefusedWithTheReason) {
+  TrialResult r = test::result_with_every_field();
+  r.diverged = false;
+  const auto good = mpi::result_message(3, r);
+  const std::span<const double> msg(good);
+  EXPECT_EQ(mpi::result_message_problem(msg, mpi::kResultMessageSize, 10), "");
+  EXPECT_NE(mpi::result_message_problem(msg, mpi::kResultMessageSize - 1, 10).find("doubles where"), std::string::npos);
+  EXPECT_NE(mpi::result_message_problem(msg, mpi::kResultMessageSize, 3).find("job index 3"), std::string::npos);
+  auto with = [&](std::string_view field, double v) {
+    auto m = good;
+    for (const ResultField& f : kResultFields)
+      if (f.name == field) m[1 + std::size_t(f.slot)] = v;
+    return mpi::result_message_problem(m, mpi::kResultMessageSize, 10);
+  };
+  EXPECT_EQ(with("fitness", std::nan("")), "fitness is nan");
+  EXPECT_NE(with("fitness", HUGE_VAL), "");
+  EXPECT_NE(with("distance_m", std::nan("")).find("did not diverge"), std::string::npos);
+  EXPECT_NE(with("steps", 2.5).find("not a whole number"), std::string::npos);
+  EXPECT_NE(with("steps", 1e300).find("not a whole number"), std::string::npos);
+  EXPECT_NE(with("fell", 0.5).find("not 0 or 1"), std::string::npos);
+  TrialResult d = r;
+  d.diverged = true;
+  d.fitness = 0.0;
+  auto diverged = mpi::result_message(3, d);
+  for (const ResultField& f : kResultFields)
+    if (f.name == "distance_m") diverged[1 + std::size_t(f.slot)] = std::nan("");
+  EXPECT_EQ(mpi::result_message_problem(diverged, mpi::kResultMessageSize, 10), "");
 }
 
 TEST(Protocol, LauncherDetection) {
