@@ -61,7 +61,10 @@ TrialFunction worker_trial() {
 int evolve_in_process(const EvolveOptions& o) {
   install_stop_handlers(true);
   EvolveRun run(make_request(o));
-  if (run.nothing_to_do()) return kExitOk;
+  if (run.nothing_to_do()) {
+    run.restore_report();
+    return kExitOk;
+  }
   InProcessEvaluator evaluator(run.config(), &stop_requested);
   return run.run(evaluator, &stop_requested);
 }
@@ -91,6 +94,8 @@ int evolve_mpi(const EvolveOptions& o) {
       if (!run.nothing_to_do()) {
         MpiEvaluator evaluator(session.comm(), run.config(), &stop_requested);
         code = run.run(evaluator, &stop_requested);
+      } else {
+        run.restore_report();
       }
     }
     stop_workers(session.comm());

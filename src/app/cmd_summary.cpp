@@ -1,5 +1,6 @@
 // gaitevo summary RUN_DIR...: the multi-seed table of docs/RESULTS.md, one row per run.
 // Each champion is evaluated again (10 s as configured, and 30 s for stability).
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -26,6 +27,13 @@ double num(const std::string& field, const std::string& where) {
   return *v;
 }
 
+// A cell that must be a count: a whole number in [0, 1e9] (casting another to int is undefined).
+int count_cell(const std::string& field, const std::string& where) {
+  const double v = num(field, where);
+  if (!(v >= 0 && v <= 1e9 && v == std::floor(v))) throw DataError(where + ": '" + field + "' is not a whole number in [0, 1e9]");
+  return static_cast<int>(v);
+}
+
 // A run file's table; DataError when it is empty.
 CsvTable read_run_csv(const std::string& path) {
   CsvTable t = read_csv(path);
@@ -50,7 +58,7 @@ nlohmann::ordered_json summarise(const std::string& dir, const SummaryOptions& o
   for (const CsvRow& line : stats.rows) {
     const std::vector<std::string>& row = line.fields;
     if (int(row.size()) <= std::max(c_gen, c_speed)) throw DataError(dir + "/stats.csv: short row");
-    generations = int(num(row[std::size_t(c_gen)], dir + "/stats.csv"));
+    generations = count_cell(row[std::size_t(c_gen)], dir + "/stats.csv");
     if (first < 0 && num(row[std::size_t(c_speed)], dir + "/stats.csv") >= o.target_speed) first = generations;
   }
   double wall = 0;
@@ -62,7 +70,7 @@ nlohmann::ordered_json summarise(const std::string& dir, const SummaryOptions& o
       const std::vector<std::string>& row = line.fields;
       if (c_wall >= 0 && c_wall < int(row.size())) wall += num(row[std::size_t(c_wall)], dir + "/timing.csv");
       if (c_ranks >= 0 && c_ranks < int(row.size()))
-        ranks = std::max(ranks, int(num(row[std::size_t(c_ranks)], dir + "/timing.csv")));
+        ranks = std::max(ranks, count_cell(row[std::size_t(c_ranks)], dir + "/timing.csv"));
     }
   } catch (const DataError&) {
     // timing.csv is informative only

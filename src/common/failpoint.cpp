@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -37,6 +38,19 @@ FailAction parse_action(std::string_view a) {
   return FailAction::None;
 }
 
+// The sites that exist: FILE.STEP for a file kind and a write step (short only for write,
+// nan only for result.send); a typo would otherwise never fire and the test prove nothing.
+bool known_site(const Spec& s) {
+  static const std::vector<std::string> files = {"checkpoint", "stats", "timing", "champion", "best", "genome",
+                                                 "run", "report", "cache", "other", "any"};
+  static const std::vector<std::string> steps = {"write", "fsync", "rename", "dirsync"};
+  if (s.file == "result") return s.step == "send" && s.action == FailAction::Nan;
+  const bool file_ok = std::find(files.begin(), files.end(), s.file) != files.end();
+  const bool step_ok = std::find(steps.begin(), steps.end(), s.step) != steps.end();
+  if (!file_ok || !step_ok || s.action == FailAction::Nan) return false;
+  return s.action != FailAction::Short || s.step == "write";
+}
+
 // "checkpoint.rename.fail:2" -> {checkpoint, rename, Fail, 2}; nullopt-like None when malformed.
 Spec parse_spec(const std::string& item) {
   Spec s;
@@ -50,6 +64,7 @@ Spec parse_spec(const std::string& item) {
   s.file = name.substr(0, d1);
   s.step = name.substr(d1 + 1, d2 - d1 - 1);
   s.action = parse_action(std::string_view(name).substr(d2 + 1));
+  if (!known_site(s)) s.action = FailAction::None;
   return s;
 }
 
@@ -66,7 +81,7 @@ void load(Failpoints& f) {
     Spec s = parse_spec(item);
     if (s.action == FailAction::None) {
       std::cerr << "gaitevo: warning: GAITEVO_FAILPOINT: ignoring '" << item
-                << "' (expected FILE.STEP.ACTION[:N], docs/RELIABILITY.md)\n";
+                << "' (expected FILE.STEP.ACTION[:N] of an existing site, docs/RELIABILITY.md)\n";
       continue;
     }
     f.specs.push_back(s);

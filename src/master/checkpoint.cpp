@@ -38,6 +38,12 @@ class BoundedIarchive
  public:
   BoundedIarchive(std::istream& is, std::size_t payload_bytes) : Base(is, 0), limit_(payload_bytes) {
     init(0);  // the archive header, as binary_iarchive's constructor reads it
+    // Archives before library version 6 read element counts as 32-bit values, past the
+    // bound below; gaitevo's checkpoints were never written by such a Boost.
+    if (get_library_version() < boost::serialization::library_version_type(6)) {
+      throw DataError("archive library version " + std::to_string(unsigned(get_library_version())) +
+                      " is older than any gaitevo checkpoint");
+    }
   }
 
  private:

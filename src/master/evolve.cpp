@@ -240,8 +240,15 @@ void EvolveRun::write_generation(const GaState& st, double wall_s, const Evaluat
   write_file_atomic((d / "timing.csv").string(), timing_);
 }
 
+void EvolveRun::restore_report() const {
+  if (!fs::exists(fs::path(dir_) / "report.html")) call_report_hook(dir_);
+}
+
 int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
-  if (nothing_to_do_) return kExitOk;
+  if (nothing_to_do_) {
+    restore_report();
+    return kExitOk;
+  }
   prepare_files();
   GeneticAlgorithm ga = start_ ? GeneticAlgorithm(cfg_.ga, gene_count_, *start_, cfg_.randomize)
                                : GeneticAlgorithm(cfg_.ga, gene_count_, cfg_.randomize);

@@ -30,6 +30,9 @@ class EvolveRun {
 
   const Config& config() const { return cfg_; }
   bool nothing_to_do() const { return nothing_to_do_; }
+  // A finished run whose report.html was lost (a failed or killed write at its end): writes
+  // it again. `evolve --resume` of a finished run calls it.
+  void restore_report() const;
   int start_generation() const { return start_ ? start_->generation : 0; }
 
   // Writes run.toml, then runs generations up to ga.generations, writing every output after

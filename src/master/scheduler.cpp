@@ -84,7 +84,10 @@ void MpiEvaluator::abandon_batch(int batch, std::list<PendingSend>& sends) noexc
   genomes_ = nullptr;
   tasks_ = nullptr;
   results_ = nullptr;
-  abandoned_sends_.splice(abandoned_sends_.end(), sends);
+  // Not the evaluator's: it is destroyed before the workers are stopped, and MPI may read a
+  // rendezvous send's buffer until then. Reachable until exit (no leak report), never freed.
+  static auto* const kept = new std::list<PendingSend>;
+  kept->splice(kept->end(), sends);
 }
 
 std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, const std::vector<Task>& tasks) {

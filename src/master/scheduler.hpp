@@ -46,7 +46,7 @@ class MpiEvaluator : public Evaluator {
   void local_loop();
   // run() left by an exception: halts the local thread and waits until it is out of the
   // batch (it writes into run()'s results), and keeps the buffers of unfinished sends alive
-  // with the evaluator (MPI may still read them).
+  // until the process ends (MPI may still read them).
   void abandon_batch(int batch, std::list<PendingSend>& sends) noexcept;
 
   MPI_Comm comm_;
@@ -71,7 +71,6 @@ class MpiEvaluator : public Evaluator {
   std::atomic<long long> local_trial_ns_{0};  // wall time of every local trial so far
   std::atomic<long> local_trials_{0};
   std::exception_ptr local_error_;
-  std::list<PendingSend> abandoned_sends_;
   std::thread thread_;
 };
 

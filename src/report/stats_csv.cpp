@@ -61,9 +61,9 @@ nlohmann::json stats_csv_json(const std::string& text, const std::string& path) 
         row.push_back(fields[c]);
     }
     const double g = row[required_at[0]].get<double>();
-    if (g != std::floor(g) || g < 0)
+    if (g != std::floor(g) || g < 0 || g > 1e15)
       throw DataError(where + ", column generation: '" + fields[required_at[0]] +
-                      "' is not a whole number >= 0");
+                      "' is not a whole number in [0, 1e15]");
     if (g <= previous_generation)
       throw DataError(where + ": generation " + fields[required_at[0]] +
                       " does not follow generation " +

@@ -40,9 +40,15 @@ TEST(Failpoint, AnyFileAndSeveralNames) {
 }
 
 TEST(Failpoint, MalformedNamesAreIgnored) {
-  set_failpoints("checkpoint.write,nonsense,stats.write.explode,stats.write.fail:0");
+  set_failpoints("checkpoint.write,nonsense,stats.write.explode,stats.write.fail:0,chekpoint.write.kill,"
+                 "stats.rename.short,stats.wirte.fail,checkpoint.write.nan");
   EXPECT_EQ(failpoint("checkpoint", "write"), FailAction::None);
   EXPECT_EQ(failpoint("stats", "write"), FailAction::None);
+  EXPECT_EQ(failpoint("chekpoint", "write"), FailAction::None);
+  EXPECT_EQ(failpoint("stats", "rename"), FailAction::None);
+  set_failpoints("result.send.nan:2");
+  EXPECT_EQ(failpoint("result", "send"), FailAction::None);
+  EXPECT_EQ(failpoint("result", "send"), FailAction::Nan);
   set_failpoints(nullptr);
 }
 

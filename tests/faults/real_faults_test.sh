@@ -13,25 +13,40 @@ GENS=6
 "$BIN" evolve --out "$WORK/slowref" "${SLOW[@]}" --generations 4 2>/dev/null || fail "slow reference run"
 
 MOUNTS=""
-umount_all() { for m in $MOUNTS; do umount "$m" 2>/dev/null || true; done; }
-trap 'umount_all; cleanup' EXIT
+# At exit: stop background runs, unmount, then lib.sh's cleanup with the script's exit code
+# (it keeps the work folder of a failed run).
+on_exit() {
+  local rc=$?
+  for p in ${BG_PIDS:-}; do kill -9 "$p" 2>/dev/null || true; done
+  BG_PIDS=""
+  for m in $MOUNTS; do umount "$m" 2>/dev/null || true; done
+  (exit $rc)
+  cleanup
+}
+trap on_exit EXIT
+# The cases that need root (tmpfs mounts, a run as user nobody) are skipped without it;
+# when all of them are, the test exits 77 (skipped) after the others.
+ROOT_OK=1
+[ "$(id -u)" = 0 ] && mkdir -p "$WORK/probe" && mount -t tmpfs -o size=64k tmpfs "$WORK/probe" 2>/dev/null && umount "$WORK/probe" || ROOT_OK=0
+[ $ROOT_OK = 1 ] || note "SKIP: the tmpfs and user-nobody cases (need root and mount rights)"
 # A tmpfs of SIZE at WORK/NAME: tmpfs_at NAME SIZE
 tmpfs_at() {
   mkdir -p "$WORK/$1"
-  mount -t tmpfs -o "size=$2" tmpfs "$WORK/$1" 2>/dev/null || { echo "SKIP: cannot mount a tmpfs (needs root)"; exit 77; }
+  mount -t tmpfs -o "size=$2" tmpfs "$WORK/$1" || fail "cannot mount a tmpfs at $WORK/$1"
   MOUNTS="$MOUNTS $WORK/$1"
 }
 no_invalid_checkpoint() {
   if grep -q "skipping invalid checkpoint" "$1"; then cat "$1"; fail "a checkpoint on disk was invalid"; fi
 }
 
+if [ $ROOT_OK = 1 ]; then
 note "full disk: a 400 KiB tmpfs fills in generation 2 or 3"
 tmpfs_at full 400k
 d="$WORK/full/run"
 expect_rc 1 "$BIN" evolve --out "$d" "${SMALL[@]}" --generations $GENS 2>"$WORK/full.err"
 grep -q "gaitevo: error: cannot .*No space left on device" "$WORK/full.err" || { cat "$WORK/full.err"; fail "no ENOSPC message"; }
 [ "$(rows "$d")" -ge 1 ] && [ "$(rows "$d")" -lt $GENS ] || fail "the disk did not fill in the middle of the run ($(rows "$d") rows)"
-ls "$d"/.*.tmp.* "$d"/*/.*.tmp.* >/dev/null 2>&1 && fail "the full disk left a temporary file"
+[ -z "$(find "$d" -name '.*.tmp.*')" ] || fail "the full disk left a temporary file"
 mount -o remount,size=8m "$WORK/full"
 "$BIN" evolve --out "$d" --resume 2>"$WORK/full.resume.err" || { cat "$WORK/full.resume.err"; fail "resume after freeing space"; }
 no_invalid_checkpoint "$WORK/full.resume.err"
@@ -73,6 +88,7 @@ grep -q "gaitevo: error: cannot .*Permission denied" "$WORK/rolate.err" || { cat
 "${AS_NOBODY[@]}" "$WORK/bin/gaitevo" evolve --out "$d" --resume 2>"$WORK/rolate.resume.err" || { cat "$WORK/rolate.resume.err"; fail "resume"; }
 no_invalid_checkpoint "$WORK/rolate.resume.err"
 same_run "$WORK/slowref" "$d"
+fi
 
 note "SIGUSR1 while the checkpoint of generation 2 is being written: exit 75 after it"
 d="$WORK/usr1"
@@ -101,7 +117,8 @@ BG_PIDS="$pid"
 wait_rows "$d" 1 "$pid"
 expect_rc 2 "$BIN" evolve --out "$d" --resume 2>"$WORK/second2.err"
 grep -q "in use by another running gaitevo evolve (pid $pid)" "$WORK/second2.err" || { cat "$WORK/second2.err"; fail "the lock holder is not named"; }
-expect_rc 2 "$BIN" evolve --out "$d" "${SLOW[@]}" --generations 4 2>/dev/null
+expect_rc 2 "$BIN" evolve --out "$d" "${SLOW[@]}" --generations 4 2>"$WORK/second3.err"
+grep -q "already holds a run" "$WORK/second3.err" || { cat "$WORK/second3.err"; fail "no 'already holds a run' message"; }
 wait "$pid" || { cat "$WORK/second.err"; fail "the first run failed"; }
 BG_PIDS=""
 same_run "$WORK/slowref" "$d"
@@ -116,4 +133,5 @@ truncate -s 100 "$d/stats.csv"
 printf 'garbage\n' >>"$d/stats.csv"
 "$BIN" evolve --out "$d" --resume --generations $GENS 2>/dev/null || fail "resume with a damaged stats.csv"
 same_run "$WORK/ref" "$d"
+[ $ROOT_OK = 1 ] || { echo "PASS (partly): SIGUSR1, second evolve, damaged stats.csv; root cases skipped"; exit 77; }
 echo "PASS: full disk, read-only folder (before and during), SIGUSR1 in a checkpoint write, second evolve, damaged stats.csv"

@@ -4,7 +4,8 @@
 # A finding is a sanitizer report, an uncaught exception (abort), more than 2 GB of memory or
 # more than 1 s for one input; libFuzzer then writes the input to OUT_DIR (default: a scratch
 # folder, kept) and this script exits non-zero saying where it is. New inputs that add
-# coverage stay in OUT_DIR/corpus (bench/fuzz merges them back).
+# coverage stay in OUT_DIR/corpus (bench/fuzz keeps them in bench-fuzz/NAME/corpus; copy
+# the ones worth keeping into tests/fuzz/corpus/NAME by hand).
 set -euo pipefail
 target=$1 corpus=$2 seconds=$3
 out=${4:-$(mktemp -d "${TMPDIR:-/tmp}/gaitevo-fuzz.XXXXXX")}
