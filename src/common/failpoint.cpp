@@ -98,10 +98,6 @@ Failpoints& failpoints() {
   return *f;
 }
 
-bool ends_with(std::string_view s, std::string_view tail) {
-  return s.size() >= tail.size() && s.substr(s.size() - tail.size()) == tail;
-}
-
 }  // namespace
 
 FailAction failpoint(std::string_view file, std::string_view step) {
@@ -126,14 +122,14 @@ void failpoint_after(FailAction action) {
 std::string_view failpoint_file_kind(std::string_view path) {
   const std::filesystem::path p{std::string(path)};
   const std::string name = p.filename().string();
-  if (ends_with(name, ".ckpt")) return "checkpoint";
+  if (name.ends_with(".ckpt")) return "checkpoint";
   if (name == "stats.csv") return "stats";
   if (name == "timing.csv") return "timing";
   if (name == "champion.genome") return "champion";
-  if (ends_with(name, ".robustness.json")) return "cache";
-  if (ends_with(name, ".genome")) return p.parent_path().filename() == "best" ? "best" : "genome";
+  if (name.ends_with(".robustness.json")) return "cache";
+  if (name.ends_with(".genome")) return p.parent_path().filename() == "best" ? "best" : "genome";
   if (name == "run.toml") return "run";
-  if (ends_with(name, ".html")) return "report";
+  if (name.ends_with(".html")) return "report";
   return "other";
 }
 

@@ -245,10 +245,7 @@ void EvolveRun::restore_report() const {
 }
 
 int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
-  if (nothing_to_do_) {
-    restore_report();
-    return kExitOk;
-  }
+  if (nothing_to_do_) return kExitOk;  // the caller restores a lost report (restore_report)
   prepare_files();
   GeneticAlgorithm ga = start_ ? GeneticAlgorithm(cfg_.ga, gene_count_, *start_, cfg_.randomize)
                                : GeneticAlgorithm(cfg_.ga, gene_count_, cfg_.randomize);

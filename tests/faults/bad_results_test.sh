@@ -15,7 +15,7 @@ for np in 2 3; do
   grep -Eq "rank [1-9] sent a malformed result message \(fitness is nan\); the run stops, its last checkpoint is intact" "$d.err" || { cat "$d.err"; fail "no message naming the rank"; }
   [ "$(rows "$d")" -lt $GENS ] || fail "the run went on after the NaN"
   mpi $np "$BIN" evolve --out "$d" --resume 2>"$d.resume.err" || { cat "$d.resume.err"; fail "resume"; }
-  if grep -q "skipping invalid checkpoint" "$d.resume.err"; then fail "a checkpoint was invalid"; fi
+  no_invalid_checkpoint "$d.resume.err" "-np $np"
   same_run "$WORK/ref" "$d"
 done
 echo "PASS: a NaN result ends the run naming the rank; the resume is identical"

@@ -45,10 +45,10 @@ for file in "${FILES[@]}"; do
         [ $rc -eq 1 ] || { cat "$d.err"; fail "$fp: exit $rc, expected 1"; }
         grep -q "gaitevo: error: cannot .*'$d/" "$d.err" || { cat "$d.err"; fail "$fp: the message names no file"; }
       fi
-      if [ "$action" != kill ] && [ -n "$(find "$d" -name '.*.tmp.*')" ]; then fail "$fp left a temporary file"; fi
+      [ "$action" = kill ] || no_temp_files "$d" "$fp"
       # With the run's own options: a run killed before its run.toml exists starts afresh.
       "$BIN" evolve --out "$d" --resume "${SMALL[@]}" --generations $GENS 2>"$d.resume.err" || { cat "$d.resume.err"; fail "$fp: resume"; }
-      if grep -q "skipping invalid checkpoint" "$d.resume.err"; then cat "$d.resume.err"; fail "$fp: a checkpoint on disk was invalid"; fi
+      no_invalid_checkpoint "$d.resume.err" "$fp"
       same_run "$WORK/ref" "$d"
       # The report too is back (rewritten by the resume when the run had finished without it).
       if [ "$file" = report ] && [ ! -s "$d/report.html" ]; then fail "$fp: no report.html after the resume"; fi

@@ -35,9 +35,6 @@ tmpfs_at() {
   mount -t tmpfs -o "size=$2" tmpfs "$WORK/$1" || fail "cannot mount a tmpfs at $WORK/$1"
   MOUNTS="$MOUNTS $WORK/$1"
 }
-no_invalid_checkpoint() {
-  if grep -q "skipping invalid checkpoint" "$1"; then cat "$1"; fail "a checkpoint on disk was invalid"; fi
-}
 
 if [ $ROOT_OK = 1 ]; then
 note "full disk: a 400 KiB tmpfs fills in generation 2 or 3"
@@ -46,10 +43,10 @@ d="$WORK/full/run"
 expect_rc 1 "$BIN" evolve --out "$d" "${SMALL[@]}" --generations $GENS 2>"$WORK/full.err"
 grep -q "gaitevo: error: cannot .*No space left on device" "$WORK/full.err" || { cat "$WORK/full.err"; fail "no ENOSPC message"; }
 [ "$(rows "$d")" -ge 1 ] && [ "$(rows "$d")" -lt $GENS ] || fail "the disk did not fill in the middle of the run ($(rows "$d") rows)"
-[ -z "$(find "$d" -name '.*.tmp.*')" ] || fail "the full disk left a temporary file"
+no_temp_files "$d" "the full disk"
 mount -o remount,size=8m "$WORK/full"
 "$BIN" evolve --out "$d" --resume 2>"$WORK/full.resume.err" || { cat "$WORK/full.resume.err"; fail "resume after freeing space"; }
-no_invalid_checkpoint "$WORK/full.resume.err"
+no_invalid_checkpoint "$WORK/full.resume.err" "full disk"
 same_run "$WORK/ref" "$d"
 
 note "read-only run folder before a resume: exit 2, nothing changed"
@@ -86,7 +83,7 @@ chmod u+w "$d" "$d/checkpoints" "$d/best"
 [ $rc -eq 1 ] || { cat "$WORK/rolate.err"; fail "exit $rc, expected 1"; }
 grep -q "gaitevo: error: cannot .*Permission denied" "$WORK/rolate.err" || { cat "$WORK/rolate.err"; fail "no EACCES message"; }
 "${AS_NOBODY[@]}" "$WORK/bin/gaitevo" evolve --out "$d" --resume 2>"$WORK/rolate.resume.err" || { cat "$WORK/rolate.resume.err"; fail "resume"; }
-no_invalid_checkpoint "$WORK/rolate.resume.err"
+no_invalid_checkpoint "$WORK/rolate.resume.err" "read-only mid-run"
 same_run "$WORK/slowref" "$d"
 fi
 

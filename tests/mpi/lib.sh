@@ -66,6 +66,14 @@ assert g["fitness"] == e["fitness"], (g["fitness"], e["fitness"])
 PY
 }
 
+# A resume's stderr shows no invalid checkpoint on disk: no_invalid_checkpoint ERRFILE WHAT
+no_invalid_checkpoint() {
+  if grep -q "skipping invalid checkpoint" "$1"; then cat "$1"; fail "$2: a checkpoint on disk was invalid"; fi
+}
+
+# No temporary file of an atomic write is left in DIR: no_temp_files DIR WHAT
+no_temp_files() { [ -z "$(find "$1" -name '.*.tmp.*')" ] || fail "$2 left a temporary file"; }
+
 # A listing with checksums of every file in a folder (to check that nothing changed).
 snapshot() { (cd "$1" && find . -type f -print0 | sort -z | xargs -0 sha256sum); }
 
