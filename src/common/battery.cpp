@@ -7,6 +7,7 @@
 
 #include "fsutil.hpp"
 #include "hash.hpp"
+#include "text.hpp"
 
 namespace gaitevo {
 namespace {
@@ -131,7 +132,7 @@ std::string battery_cache_path(const std::string& genome_path) {
 nlohmann::ordered_json battery_key(const Config& cfg, const std::vector<double>& genes, const std::string& engine) {
   nlohmann::ordered_json g = genes;
   return {{"genes_fnv1a", hex64(fnv1a64(g.dump()))},
-          {"config_fnv1a", hex64(fnv1a64(to_toml(cfg)))},
+          {"config_fnv1a", hex64(fnv1a64(model_toml(cfg) + "battery.push_impulse = " + format_g17(cfg.battery.push_impulse)))},
           {"battery_version", kBatteryVersion},
           {"engine", engine}};
 }

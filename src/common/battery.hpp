@@ -40,8 +40,10 @@ nlohmann::ordered_json battery_json(const Config& cfg, const std::vector<Battery
                                     const std::vector<TrialResult>& results);
 // The cache of a genome file's battery: FILE.genome -> FILE.robustness.json.
 std::string battery_cache_path(const std::string& genome_path);
-// What a cached battery must match: the genes, the configuration, the battery version and the
-// physics engine.
+// What a cached battery must match: the genes, the configuration as far as a trial depends on
+// it (model_toml: robot, controller, trial, fitness and the conditions, keys added later only
+// away from their defaults; GA and run keys left out, so a new search option leaves every
+// cache valid) and battery.push_impulse, the battery version and the physics engine.
 nlohmann::ordered_json battery_key(const Config& cfg, const std::vector<double>& genes, const std::string& engine);
 // The cached battery at `path` when its "key" equals `key`; nullopt otherwise (missing,
 // unreadable, or stale).

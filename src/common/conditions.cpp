@@ -87,15 +87,18 @@ bool randomised_generation(const RandomizeConfig& rz, int generation) {
   return rz.trials > 0 && generation >= rz.start_generation;
 }
 
+double range_scale(const RandomizeConfig& rz, const TaskSpec& task) {
+  if (rz.ramp_generations <= 0) return 1.0;
+  const int step = task.level >= 0 ? task.level : task.generation - rz.start_generation + 1;
+  return std::clamp(double(step) / double(rz.ramp_generations), 0.0, 1.0);
+}
+
 Config task_config(const Config& cfg, const TaskSpec& task) {
   Config c = cfg;
   const RandomizeConfig& rz = cfg.randomize;
   if (task.kind == TrialKind::Training && !(rz.include_plain && task.trial == 0)) {
     Draw d(derive_seed({cfg.ga.seed, std::uint64_t(task.generation), std::uint64_t(task.trial), kTrainingStream}));
-    const double scale = rz.ramp_generations > 0
-                             ? double(task.generation - rz.start_generation + 1) / double(rz.ramp_generations)
-                             : 1.0;
-    draw_condition(c, scaled(rz, std::clamp(scale, 0.0, 1.0)), d, false);
+    draw_condition(c, scaled(rz, range_scale(rz, task)), d, false);
   } else if (task.kind == TrialKind::Validation && task.trial > 0) {
     Draw d(derive_seed({rz.validation_seed, std::uint64_t(task.trial), kValidationStream}));
     draw_condition(c, rz, d, true);

@@ -25,7 +25,12 @@ struct TaskSpec {
   TrialKind kind = TrialKind::Plain;
   int generation = 0;  // 1-based; Training only
   int trial = 0;       // index within the generation's draws or the validation set
+  int level = -1;      // Training: the ranges at level / randomize.ramp_generations of their
+                       // width (the adaptive schedule's step); -1: by the generation (the ramp)
 };
+
+// The width of the ranges, 0..1, of a Training task.
+double range_scale(const RandomizeConfig& rz, const TaskSpec& task);
 
 // Whether generation `generation` (1-based) evaluates on randomised conditions.
 bool randomised_generation(const RandomizeConfig& rz, int generation);

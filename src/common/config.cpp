@@ -384,6 +384,10 @@ void validate(const Config& c) {
   if (rz.trials > 0 && c.fitness.robust_trials > 1)
     fail("fitness.robust_trials", std::to_string(c.fitness.robust_trials) +
                                       " cannot be combined with randomize.trials > 0 (randomize.push_impulse and start_speed replace the pushed trials); set one of them");
+  if (rz.retreat_survival > rz.advance_survival)
+    fail("randomize.retreat_survival", format_shortest(rz.retreat_survival) + " is above randomize.advance_survival = " + format_shortest(rz.advance_survival));
+  if (c.ga.selection == "tournament" && c.ga.tournament_size > c.ga.population)
+    fail("ga.tournament_size", std::to_string(c.ga.tournament_size) + " is above ga.population = " + std::to_string(c.ga.population));
   if (rz.trials > 0 && rz.push_impulse > 0 && rz.duration_min < 2.0)
     fail("randomize.duration_min", format_shortest(rz.duration_min) + " s leaves no time for a push (at least 2 s when randomize.push_impulse > 0)");
   if (c.trial.duration < c.trial.dt)

@@ -450,6 +450,15 @@ struct RandomizeConfig {
   int validate_top = 3;             // best genomes of each generation judged on the validation set
   bool champion_must_walk = false;  // a champion whose plain validation trial walks (result.hpp,
                                     // walks()) beats any that does not, whatever their fitness
+  double champion_survival = 0.0;   // a champion that survives at least this share of its
+                                    // validation trials beats any that does not (0: off); after
+                                    // champion_must_walk, before fitness
+  std::string schedule = "generation";  // how the ranges widen: "generation" (linearly over
+                                    // ramp_generations) or "adaptive" (one of ramp_generations
+                                    // steps up or down per generation, by the elite's survival)
+  double advance_survival = 0.75;   // adaptive: the elite survived at least this share of its
+                                    // trials: one step wider
+  double retreat_survival = 0.25;   // adaptive: below this share: one step narrower
 
   // The keys of [randomize], in the order of the TOML files.
   static void keys(KeyTable<RandomizeConfig>& t) {
@@ -500,6 +509,17 @@ struct RandomizeConfig {
     t.boolean(kConditionLater, "randomize.champion_must_walk",
               "a champion that walks (plain validation trial) beats one that does not",
               &RandomizeConfig::champion_must_walk);
+    t.real(kConditionLater, "randomize.champion_survival", "", 0, 1,
+           "share of validation trials a champion must survive to beat one that does not (0: off)",
+           &RandomizeConfig::champion_survival);
+    t.choice(kConditionLater, "randomize.schedule", {"generation", "adaptive"},
+             "ranges widen by generation count or by the elite's survival", &RandomizeConfig::schedule);
+    t.real(kConditionLater, "randomize.advance_survival", "", 0, 1,
+           "adaptive: elite survival share that widens the ranges one step",
+           &RandomizeConfig::advance_survival);
+    t.real(kConditionLater, "randomize.retreat_survival", "", 0, 1,
+           "adaptive: elite survival share below which the ranges narrow one step",
+           &RandomizeConfig::retreat_survival);
   }
 };
 
@@ -523,6 +543,10 @@ struct GaConfig {
   double mutation_sigma = 0.10;     // standard deviation of the Gaussian perturbation (genes)
   std::string mutation_bounds = "clamp";  // "clamp" or "reflect" a mutated gene into [0,1]
   double scaling_c = 2.0;           // linear scaling: the best gets c times the mean weight
+  std::string selection = "roulette";  // parents: "roulette" on linearly scaled fitness (the
+                                    // paper's), "rank" (roulette on linear rank weights, the best
+                                    // 2x the mean, the worst 0) or "tournament"
+  int tournament_size = 2;          // "tournament": genomes drawn uniformly, the fittest is the parent
   std::uint64_t seed = 1;           // seed of every random stream of the run
 
   // The keys of [ga], in the order of the TOML files.
@@ -543,6 +567,10 @@ struct GaConfig {
              "how a mutated gene is kept in [0,1]", &GaConfig::mutation_bounds);
     t.real(kSearch, "ga.scaling_c", "", 1, 100,
            "linear fitness scaling: best gets c x the mean weight", &GaConfig::scaling_c);
+    t.choice(kSearch, "ga.selection", {"roulette", "rank", "tournament"},
+             "parent selection (Table 2: roulette on scaled fitness)", &GaConfig::selection);
+    t.integer(kSearch, "ga.tournament_size", "genomes", 1, 1000,
+              "tournament selection: genomes per tournament", &GaConfig::tournament_size);
     t.seed(kSearch, "ga.seed", "seed of every random stream of the run", &GaConfig::seed);
   }
 };

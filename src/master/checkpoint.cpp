@@ -124,7 +124,7 @@ void io_vector(Ar& ar, std::vector<T>& v) {
 }
 
 template <class Ar>
-void io(Ar& ar, Checkpoint& c) {
+void io(Ar& ar, Checkpoint& c, std::uint32_t format) {
   ar & c.config_toml & c.model_fingerprint & c.topology & c.gene_count;
   GaState& s = c.state;
   ar & s.generation & s.population & s.engine & s.evaluations_total;
@@ -132,7 +132,12 @@ void io(Ar& ar, Checkpoint& c) {
   io_vector(ar, s.history);
   ar & s.champion.genes & s.champion.generation & s.champion.index;
   io(ar, s.champion.result);
+  if (format < 2) return;
+  ar & s.randomize_level & s.champion.survival;
+  for (GenerationStats& g : s.history) ar & g.randomize_level & g.elite_survival;
 }
+
+bool share_or_unset(double x) { return x == -1.0 || (x >= 0.0 && x <= 1.0); }
 
 void check_consistent(const Checkpoint& c) {
   const GaState& s = c.state;
@@ -153,6 +158,13 @@ void check_consistent(const Checkpoint& c) {
   if (s.champion.generation < 1 || static_cast<int>(s.champion.genes.size()) != c.gene_count) {
     throw DataError("champion missing or of the wrong size");
   }
+  if (s.randomize_level < 0 || s.randomize_level > 1000000)
+    throw DataError("curriculum level " + std::to_string(s.randomize_level) + " outside 0 to 1000000");
+  if (!share_or_unset(s.champion.survival)) throw DataError("champion survival outside [0, 1]");
+  for (const GenerationStats& g : s.history) {
+    if (g.randomize_level < -1 || g.randomize_level > 1000000 || !share_or_unset(g.elite_survival))
+      throw DataError("generation " + std::to_string(g.generation) + ": curriculum level or elite survival out of range");
+  }
 }
 
 }  // namespace
@@ -161,7 +173,7 @@ std::string encode_checkpoint(const Checkpoint& c) {
   std::ostringstream os(std::ios::binary);
   {
     boost::archive::binary_oarchive oa(os);
-    io(oa, const_cast<Checkpoint&>(c));  // saving does not modify
+    io(oa, const_cast<Checkpoint&>(c), kCheckpointFormat);  // saving does not modify
   }
   const std::string payload = os.str();
   std::string out(kMagic, sizeof kMagic);
@@ -179,9 +191,9 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& origin) 
   if (bytes.size() < kCheckpointHeaderSize) throw fail("too short for a checkpoint header");
   if (std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) throw fail("not a gaitevo checkpoint (bad magic)");
   const auto version = static_cast<std::uint32_t>(get_le(bytes, 8, 4));
-  if (version != kCheckpointFormat) {
-    throw fail("checkpoint format " + std::to_string(version) + ", this gaitevo reads format " +
-               std::to_string(kCheckpointFormat));
+  if (version < kOldestCheckpointFormat || version > kCheckpointFormat) {
+    throw fail("checkpoint format " + std::to_string(version) + ", this gaitevo reads formats " +
+               std::to_string(kOldestCheckpointFormat) + " to " + std::to_string(kCheckpointFormat));
   }
   if (get_le(bytes, 12, 4) != kCheckpointHeaderSize) throw fail("bad header size");
   const std::uint64_t length = get_le(bytes, 16, 8);
@@ -196,7 +208,7 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& origin) 
   try {
     std::istringstream is(std::string(payload), std::ios::binary);
     BoundedIarchive ia(is, payload.size());
-    io(ia, c);
+    io(ia, c, version);
   } catch (const DataError& e) {
     throw fail(e.what());
   } catch (const std::exception& e) {

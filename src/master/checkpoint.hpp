@@ -21,7 +21,11 @@
 
 namespace gaitevo {
 
-inline constexpr std::uint32_t kCheckpointFormat = 1;
+// Format 2 appends the curriculum (GaState::randomize_level, each generation's level and
+// elite survival) and the champion's validation survival; format 1 is still read (those at
+// their defaults).
+inline constexpr std::uint32_t kCheckpointFormat = 2;
+inline constexpr std::uint32_t kOldestCheckpointFormat = 1;
 inline constexpr std::size_t kCheckpointHeaderSize = 32;
 
 struct Checkpoint {

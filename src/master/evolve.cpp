@@ -201,6 +201,7 @@ void EvolveRun::prepare_files() {
     // after it is rewritten identically when that generation runs again.
     const GaState& st = *start_;
     write_file_atomic((fs::path(dir_) / "stats.csv").string(), stats_csv(st.history));
+    if (cfg_.randomize.trials > 0) write_file_atomic((fs::path(dir_) / "curriculum.csv").string(), curriculum_csv(st.history));
     write_genome_file((fs::path(dir_) / "champion.genome").string(),
                       genome_file(st.champion.genes, st.champion.result, st.champion.generation));
     std::string old;
@@ -227,6 +228,7 @@ void EvolveRun::write_generation(const GaState& st, double wall_s, const Evaluat
   write_genome_file((d / "champion.genome").string(),
                     genome_file(st.champion.genes, st.champion.result, st.champion.generation));
   write_file_atomic((d / "stats.csv").string(), stats_csv(st.history));
+  if (cfg_.randomize.trials > 0) write_file_atomic((d / "curriculum.csv").string(), curriculum_csv(st.history));
   const auto t0 = Clock::now();
   Checkpoint ck;
   ck.config_toml = cfg_toml_;
@@ -281,10 +283,14 @@ int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
     const double elapsed = seconds_since(session_start);
     const int done_here = ga.generation() - first;
     const double eta = elapsed / done_here * (limit - ga.generation());
-    char line[256];
+    char level[64] = "";
+    if (s.randomize_level >= 0)
+      std::snprintf(level, sizeof level, "  level %d/%d (elite survived %.0f%%)", s.randomize_level,
+                    cfg_.randomize.ramp_generations, 100.0 * s.elite_survival);
+    char line[320];
     std::snprintf(line, sizeof line,
-                  "gaitevo: generation %d/%d  best %.4f  mean %.4f  best speed %.3f m/s  %.1f evals/s  eta %s\n",
-                  s.generation, limit, s.best_fitness, s.mean_fitness, s.best_speed_mps,
+                  "gaitevo: generation %d/%d  best %.4f  mean %.4f  best speed %.3f m/s%s  %.1f evals/s  eta %s\n",
+                  s.generation, limit, s.best_fitness, s.mean_fitness, s.best_speed_mps, level,
                   wall > 0 ? s.evaluations / wall : 0.0, hms(eta).c_str());
     std::cerr << line << std::flush;
     reported_last = false;

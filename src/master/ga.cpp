@@ -114,6 +114,27 @@ int roulette_pick(std::span<const double> weights, Engine& engine) {
   return last_positive;  // r == total after rounding
 }
 
+std::vector<double> rank_weights(std::span<const double> fitness) {
+  const std::size_t n = fitness.size();
+  std::vector<double> w(n, 1.0);
+  if (n < 2) return w;
+  const std::vector<int> order = rank_order(fitness);
+  for (std::size_t r = 0; r < n; ++r) w[std::size_t(order[r])] = 2.0 * double(n - 1 - r) / double(n - 1);
+  return w;
+}
+
+int tournament_pick(std::span<const double> fitness, int size, Engine& engine) {
+  if (fitness.empty()) throw std::logic_error("tournament_pick: no genomes");
+  boost::random::uniform_int_distribution<int> pick(0, static_cast<int>(fitness.size()) - 1);
+  int best = pick(engine);
+  for (int k = 1; k < size; ++k) {
+    const int i = pick(engine);
+    const double fi = rank_key(fitness[std::size_t(i)]), fb = rank_key(fitness[std::size_t(best)]);
+    if (fi > fb || (fi == fb && i < best)) best = i;
+  }
+  return best;
+}
+
 int elite_count(const GaConfig& ga) {
   const int e = static_cast<int>(std::floor(ga.elitism * ga.population + 1e-9));
   return std::clamp(e, 0, ga.population);
@@ -168,14 +189,18 @@ Offspring breed(const GaConfig& ga, const std::vector<Genes>& parents,
     out.elite_parent.push_back(order[k]);
   }
   // 2 - Scaling of the parents' fitness for selection.
-  const std::vector<double> w = linear_scaling(fitness, ga.scaling_c);
+  const bool tournament = ga.selection == "tournament";
+  const std::vector<double> w = ga.selection == "rank" ? rank_weights(fitness)
+                                : tournament          ? std::vector<double>{}
+                                                      : linear_scaling(fitness, ga.scaling_c);
+  auto select = [&] { return tournament ? tournament_pick(fitness, ga.tournament_size, engine) : roulette_pick(w, engine); };
   for (int child = elites; child < ga.population; ++child) {
     // 3 - Selection.
-    const int a = roulette_pick(w, engine);
+    const int a = select();
     // 4 - Crossover, else a copy of the first parent.
     Genes genes;
     if (uniform01(engine) < ga.crossover_rate) {
-      const int b = roulette_pick(w, engine);
+      const int b = select();
       const int cut = crossover_point(static_cast<int>(parents[a].size()), engine);
       genes = crossover(parents[a], parents[b], cut);
     } else {
@@ -242,31 +267,62 @@ GeneticAlgorithm::GeneticAlgorithm(const GaConfig& ga, int gene_count, GaState s
   }
 }
 
-std::vector<TrialResult> GeneticAlgorithm::train(Evaluator& evaluator, const std::vector<Genes>& pop, int gen) const {
-  const int k = rz_.trials;
+namespace {
+
+bool survived(const TrialResult& r) { return !r.fell && !r.diverged; }
+
+}  // namespace
+
+GeneticAlgorithm::Judged GeneticAlgorithm::train(Evaluator& evaluator, const std::vector<Genes>& pop, int gen,
+                                                 int level) const {
   std::vector<Task> tasks;
   for (int g = 0; g < static_cast<int>(pop.size()); ++g)
-    for (int t = 0; t < k; ++t) tasks.push_back({g, {TrialKind::Training, gen, t}});
-  const std::vector<TrialResult> trials = evaluator.run(pop, tasks);
-  if (trials.size() != tasks.size()) throw std::logic_error("evaluator returned a wrong result count");
-  std::vector<TrialResult> out;
-  for (std::size_t g = 0; g < pop.size(); ++g)
-    out.push_back(aggregate_result(std::span(trials).subspan(g * std::size_t(k), std::size_t(k)), rz_));
+    for (int t = 0; t < rz_.trials; ++t) tasks.push_back({g, {TrialKind::Training, gen, t, level}});
+  return aggregate(evaluator.run(pop, tasks), pop.size(), rz_.trials);
+}
+
+GeneticAlgorithm::Judged GeneticAlgorithm::judge(Evaluator& evaluator, const std::vector<Genes>& pop,
+                                                 const std::vector<int>& candidates) const {
+  std::vector<Task> tasks;
+  for (int c : candidates)
+    for (int t = 0; t < rz_.validation_trials; ++t) tasks.push_back({c, {TrialKind::Validation, 0, t}});
+  return aggregate(evaluator.run(pop, tasks), candidates.size(), rz_.validation_trials);
+}
+
+// `count` genomes' `k` trials each, in task order, aggregated per genome in trial-index order.
+GeneticAlgorithm::Judged GeneticAlgorithm::aggregate(const std::vector<TrialResult>& trials, std::size_t count,
+                                                     int k) const {
+  if (trials.size() != count * std::size_t(k)) throw std::logic_error("evaluator returned a wrong result count");
+  Judged out;
+  for (std::size_t g = 0; g < count; ++g) {
+    const auto mine = std::span(trials).subspan(g * std::size_t(k), std::size_t(k));
+    out.results.push_back(aggregate_result(mine, rz_));
+    out.survival.push_back(double(std::count_if(mine.begin(), mine.end(), survived)) / double(k));
+  }
   return out;
 }
 
-std::vector<TrialResult> GeneticAlgorithm::judge(Evaluator& evaluator, const std::vector<Genes>& pop,
-                                                 const std::vector<int>& candidates) const {
-  const int v = rz_.validation_trials;
-  std::vector<Task> tasks;
-  for (int c : candidates)
-    for (int t = 0; t < v; ++t) tasks.push_back({c, {TrialKind::Validation, 0, t}});
-  const std::vector<TrialResult> trials = evaluator.run(pop, tasks);
-  if (trials.size() != tasks.size()) throw std::logic_error("evaluator returned a wrong result count");
-  std::vector<TrialResult> out;
-  for (std::size_t c = 0; c < candidates.size(); ++c)
-    out.push_back(aggregate_result(std::span(trials).subspan(c * std::size_t(v), std::size_t(v)), rz_));
-  return out;
+int GeneticAlgorithm::level_of(int gen) const {
+  if (rz_.schedule == "adaptive") return state_.randomize_level;
+  return std::clamp(gen - rz_.start_generation + 1, 0, std::max(rz_.ramp_generations, 0));
+}
+
+int GeneticAlgorithm::next_level(int level, double elite_survival) const {
+  if (rz_.schedule != "adaptive") return state_.randomize_level;
+  if (rz_.ramp_generations <= 0) return level;  // full ranges from the start: nothing to adapt
+  if (elite_survival >= rz_.advance_survival) return std::min(level + 1, rz_.ramp_generations);
+  if (elite_survival < rz_.retreat_survival) return std::max(level - 1, 0);
+  return level;
+}
+
+bool GeneticAlgorithm::better_champion(const TrialResult& a, double survival_a, const TrialResult& b,
+                                       double survival_b) const {
+  if (rz_.champion_must_walk && walks(a) != walks(b)) return walks(a);
+  if (rz_.champion_survival > 0.0) {
+    const bool sa = survival_a >= rz_.champion_survival, sb = survival_b >= rz_.champion_survival;
+    if (sa != sb) return sa;
+  }
+  return a.fitness > b.fitness;
 }
 
 const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
@@ -289,8 +345,13 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
   // Evaluation: every genome on this generation's draws, or every genome but the elites.
   const int gen = state_.generation + 1;
   int evaluations = 0;
+  int level = -1;
+  std::vector<double> survival;
   if (randomised_generation(rz_, gen)) {
-    results = train(evaluator, pop, gen);
+    level = level_of(gen);
+    Judged trained = train(evaluator, pop, gen, rz_.schedule == "adaptive" ? level : -1);
+    results = std::move(trained.results);
+    survival = std::move(trained.survival);
     evaluations = static_cast<int>(pop.size()) * rz_.trials;
   } else {
     const std::vector<Genes> todo(pop.begin() + first_new, pop.end());
@@ -302,12 +363,24 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
 
   GenerationStats s = population_stats(results);
   s.generation = gen;
+  int next = state_.randomize_level;
+  if (level >= 0) {
+    std::vector<double> fitness(results.size());
+    for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = results[i].fitness;
+    const std::vector<int> order = rank_order(fitness);
+    const std::size_t elites = std::clamp<std::size_t>(std::size_t(elite_count(ga_)), 1, order.size());
+    double sum = 0.0;
+    for (std::size_t k = 0; k < elites; ++k) sum += survival[std::size_t(order[k])];
+    s.randomize_level = level;
+    s.elite_survival = sum / double(elites);
+    next = next_level(level, s.elite_survival);
+  }
   // The champion: the best so far by its result, or in randomised runs by the validation set
   // (the generation's best few by training fitness are judged on it).
   Champion champion = state_.champion;
   std::optional<TrialResult> best_judged;
   std::vector<int> candidates{s.best_index};
-  std::vector<TrialResult> judged{results[s.best_index]};
+  Judged judged{{results[s.best_index]}, {-1.0}};
   if (rz_.trials > 0) {
     std::vector<double> fitness(results.size());
     for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = results[i].fitness;
@@ -315,17 +388,15 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
     candidates.assign(order.begin(), order.begin() + std::min<std::size_t>(order.size(), std::size_t(rz_.validate_top)));
     judged = judge(evaluator, pop, candidates);
     evaluations += static_cast<int>(candidates.size()) * rz_.validation_trials;
-    best_judged = judged.front();
+    best_judged = judged.results.front();
   }
-  // With randomize.champion_must_walk, walking comes first, then fitness.
-  auto better = [&](const TrialResult& a, const TrialResult& b) {
-    if (rz_.champion_must_walk && walks(a) != walks(b)) return walks(a);
-    return a.fitness > b.fitness;
-  };
+  // Walking (randomize.champion_must_walk), then survival (champion_survival), then fitness.
   for (std::size_t c = 0; c < candidates.size(); ++c) {
-    if (champion.generation == 0 || better(judged[c], champion.result)) {
+    if (champion.generation == 0 ||
+        better_champion(judged.results[c], judged.survival[c], champion.result, champion.survival)) {
       champion.genes = pop[std::size_t(candidates[c])];
-      champion.result = judged[c];
+      champion.result = judged.results[c];
+      champion.survival = judged.survival[c];
       champion.generation = s.generation;
       champion.index = candidates[c];
     }
@@ -342,6 +413,7 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
   state_.engine = engine_state(engine);
   state_.champion = std::move(champion);
   state_.evaluations_total = s.evaluations_total;
+  state_.randomize_level = next;
   state_.best_judged = std::move(best_judged);
   state_.history.push_back(std::move(s));
   return state_.history.back();

@@ -42,6 +42,13 @@ std::vector<double> linear_scaling(std::span<const double> fitness, double c);
 // 3 - Roulette wheel: index i with probability weights[i] / sum(weights). One uniform draw.
 int roulette_pick(std::span<const double> weights, Engine& engine);
 
+// 2' - Linear rank weights (ga.selection = "rank"): the best 2, the worst 0, mean 1, whatever
+// the fitness values (a population that has collapsed keeps its selection pressure).
+std::vector<double> rank_weights(std::span<const double> fitness);
+// 3' - Tournament (ga.selection = "tournament"): `size` indices drawn uniformly (with
+// replacement); the fittest wins, the lower index among equals. `size` draws.
+int tournament_pick(std::span<const double> fitness, int size, Engine& engine);
+
 // Number of elites: floor(elitism * population), at most population.
 int elite_count(const GaConfig& ga);
 
@@ -86,6 +93,11 @@ struct GenerationStats {
   double champion_fitness = 0.0; // best fitness of any generation so far
   int champion_generation = 0;   // generation the champion was found in
   std::string best_gait = "none";  // gait class of the best genome
+  // Randomised generations (not in stats.csv; curriculum.csv): the level its training trials
+  // ran at (range_scale = level / randomize.ramp_generations) and the share of the elite's
+  // trials (the best elite_count genomes by fitness) that neither fell nor diverged. -1: plain.
+  int randomize_level = -1;
+  double elite_survival = -1.0;
 };
 
 // The best genome of the run so far: first to reach the highest fitness.
@@ -94,6 +106,7 @@ struct Champion {
   TrialResult result;
   int generation = 0;  // 0: none yet
   int index = 0;       // genome index within its generation
+  double survival = -1.0;  // share of its validation trials survived (-1: not judged on them)
 };
 
 // Everything the GA carries from one generation to the next; a checkpoint stores it.
@@ -105,6 +118,8 @@ struct GaState {
   std::vector<GenerationStats> history;  // one entry per generation, 1..generation
   Champion champion;
   long long evaluations_total = 0;
+  int randomize_level = 1;            // randomize.schedule = "adaptive": the level of the next
+                                      // randomised generation
   // Not checkpointed: how the last generation's best genome was judged, when that differs
   // from its result (randomised runs: its validation result). For its hall-of-fame file.
   std::optional<TrialResult> best_judged;
@@ -129,11 +144,21 @@ class GeneticAlgorithm {
   int generation() const { return state_.generation; }
 
  private:
-  // Every genome's training trials of generation `gen`, aggregated per genome.
-  std::vector<TrialResult> train(Evaluator& evaluator, const std::vector<Genes>& pop, int gen) const;
+  // Genomes' results over several trials each: aggregated, and the share survived.
+  struct Judged {
+    std::vector<TrialResult> results;
+    std::vector<double> survival;
+  };
+  // Every genome's training trials of generation `gen` at `level`, aggregated per genome.
+  Judged train(Evaluator& evaluator, const std::vector<Genes>& pop, int gen, int level) const;
   // The validation-set result of each candidate genome.
-  std::vector<TrialResult> judge(Evaluator& evaluator, const std::vector<Genes>& pop,
-                                 const std::vector<int>& candidates) const;
+  Judged judge(Evaluator& evaluator, const std::vector<Genes>& pop, const std::vector<int>& candidates) const;
+  Judged aggregate(const std::vector<TrialResult>& trials, std::size_t count, int k) const;
+  // The level generation `gen` trains at, and the next randomised generation's after it.
+  int level_of(int gen) const;
+  int next_level(int level, double elite_survival) const;
+  // Whether candidate a (its validation result and survival) beats b as champion.
+  bool better_champion(const TrialResult& a, double survival_a, const TrialResult& b, double survival_b) const;
 
   GaConfig ga_;
   RandomizeConfig rz_;

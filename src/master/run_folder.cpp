@@ -104,6 +104,16 @@ std::string stats_csv_row(const GenerationStats& s) {
   return os.str();
 }
 
+std::string curriculum_csv(const std::vector<GenerationStats>& history) {
+  std::string out = "generation,randomize_level,elite_survival\n";
+  for (const auto& s : history) {
+    if (s.randomize_level < 0) continue;
+    out += std::to_string(s.generation) + ',' + std::to_string(s.randomize_level) + ',' +
+           format_g17(s.elite_survival) + '\n';
+  }
+  return out;
+}
+
 std::string stats_csv(const std::vector<GenerationStats>& history) {
   std::string out = stats_csv_header();
   for (const auto& s : history) out += stats_csv_row(s);

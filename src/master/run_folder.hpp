@@ -32,6 +32,10 @@ bool holds_run(const std::string& dir);
 
 // stats.csv: a header and one row per generation; doubles as %.17g, no timing, no hosts.
 std::string stats_csv_header();
+// curriculum.csv of a randomised run: each randomised generation's level (range_scale = level /
+// randomize.ramp_generations; under the "generation" schedule the ramp's step) and the share
+// of the elite's training trials survived (docs/MODEL.md, "Randomised trials").
+std::string curriculum_csv(const std::vector<GenerationStats>& history);
 std::string stats_csv_row(const GenerationStats& s);
 std::string stats_csv(const std::vector<GenerationStats>& history);
 

@@ -3,8 +3,8 @@
 // rank is a worker. All messages go between the master and one worker.
 //
 //   master -> worker  Tag::Config  char[]    the run's configuration as TOML (to_toml)
-//   master -> worker  Tag::Genome  double[]  job index, task kind, generation, trial index
-//                                            (a TaskSpec, conditions.hpp), then the genes
+//   master -> worker  Tag::Genome  double[]  job index, task kind, generation, trial index,
+//                                            level (a TaskSpec, conditions.hpp), then the genes
 //   worker -> master  Tag::Result  double[]  job index, then pack(TrialResult)
 //   master -> worker  Tag::Stop    (empty)   the worker leaves its loop and exits 0
 //   worker -> master  Tag::Usage   double[2] after Stop, `bench --scheduler` only: the
@@ -28,7 +28,7 @@ enum class Tag : int { Config = 1, Genome = 2, Result = 3, Stop = 4, Usage = 5 }
 inline constexpr int kMasterRank = 0;
 inline constexpr int kResultMessageSize = 1 + kPackedResultSize;  // doubles
 
-inline constexpr int kGenomeHeaderSize = 4;  // doubles before the genes
+inline constexpr int kGenomeHeaderSize = 5;  // doubles before the genes
 
 // Job indices and task fields travel as doubles; they are exact far beyond any population.
 inline std::vector<double> genome_message(int job, const TaskSpec& task, std::span<const double> genes) {
@@ -38,6 +38,7 @@ inline std::vector<double> genome_message(int job, const TaskSpec& task, std::sp
   msg.push_back(static_cast<double>(static_cast<int>(task.kind)));
   msg.push_back(static_cast<double>(task.generation));
   msg.push_back(static_cast<double>(task.trial));
+  msg.push_back(static_cast<double>(task.level));
   msg.insert(msg.end(), genes.begin(), genes.end());
   return msg;
 }
@@ -47,7 +48,7 @@ inline TaskSpec task_of_message(std::span<const double> msg) {
   if (msg.size() < std::size_t(kGenomeHeaderSize)) throw std::runtime_error("worker: genome message without its task header");
   const int kind = static_cast<int>(msg[1]);
   if (kind < 0 || kind > static_cast<int>(TrialKind::Battery)) throw std::runtime_error("worker: unknown task kind " + std::to_string(kind));
-  return {static_cast<TrialKind>(kind), static_cast<int>(msg[2]), static_cast<int>(msg[3])};
+  return {static_cast<TrialKind>(kind), static_cast<int>(msg[2]), static_cast<int>(msg[3]), static_cast<int>(msg[4])};
 }
 
 inline std::array<double, kResultMessageSize> result_message(int job, const TrialResult& r) {

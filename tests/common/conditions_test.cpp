@@ -84,6 +84,25 @@ TEST(Conditions, TheValidationSetIsFixedAndStartsWithThePlainTrial) {
   EXPECT_DOUBLE_EQ(v.trial.duration, 30.0);  // validation horizons are the longest
 }
 
+// The adaptive schedule's level sets the width the way the ramp's step does: level L of a
+// generation draws what the ramp draws L generations after its start, from the same stream.
+TEST(Conditions, ALevelWidensTheRangesAsTheRampsStepDoes) {
+  Config c = randomised();
+  c.randomize.start_generation = 10;
+  c.randomize.ramp_generations = 10;
+  for (int t = 0; t < 4; ++t) {
+    Config ramped = task_config(c, {TrialKind::Training, 12, t});
+    Config levelled = task_config(c, {TrialKind::Training, 12, t, 3});
+    EXPECT_EQ(text(ramped), text(levelled)) << t;  // step 3 of the ramp = level 3
+    EXPECT_NE(text(task_config(c, {TrialKind::Training, 12, t, 7})), text(ramped)) << t;
+  }
+  EXPECT_EQ(range_scale(c.randomize, {TrialKind::Training, 40, 0, 4}), 0.4);
+  EXPECT_EQ(range_scale(c.randomize, {TrialKind::Training, 40, 0, 0}), 0.0);
+  EXPECT_EQ(range_scale(c.randomize, {TrialKind::Training, 40, 0, 99}), 1.0);
+  EXPECT_EQ(range_scale(c.randomize, {TrialKind::Training, 40, 0}), 1.0);
+  EXPECT_EQ(task_config(c, {TrialKind::Training, 12, 1, 0}).world.slope_deg, 0.0);
+}
+
 // The curriculum: no perturbation in the first ramped generation's ranges beyond 1/ramp of
 // full width, full width after the ramp.
 TEST(Conditions, TheRampWidensTheRangesLinearly) {
@@ -197,3 +216,29 @@ TEST(Battery, PassingNeedsNoFallAndHalfAMetrePerSecondForward) {
   EXPECT_DOUBLE_EQ(j["pass_rate"].get<double>(), 0.5);
   EXPECT_EQ(j["groups"]["g1"]["passed"], 1);
 }
+
+namespace gaitevo {
+namespace {
+
+// A cached battery stays valid when only how a run searches changes (GA keys, present or
+// future), and goes stale when anything a trial depends on, or the battery's push, changes.
+TEST(Battery, CacheKeyFollowsWhatATrialDependsOn) {
+  const Config c = randomised();
+  const std::vector<double> genes{0.1, 0.2};
+  const auto key = battery_key(c, genes, "ode");
+  Config search = c;
+  search.ga.selection = "tournament";
+  search.ga.population = 7;
+  search.run.report_every = 3;
+  EXPECT_EQ(battery_key(search, genes, "ode"), key);
+  for (auto change : {+[](Config& k) { k.robot.friction *= 1.01; }, +[](Config& k) { k.battery.push_impulse = 40; },
+                      +[](Config& k) { k.controller.posture_kp += 0.5; }, +[](Config& k) { k.trial.dt /= 2; }}) {
+    Config d = c;
+    change(d);
+    EXPECT_NE(battery_key(d, genes, "ode"), key);
+  }
+  EXPECT_NE(battery_key(c, {0.1, 0.3}, "ode"), key);
+}
+
+}  // namespace
+}  // namespace gaitevo

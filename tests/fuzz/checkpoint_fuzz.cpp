@@ -33,7 +33,7 @@ std::string with_valid_checksum(std::string bytes) {
 // What a resume does with a decoded checkpoint: its configuration, statistics and champion.
 void use(const Checkpoint& c) {
   fuzz::accepted([&] { parse_config(c.config_toml, "fuzz (embedded config)"); });
-  const std::string csv = stats_csv(c.state.history);
+  const std::string csv = stats_csv(c.state.history) + curriculum_csv(c.state.history);
   GenomeFile g;
   g.genes = c.state.champion.genes;
   g.topology = c.topology;

@@ -82,7 +82,11 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
     EXPECT_EQ(x.evaluations_total, y.evaluations_total);
     EXPECT_EQ(x.best_gait, y.best_gait);
     EXPECT_EQ(x.champion_generation, y.champion_generation);
+    EXPECT_EQ(x.randomize_level, y.randomize_level);
+    EXPECT_EQ(x.elite_survival, y.elite_survival);
   }
+  EXPECT_EQ(a.state.randomize_level, b.state.randomize_level);
+  EXPECT_EQ(a.state.champion.survival, b.state.champion.survival);
   EXPECT_EQ(a.state.champion.genes, b.state.champion.genes);
   EXPECT_EQ(a.state.champion.generation, b.state.champion.generation);
   EXPECT_EQ(a.state.champion.index, b.state.champion.index);
@@ -95,6 +99,25 @@ TEST(Checkpoint, RoundTripsBitForBit) {
   const Checkpoint d = decode_checkpoint(bytes, "test");
   expect_same(c, d);
   EXPECT_EQ(encode_checkpoint(d), bytes);
+}
+
+// Format 2 keeps the adaptive curriculum's level, each generation's level and elite survival,
+// and the champion's validation survival; values outside their ranges are refused.
+TEST(Checkpoint, CurriculumAndSurvivalRoundTrip) {
+  Checkpoint c = sample();
+  c.state.randomize_level = 7;
+  c.state.champion.survival = 0.625;
+  c.state.history[1].randomize_level = 6;
+  c.state.history[1].elite_survival = 0.75;
+  const Checkpoint d = decode_checkpoint(encode_checkpoint(c), "test");
+  expect_same(c, d);
+  for (auto bad : {+[](Checkpoint& k) { k.state.champion.survival = 1.5; },
+                   +[](Checkpoint& k) { k.state.randomize_level = -2; },
+                   +[](Checkpoint& k) { k.state.history[0].elite_survival = std::nan(""); }}) {
+    Checkpoint e = c;
+    bad(e);
+    EXPECT_THROW(decode_checkpoint(encode_checkpoint(e), "test"), DataError);
+  }
 }
 
 TEST(Checkpoint, ResumedGaContinuesIdentically) {

@@ -368,6 +368,189 @@ TEST(Ga, RandomisedGenerationsRunEveryGenomeOnEveryDrawAndJudgeTheChampion) {
   EXPECT_NEAR(st.best_judged->fitness, 100.0 - std::accumulate(best.begin(), best.end(), 0.0) + 0.5, 1e-12);
 }
 
+// Rank weights depend on the order only: a collapsed population (one genome far above a
+// bulk near zero) keeps the same selection pressure as a spread-out one.
+TEST(Ga, RankWeightsGiveTheBestTwiceTheMeanWhateverTheValues) {
+  const std::vector<double> spread{3.0, 1.0, 2.0, 0.0, 4.0};
+  const std::vector<double> collapsed{0.011, 0.010, 0.0105, 0.0, 5.0};
+  const std::vector<double> w = rank_weights(spread);
+  EXPECT_EQ(w, rank_weights(collapsed));
+  EXPECT_DOUBLE_EQ(w[4], 2.0);  // the best
+  EXPECT_DOUBLE_EQ(w[3], 0.0);  // the worst
+  EXPECT_DOUBLE_EQ(std::accumulate(w.begin(), w.end(), 0.0) / double(w.size()), 1.0);
+  EXPECT_LT(w[1], w[2]);
+  EXPECT_EQ(rank_weights(std::vector<double>{7.0}), std::vector<double>{1.0});
+}
+
+// A tournament of one is a uniform draw; a tournament far larger than the population almost
+// always finds the best; the fittest of the drawn ones always wins.
+TEST(Ga, TournamentPicksTheFittestOfItsDraws) {
+  const std::vector<double> f{0.5, 3.0, 1.0, 2.0};
+  Engine e(7);
+  std::vector<int> counts(4, 0);
+  for (int i = 0; i < 4000; ++i) ++counts[std::size_t(tournament_pick(f, 1, e))];
+  for (int c : counts) EXPECT_NEAR(c, 1000, 150);
+  int best = 0;
+  for (int i = 0; i < 200; ++i) best += tournament_pick(f, 40, e) == 1;
+  EXPECT_GE(best, 199);
+  // Size 2 ranks above uniform: the worst wins only when drawn twice (1/16).
+  std::fill(counts.begin(), counts.end(), 0);
+  for (int i = 0; i < 16000; ++i) ++counts[std::size_t(tournament_pick(f, 2, e))];
+  EXPECT_NEAR(counts[0], 1000, 200);
+  EXPECT_NEAR(counts[1], 7000, 400);
+}
+
+// Every selection scheme is a deterministic function of the engine: the same seed breeds the
+// same children, and a different scheme breeds different ones.
+TEST(Ga, SelectionSchemesAreDeterministicAndDiffer) {
+  std::vector<std::vector<Genes>> bred;
+  for (const char* scheme : {"roulette", "rank", "tournament"}) {
+    GaConfig ga = small_ga(3);
+    ga.selection = scheme;
+    ga.tournament_size = 3;
+    std::vector<Genes> runs[2];
+    for (auto& r : runs) {
+      GeneticAlgorithm alg(ga, 6);
+      SumEvaluator ev;
+      for (int g = 0; g < 5; ++g) alg.step(ev);
+      r = alg.state().population;
+    }
+    EXPECT_EQ(runs[0], runs[1]) << scheme;
+    bred.push_back(runs[0]);
+  }
+  EXPECT_NE(bred[0], bred[1]);
+  EXPECT_NE(bred[1], bred[2]);
+}
+
+// A test evaluator for the adaptive curriculum: a training trial falls when its level is above
+// `limit` (the conditions are then too hard for anyone), survives otherwise.
+class LevelEvaluator : public test::PerGenomeEvaluator {
+ public:
+  explicit LevelEvaluator(int limit) : limit_(limit) {}
+  mutable std::vector<int> levels;  // the level of every training task, in order
+
+ protected:
+  TrialResult score(const Genes& g) const override { return score(g, TaskSpec{}); }
+  TrialResult score(const Genes& g, const TaskSpec& t) const override {
+    TrialResult r;
+    r.fitness = std::accumulate(g.begin(), g.end(), 0.0);
+    if (t.kind == TrialKind::Training) {
+      levels.push_back(t.level);
+      r.fell = t.level > limit_;
+      if (r.fell) r.fitness *= 0.1;
+    }
+    return r;
+  }
+
+ private:
+  int limit_;
+};
+
+RandomizeConfig adaptive(int steps) {
+  RandomizeConfig rz;
+  rz.trials = 2;
+  rz.start_generation = 3;
+  rz.ramp_generations = steps;
+  rz.schedule = "adaptive";
+  rz.validation_trials = 1;
+  rz.validate_top = 1;
+  return rz;
+}
+
+// Under randomize.schedule = "adaptive" the ranges widen one step per generation while the
+// elite survives, narrow when it falls, and never leave 0..ramp_generations: with conditions
+// too hard above level 4 the level climbs 1, 2, 3, 4, 5 and then stays between 4 and 5.
+TEST(Ga, AdaptiveCurriculumFollowsTheElitesSurvival) {
+  GeneticAlgorithm alg(small_ga(), 6, adaptive(8));
+  LevelEvaluator ev(4);
+  std::vector<int> level;
+  for (int g = 0; g < 14; ++g) level.push_back(alg.step(ev).randomize_level);
+  EXPECT_EQ(level[0], -1);  // plain generations before start_generation
+  EXPECT_EQ(level[1], -1);
+  EXPECT_EQ(std::vector<int>(level.begin() + 2, level.begin() + 7), (std::vector<int>{1, 2, 3, 4, 5}));
+  for (std::size_t g = 7; g < level.size(); ++g) {
+    EXPECT_GE(level[g], 4) << g;
+    EXPECT_LE(level[g], 5) << g;
+  }
+  for (int l : ev.levels) EXPECT_GE(l, 0);  // the level travels with every training task
+  const GenerationStats& at5 = alg.state().history[6];
+  EXPECT_EQ(at5.elite_survival, 0.0);
+  EXPECT_EQ(alg.state().history[5].elite_survival, 1.0);
+  // Easy conditions: the level reaches the full ranges and stays there.
+  GeneticAlgorithm easy(small_ga(), 6, adaptive(3));
+  LevelEvaluator never_falls(100);
+  int last = 0;
+  for (int g = 0; g < 10; ++g) last = easy.step(never_falls).randomize_level;
+  EXPECT_EQ(last, 3);
+}
+
+// The level is part of the GA state: a run continued from a copy of its state (as a checkpoint
+// restores it) trains on the same levels and breeds the same population as one never stopped.
+TEST(Ga, AdaptiveCurriculumResumesExactly) {
+  LevelEvaluator ev(3);
+  GeneticAlgorithm whole(small_ga(), 6, adaptive(6));
+  for (int g = 0; g < 12; ++g) whole.step(ev);
+  GeneticAlgorithm first(small_ga(), 6, adaptive(6));
+  for (int g = 0; g < 7; ++g) first.step(ev);
+  GeneticAlgorithm resumed(small_ga(), 6, first.state(), adaptive(6));
+  for (int g = 0; g < 5; ++g) resumed.step(ev);
+  EXPECT_EQ(resumed.state().population, whole.state().population);
+  EXPECT_EQ(resumed.state().randomize_level, whole.state().randomize_level);
+  for (std::size_t g = 0; g < 12; ++g)
+    EXPECT_EQ(resumed.state().history[g].randomize_level, whole.state().history[g].randomize_level) << g;
+}
+
+// The "generation" schedule sends no level (the workers ramp by the generation, as before) and
+// records the ramp's step.
+TEST(Ga, GenerationScheduleRampsByTheGenerationCount) {
+  RandomizeConfig rz = adaptive(4);
+  rz.schedule = "generation";
+  GeneticAlgorithm alg(small_ga(), 6, rz);
+  LevelEvaluator ev(0);
+  std::vector<int> level;
+  for (int g = 0; g < 9; ++g) level.push_back(alg.step(ev).randomize_level);
+  EXPECT_EQ(level, (std::vector<int>{-1, -1, 1, 2, 3, 4, 4, 4, 4}));
+  for (int l : ev.levels) EXPECT_EQ(l, -1);
+}
+
+// Validation trials survive or fall by index: even ones fall. Fitness favours high gene sums.
+class SurvivalEvaluator : public test::PerGenomeEvaluator {
+ protected:
+  TrialResult score(const Genes& g) const override { return score(g, TaskSpec{}); }
+  TrialResult score(const Genes& g, const TaskSpec& t) const override {
+    TrialResult r;
+    const double sum = std::accumulate(g.begin(), g.end(), 0.0);
+    r.fitness = sum;
+    // The fitter half of genomes (sum above 3) falls in every validation trial but the first.
+    if (t.kind == TrialKind::Validation) r.fell = sum > 3.0 && t.trial > 0;
+    return r;
+  }
+};
+
+// randomize.champion_survival: a champion must survive that share of its validation trials
+// to beat one that does not; fitness decides among equals. Off (0): fitness alone.
+TEST(Ga, ChampionSurvivalGateCrownsTheSurvivor) {
+  RandomizeConfig rz;
+  rz.trials = 1;
+  rz.validation_trials = 4;
+  rz.validate_top = 20;
+  for (double gate : {0.0, 0.75}) {
+    rz.champion_survival = gate;
+    GeneticAlgorithm alg(small_ga(2), 6, rz);
+    SurvivalEvaluator ev;
+    for (int g = 0; g < 3; ++g) alg.step(ev);
+    const Champion& c = alg.state().champion;
+    const double sum = std::accumulate(c.genes.begin(), c.genes.end(), 0.0);
+    if (gate > 0) {
+      EXPECT_LE(sum, 3.0);
+      EXPECT_EQ(c.survival, 1.0);
+    } else {
+      EXPECT_GT(sum, 3.0);
+      EXPECT_EQ(c.survival, 0.25);
+    }
+  }
+}
+
 TEST(Ga, EngineStateRoundTrips) {
   Engine e(99);
   for (int i = 0; i < 1000; ++i) e();

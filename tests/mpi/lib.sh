@@ -46,6 +46,9 @@ same_run() {
   cmp "$1/champion.genome" "$2/champion.genome" || fail "champion.genome differs between $1 and $2"
   diff -r "$1/best" "$2/best" >/dev/null || fail "best/ differs between $1 and $2"
   cmp "$1/run.toml" "$2/run.toml" || fail "run.toml differs between $1 and $2"
+  if [ -f "$1/curriculum.csv" ] || [ -f "$2/curriculum.csv" ]; then
+    cmp "$1/curriculum.csv" "$2/curriculum.csv" || fail "curriculum.csv differs between $1 and $2"
+  fi
 }
 
 # A run on NP ranks that must succeed, its stderr shown on failure: evolve_np NP DIR args...

@@ -31,6 +31,28 @@ same_run "$WORK/ref" "$WORK/res"
 
 champion_reproduces "$WORK/np2/champion.genome"
 
+note "adaptive curriculum and survival gate: in-process, -np 3, resume"
+ADAPT=("${RAND[@]}" --set randomize.schedule=adaptive --set randomize.ramp_generations=3
+       --set randomize.advance_survival=0.5 --set randomize.retreat_survival=0.1
+       --set randomize.champion_survival=0.5 --set ga.selection=rank)
+"$BIN" evolve --out "$WORK/aref" "${ADAPT[@]}" --generations 5 2>"$WORK/aref.err" || { cat "$WORK/aref.err"; fail "adaptive reference"; }
+grep -q "level [0-9]/3 (elite survived" "$WORK/aref.err" || fail "the progress line names no curriculum level"
+evolve_np 3 "$WORK/anp3" "${ADAPT[@]}" --generations 5
+same_run "$WORK/aref" "$WORK/anp3"
+"$BIN" evolve --out "$WORK/ares" "${ADAPT[@]}" --generations 3 2>/dev/null || fail "adaptive first half"
+"$BIN" evolve --out "$WORK/ares" --resume --generations 5 2>/dev/null || fail "adaptive resume"
+same_run "$WORK/aref" "$WORK/ares"
+python3 - "$WORK/aref/curriculum.csv" <<'PY' || fail "curriculum.csv"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [int(r["generation"]) for r in rows] == [2, 3, 4, 5], rows
+assert int(rows[0]["randomize_level"]) == 1, rows
+for a, b in zip(rows, rows[1:]):  # one step at a time, by the elite's survival
+    la, lb, s = int(a["randomize_level"]), int(b["randomize_level"]), float(a["elite_survival"])
+    assert 0 <= lb <= 3 and lb == (min(la + 1, 3) if s >= 0.5 else max(la - 1, 0) if s < 0.1 else la), (a, b)
+PY
+champion_reproduces "$WORK/anp3/champion.genome"
+
 note "robustness battery: in-process and on 2 ranks"
 cp "$WORK/np2/champion.genome" "$WORK/c.genome"
 "$BIN" robustness --genome "$WORK/c.genome" --json --no-cache --set battery.push_impulse=10 >"$WORK/b1.json" 2>/dev/null || fail "robustness in-process"
@@ -52,4 +74,4 @@ cmp <(python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); d.pop("key");
     <(python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); d.pop("key"); print(json.dumps(d))' "$WORK/b3.json") || fail "cached battery differs"
 "$BIN" robustness --genome "$WORK/c.genome" --json --set battery.push_impulse=11 2>"$WORK/cache2.err" >/dev/null || fail "robustness with another push"
 ! grep -q "from the cache" "$WORK/cache2.err" || fail "a stale cache was used"
-echo "PASS: randomised runs identical in-process, on 2 and 3 ranks and after a resume; battery identical on the workers"
+echo "PASS: randomised runs (the ramp and the adaptive curriculum) identical in-process, on 2 and 3 ranks and after a resume; battery identical on the workers"

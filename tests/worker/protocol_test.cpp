@@ -15,7 +15,7 @@ namespace {
 
 TEST(Protocol, GenomeMessageCarriesIndexTaskThenGenes) {
   const std::vector<double> genes{0.0, 0.25, 1.0, 0.123456789012345678};
-  const TaskSpec task{TrialKind::Training, 12, 3};
+  const TaskSpec task{TrialKind::Training, 12, 3, 5};
   const std::vector<double> msg = mpi::genome_message(97, task, genes);
   ASSERT_EQ(msg.size(), genes.size() + mpi::kGenomeHeaderSize);
   EXPECT_EQ(msg[0], 97.0);
@@ -23,8 +23,9 @@ TEST(Protocol, GenomeMessageCarriesIndexTaskThenGenes) {
   EXPECT_EQ(back.kind, TrialKind::Training);
   EXPECT_EQ(back.generation, 12);
   EXPECT_EQ(back.trial, 3);
+  EXPECT_EQ(back.level, 5);
   EXPECT_EQ(std::vector<double>(msg.begin() + mpi::kGenomeHeaderSize, msg.end()), genes);
-  EXPECT_THROW(mpi::task_of_message(std::vector<double>{1.0, 9.0, 0.0, 0.0}), std::runtime_error);
+  EXPECT_THROW(mpi::task_of_message(std::vector<double>{1.0, 9.0, 0.0, 0.0, -1.0}), std::runtime_error);
 }
 
 TEST(Protocol, ResultMessageRoundTrips) {
