@@ -22,7 +22,8 @@
 # GAITEVO_MAX_RESTARTS (requeue at most this many times; default 50).
 #
 # Exit: 0 run finished; the run's code when it failed (2 config error, 3 bad data,
-# 1 other); 75 stopped at a checkpoint and not requeued.
+# 1 other); 75 stopped at a checkpoint and not requeued; 76 run finished with a worker rank
+# hung (its files are complete; not requeued, so the job does not land on the bad node again).
 #
 # What to change for your cluster: partition, account, tasks, time and memory below (or
 # pass them to sbatch, which overrides these lines).
@@ -139,6 +140,7 @@ if [ "$rc" -eq 0 ]; then
 fi
 case "$rc" in
   2 | 3) die "the run failed (exit $rc: $([ "$rc" = 2 ] && echo configuration error || echo bad data)); not requeued" "$rc" ;;
+  76) die "the run finished ($done_after generations: $out), but a worker rank stopped answering and was left behind (the log names its rank and host); not requeued" 76 ;;
 esac
 # 75 is the run's own checkpoint-and-stop (after our USR1, or a signal from elsewhere);
 # after a USR1 any other ending is one too, since the last per-generation checkpoint stays

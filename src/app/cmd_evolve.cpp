@@ -87,22 +87,48 @@ int evolve_mpi(const EvolveOptions& o) {
   // SIGTERM and SIGINT make mpirun kill every rank within a second; SIGUSR1 is the
   // graceful stop it forwards.
   install_stop_handlers(false);
+  int hung = 0;
   try {
     int code = kExitOk;
     {
       EvolveRun run(make_request(o));
       if (!run.nothing_to_do()) {
         MpiEvaluator evaluator(session.comm(), run.config(), &stop_requested);
-        code = run.run(evaluator, &stop_requested);
+        try {
+          code = run.run(evaluator, &stop_requested);
+        } catch (...) {
+          hung = evaluator.hung_ranks();
+          throw;
+        }
+        hung = evaluator.hung_ranks();
       } else {
         run.restore_report();
       }
     }
     stop_workers(session.comm());
+    // A hung rank never reaches MPI_Finalize, which would wait for it: the files are final,
+    // so the job ends here (docs/EVOLVE.md, "Hung workers").
+    // An interrupted run keeps 75 (resumable, requeued); a finished one gets 76 (not requeued
+    // onto the same node).
+    if (hung > 0) {
+      const int end = code == kExitInterrupted ? kExitInterrupted : kExitHungRank;
+      std::cerr << "gaitevo: warning: " << hung << " worker rank(s) stopped answering during the run; the run's "
+                << "files are complete; ending the job without MPI_Finalize, exit " << end << "\n";
+      session.leave(end);
+    }
     return code;
   } catch (...) {
     // Refusals and errors: release the workers so that every rank ends, then report.
     stop_workers(session.comm());
+    if (hung > 0) {
+      try {
+        throw;
+      } catch (const std::exception& e) {
+        std::cerr << "gaitevo: " << e.what() << "\n";
+      } catch (...) {
+      }
+      session.leave(kExitFailure);  // MPI_Finalize would wait for the hung rank
+    }
     throw;
   }
 }

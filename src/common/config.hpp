@@ -578,6 +578,8 @@ struct GaConfig {
 struct RunConfig {
   int checkpoint_keep = 3;          // newest checkpoints kept in OUT/checkpoints
   int report_every = 10;            // generations between refreshes of OUT/report.html (0: off)
+  double task_timeout_s = 0.0;      // s: a worker holding a task longer is hung; its tasks go to
+                                    // other ranks (0: max(30 s, 20 x the median task time so far))
 
   // The keys of [run], in the order of the TOML files.
   static void keys(KeyTable<RunConfig>& t) {
@@ -585,6 +587,9 @@ struct RunConfig {
               &RunConfig::checkpoint_keep);
     t.integer(kSearch, "run.report_every", "generations", 0, 1000000,
               "report.html refresh period (0: only at the end)", &RunConfig::report_every);
+    t.real(kSearch, "run.task_timeout_s", "s", 0, 86400,
+           "a worker holding a task longer is hung (0: max(30 s, 20 x median task time))",
+           &RunConfig::task_timeout_s);
   }
 };
 

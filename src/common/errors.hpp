@@ -11,7 +11,9 @@ enum ExitCode : int {
   kExitFailure = 1,      // anything else
   kExitUsage = 2,        // usage or configuration error
   kExitBadData = 3,      // bad genome, checkpoint or stats file
-  kExitInterrupted = 75  // stopped by a signal after writing a checkpoint; resumable
+  kExitInterrupted = 75, // stopped by a signal after writing a checkpoint; resumable
+  kExitHungRank = 76     // evolve ended (its files final) with a worker rank hung: the job is
+                         // ended without MPI_Finalize, which would wait for that rank; not requeued
 };
 
 // A bad command line or configuration value (exit 2).

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <csignal>
+#include <cstdio>
+#include <iostream>
 #include <list>
 #include <stdexcept>
 #include <string>
@@ -40,6 +42,22 @@ MpiEvaluator::~MpiEvaluator() {
   if (thread_.joinable()) thread_.join();
 }
 
+int MpiEvaluator::claim(int w) {
+  std::lock_guard<std::mutex> lk(mutex_);
+  int i = -1;
+  if (!redo_.empty()) {
+    i = redo_.front();
+    redo_.pop_front();
+  } else if (next_.load() < batch_size_) {
+    i = next_.fetch_add(1);
+    if (i >= batch_size_) return -1;
+  } else {
+    return -1;
+  }
+  owner_[static_cast<std::size_t>(i)] = w;
+  return i;
+}
+
 void MpiEvaluator::local_loop() {
   // Signals are for the main thread: it decides how to stop.
   sigset_t set;
@@ -58,14 +76,26 @@ void MpiEvaluator::local_loop() {
     try {
       for (;;) {
         if (halt_.load()) break;
-        const int i = next_.fetch_add(1);
-        if (i >= batch_size_) break;
-        const auto t0 = std::chrono::steady_clock::now();
+        const int i = claim(0);
+        if (i < 0) {
+          // Nothing left now; a hung rank may still give tasks back until the batch is over.
+          std::unique_lock<std::mutex> lk(mutex_);
+          // (a timeout too: halt_ is set without the mutex, so its notification can come early)
+          wake_.wait_for(lk, std::chrono::milliseconds(10),
+                         [&] { return quit_ || halt_.load() || batch_over_ || !redo_.empty(); });
+          if (quit_ || halt_.load() || batch_over_) break;
+          continue;
+        }
+        const auto t0 = Clock::now();
         const Task& task = (*tasks_)[static_cast<std::size_t>(i)];
         (*results_)[static_cast<std::size_t>(i)] = trial_(cfg_, task.spec, (*genomes_)[static_cast<std::size_t>(task.genome)]);
-        local_trial_ns_.fetch_add(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                      std::chrono::steady_clock::now() - t0).count());
+        local_trial_ns_.fetch_add(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count());
         local_trials_.fetch_add(1);
+        {
+          std::lock_guard<std::mutex> lk(mutex_);
+          owner_[static_cast<std::size_t>(i)] = -2;
+        }
+        local_done_.fetch_add(1);
         ++count;
       }
     } catch (...) {
@@ -79,6 +109,7 @@ void MpiEvaluator::local_loop() {
 
 void MpiEvaluator::abandon_batch(int batch, std::list<PendingSend>& sends) noexcept {
   halt_.store(true);
+  wake_.notify_all();
   while (finished_batch_.load(std::memory_order_acquire) != batch) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   std::lock_guard<std::mutex> lk(mutex_);
   genomes_ = nullptr;
@@ -90,13 +121,71 @@ void MpiEvaluator::abandon_batch(int batch, std::list<PendingSend>& sends) noexc
   kept->splice(kept->end(), sends);
 }
 
+int MpiEvaluator::hung_ranks() const {
+  return static_cast<int>(std::count(hung_.begin(), hung_.end(), 1));
+}
+
+double MpiEvaluator::task_deadline() const {
+  if (cfg_.run.task_timeout_s > 0) return cfg_.run.task_timeout_s;
+  if (task_s_.empty()) return 30.0;
+  std::vector<double> t = task_s_;
+  auto mid = t.begin() + static_cast<std::ptrdiff_t>(t.size() / 2);
+  std::nth_element(t.begin(), mid, t.end());
+  return std::max(30.0, 20.0 * *mid);
+}
+
+void MpiEvaluator::receive_hosts() {
+  for (;;) {
+    int flag = 0;
+    MPI_Status status;
+    MPI_Iprobe(MPI_ANY_SOURCE, static_cast<int>(Tag::Host), comm_, &flag, &status);
+    if (!flag) return;
+    int count = 0;
+    MPI_Get_count(&status, MPI_CHAR, &count);
+    std::string host(static_cast<std::size_t>(std::clamp(count, 0, MPI_MAX_PROCESSOR_NAME)), '\0');
+    MPI_Recv(host.data(), static_cast<int>(host.size()), MPI_CHAR, status.MPI_SOURCE, static_cast<int>(Tag::Host), comm_,
+             MPI_STATUS_IGNORE);
+    hosts_[static_cast<std::size_t>(status.MPI_SOURCE)] = host;
+  }
+}
+
+void MpiEvaluator::declare_hung(int w, double late_s, double deadline_s) {
+  const std::size_t r = static_cast<std::size_t>(w);
+  hung_[r] = 1;
+  int given_back = 0;
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    for (const Held& h : held_[r]) {
+      const long long i = h.id - base_id_;
+      if (i < 0 || i >= batch_size_ || owner_[static_cast<std::size_t>(i)] != w) continue;
+      owner_[static_cast<std::size_t>(i)] = -1;
+      redo_.push_back(static_cast<int>(i));
+      ++given_back;
+    }
+  }
+  held_[r].clear();
+  wake_.notify_all();
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "gaitevo: warning: rank %d (host %s) has held a task for %.0f s (deadline %.0f s, "
+                "run.task_timeout_s): its %d tasks go to the other ranks and nothing more is sent to it\n",
+                w, hosts_[r].empty() ? "unknown" : hosts_[r].c_str(), late_s, deadline_s, given_back);
+  std::cerr << line << std::flush;
+}
+
 std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, const std::vector<Task>& tasks) {
   const int n = static_cast<int>(tasks.size());
-  const int workers = size_ - 1;
   std::vector<TrialResult> results(static_cast<std::size_t>(n));
   std::vector<long> counts(static_cast<std::size_t>(size_), 0);
-  std::vector<int> in_flight(static_cast<std::size_t>(size_), 0);
   std::list<PendingSend> sends;  // buffers must stay put until their send completes
+  const std::size_t ranks = static_cast<std::size_t>(size_);
+  if (hung_.size() != ranks) {
+    hung_.assign(ranks, 0);
+    hosts_.assign(ranks, "");
+    held_.assign(ranks, {});
+    answered_.assign(ranks, Clock::now());
+  }
+  for (auto& h : held_) h.clear();
 
   // 1 - Start the batch: the local thread claims genomes from the same counter.
   int batch = 0;
@@ -108,6 +197,10 @@ std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, co
     batch_size_ = n;
     next_.store(0);
     halt_.store(false);
+    batch_over_ = false;
+    redo_.clear();
+    owner_.assign(static_cast<std::size_t>(n), -1);
+    local_done_.store(0);
     local_error_ = nullptr;
     batch = ++batch_;
   }
@@ -126,31 +219,32 @@ std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, co
 
   bool stopping = false;
   int remote_done = 0;
-  int remote_sent = 0;
+  int live_workers = 0;
+  for (std::size_t w = 1; w < ranks; ++w) live_workers += !hung_[w];
   auto dispatch = [&](int w) {
-    const int i = next_.fetch_add(1);
-    if (i >= n) return false;
+    const int i = claim(w);
+    if (i < 0) return false;
     const Task& task = tasks[static_cast<std::size_t>(i)];
-    sends.push_back({MPI_REQUEST_NULL, mpi::genome_message(i, task.spec, genomes[static_cast<std::size_t>(task.genome)])});
+    const long long id = base_id_ + i;
+    sends.push_back({MPI_REQUEST_NULL, mpi::genome_message(id, task.spec, genomes[static_cast<std::size_t>(task.genome)]), w});
     PendingSend& s = sends.back();
     MPI_Isend(s.buffer.data(), static_cast<int>(s.buffer.size()), MPI_DOUBLE, w,
               static_cast<int>(Tag::Genome), comm_, &s.request);
-    ++in_flight[static_cast<std::size_t>(w)];
-    ++remote_sent;
+    held_[static_cast<std::size_t>(w)].push_back({id, Clock::now()});
     return true;
   };
   // Two in flight keep a worker busy while its next genome travels; near the end of the
   // batch one is enough, so that no worker sits on a queued genome while others idle.
   auto top_up = [&](int w) {
-    while (!stopping && !halt_.load()) {
-      const int remaining = n - next_.load();
-      const int depth = remaining > workers + 1 ? 2 : 1;
-      if (in_flight[static_cast<std::size_t>(w)] >= depth || !dispatch(w)) break;
+    while (!stopping && !halt_.load() && !hung_[static_cast<std::size_t>(w)]) {
+      const int remaining = n - std::min(n, next_.load());
+      const int depth = remaining > live_workers + 1 ? 2 : 1;
+      if (static_cast<int>(held_[static_cast<std::size_t>(w)].size()) >= depth || !dispatch(w)) break;
     }
   };
   for (int w = 1; w < size_; ++w) top_up(w);
 
-  // 2 - Collect results, refill whoever answered, until every genome is back.
+  // 2 - Collect results, refill whoever answered, until every task is back.
   // The master sleeps between polls, up to a twentieth of a trial (0.2 to 5 ms): well inside
   // one trial, so a worker's queued genome is replaced before it runs out, yet rarely
   // enough that the polling costs rank 0's evaluating thread (on the same core) nothing.
@@ -163,38 +257,107 @@ std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, co
   };
   adapt_backoff();
   std::array<double, mpi::kResultMessageSize> msg{};
+  auto held_by_live = [&] {
+    std::size_t k = 0;
+    for (std::size_t w = 1; w < ranks; ++w) k += hung_[w] ? 0 : held_[w].size();
+    return k;
+  };
   for (;;) {
     bool progress = false;
     if (!stopping && stop_ && stop_()) {
       stopping = true;
       halt_.store(true);
+      wake_.notify_all();
     }
+    receive_hosts();
     int flag = 0;
     MPI_Status status;
     MPI_Iprobe(MPI_ANY_SOURCE, static_cast<int>(Tag::Result), comm_, &flag, &status);
     if (flag) {
       const int w = status.MPI_SOURCE;
-      const int i = mpi::receive_result(comm_, status, n, msg);  // size, job, values checked
-      results[static_cast<std::size_t>(i)] = mpi::result_from_message(msg);
-      --in_flight[static_cast<std::size_t>(w)];
-      ++counts[static_cast<std::size_t>(w)];
-      ++remote_done;
+      const std::size_t r = static_cast<std::size_t>(w);
+      const long long id = mpi::receive_result(comm_, status, base_id_ + n, msg);  // size, id, values checked
+      const auto now = Clock::now();
+      auto& held = held_[r];
+      const auto it = std::find_if(held.begin(), held.end(), [&](const Held& h) { return h.id == id; });
+      if (it != held.end()) {
+        const auto start = std::max(it->sent, answered_[r]);
+        task_s_.push_back(std::chrono::duration<double>(now - start).count());
+        held.erase(it);
+      }
+      answered_[r] = now;
+      // A result of an earlier batch, or of a task given to another rank since: discarded.
+      const long long i = id - base_id_;
+      bool mine = false;
+      if (i >= 0 && !hung_[r]) {
+        std::lock_guard<std::mutex> lk(mutex_);
+        mine = owner_[static_cast<std::size_t>(i)] == w;
+        if (mine) owner_[static_cast<std::size_t>(i)] = -2;
+      }
+      if (mine) {
+        results[static_cast<std::size_t>(i)] = mpi::result_from_message(msg);
+        ++counts[r];
+        ++remote_done;
+      }
       progress = true;
       top_up(w);
       adapt_backoff();
     }
     for (auto it = sends.begin(); it != sends.end();) {
+      if (hung_[static_cast<std::size_t>(it->rank)]) {
+        ++it;  // may never complete; kept (below)
+        continue;
+      }
       int done = 0;
       MPI_Test(&it->request, &done, MPI_STATUS_IGNORE);
       it = done ? sends.erase(it) : std::next(it);
     }
-    // The local thread stops only when every genome is claimed or claiming was halted.
+    // A worker whose oldest task is past the deadline is hung (checked from 30 s on, the
+    // smallest deadline, so the median is rarely computed).
+    const auto now = Clock::now();
+    for (std::size_t w = 1; w < ranks; ++w) {
+      if (hung_[w] || held_[w].empty()) continue;
+      const double late = std::chrono::duration<double>(now - std::max(held_[w].front().sent, answered_[w])).count();
+      if (late < std::min(30.0, cfg_.run.task_timeout_s > 0 ? cfg_.run.task_timeout_s : 30.0)) continue;
+      const double deadline = task_deadline();
+      if (late < deadline) continue;
+      declare_hung(static_cast<int>(w), late, deadline);
+      --live_workers;
+      for (int v = 1; v < size_; ++v) top_up(v);  // the others take its tasks
+      progress = true;
+    }
     const bool local_done = finished_batch_.load(std::memory_order_acquire) == batch;
-    if (local_done && remote_done == remote_sent) break;
+    if (remote_done + local_done_.load() == n) {
+      {
+        std::lock_guard<std::mutex> lk(mutex_);
+        batch_over_ = true;
+      }
+      wake_.notify_all();
+      while (finished_batch_.load(std::memory_order_acquire) != batch) std::this_thread::sleep_for(std::chrono::microseconds(50));
+      break;
+    }
+    // Stopped (or the local thread failed): once nothing is in flight on a live rank.
+    if ((stopping || halt_.load()) && local_done && held_by_live() == 0) break;
     if (progress) backoff.reset(); else backoff.wait();
   }
-  for (auto& s : sends) MPI_Wait(&s.request, MPI_STATUS_IGNORE);
+  // Sends to hung ranks may never complete: their buffers are kept until the process ends.
+  std::list<PendingSend> to_hung;
+  for (auto it = sends.begin(); it != sends.end();) {
+    if (hung_[static_cast<std::size_t>(it->rank)]) {
+      auto next = std::next(it);
+      to_hung.splice(to_hung.end(), sends, it);
+      it = next;
+    } else {
+      MPI_Wait(&it->request, MPI_STATUS_IGNORE);
+      it = sends.erase(it);
+    }
+  }
+  if (!to_hung.empty()) {
+    static auto* const kept = new std::list<PendingSend>;
+    kept->splice(kept->end(), to_hung);
+  }
   guard.completed = true;
+  base_id_ += n;
 
   {
     std::lock_guard<std::mutex> lk(mutex_);

@@ -6,9 +6,11 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <deque>
 #include <exception>
 #include <list>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -34,16 +36,37 @@ class MpiEvaluator : public Evaluator {
   // next task goes to whoever is free first. Results are stored by task index.
   // On a stop request: dispatches nothing more, waits for the trials in flight, throws
   // EvaluationInterrupted.
+  // A worker that holds a task past the deadline (run.task_timeout_s; 0: max(30 s, 20 x the
+  // median task time so far)) is hung: its tasks go to the other ranks (rank 0's thread
+  // included, so a run with no worker left goes on alone), nothing more is sent to it, and
+  // one line on stderr names it. Results are the same bits whoever ran the task.
   std::vector<TrialResult> run(const std::vector<Genes>& genomes, const std::vector<Task>& tasks) override;
   int ranks() const override { return size_; }
+  // Worker ranks found hung so far (they never finish: the job must end without MPI_Finalize).
+  int hung_ranks() const;
 
  private:
   // A genome message in flight: its buffer must stay put until the send completes.
   struct PendingSend {
     MPI_Request request;
     std::vector<double> buffer;
+    int rank;
   };
+  // A task a worker holds: its id and when it was sent.
+  struct Held {
+    long long id;
+    std::chrono::steady_clock::time_point sent;
+  };
+  using Clock = std::chrono::steady_clock;
   void local_loop();
+  // The next task for the claimer (rank w, or 0 for the local thread): a task given back by a
+  // hung rank first, else the next new one; -1 when none is left now. Takes mutex_.
+  int claim(int w);
+  // The deadline of a task, in seconds.
+  double task_deadline() const;
+  // Rank w holds its oldest task past the deadline: gives its tasks back, sends it nothing more.
+  void declare_hung(int w, double late_s, double deadline_s);
+  void receive_hosts();
   // run() left by an exception: halts the local thread and waits until it is out of the
   // batch (it writes into run()'s results), and keeps the buffers of unfinished sends alive
   // until the process ends (MPI may still read them).
@@ -63,6 +86,10 @@ class MpiEvaluator : public Evaluator {
   std::atomic<int> finished_batch_{0};  // last batch the local thread is done with
   std::atomic<int> next_{0};            // next unclaimed genome index
   std::atomic<bool> halt_{false};       // claim nothing more
+  bool batch_over_ = false;             // every task of the batch has its result (mutex_)
+  std::deque<int> redo_;                // tasks given back by a hung rank (mutex_)
+  std::vector<int> owner_;              // who runs task i: a rank, -1 nobody (yet), -2 done (mutex_)
+  std::atomic<int> local_done_{0};      // tasks the local thread finished in this batch
   int batch_size_ = 0;
   const std::vector<Genes>* genomes_ = nullptr;
   const std::vector<Task>* tasks_ = nullptr;
@@ -72,6 +99,14 @@ class MpiEvaluator : public Evaluator {
   std::atomic<long> local_trials_{0};
   std::exception_ptr local_error_;
   std::thread thread_;
+
+  // Rank 0's thread only (MPI).
+  long long base_id_ = 0;                    // id of the batch's task 0 (ids are unique per run)
+  std::vector<char> hung_;                   // per rank: found hung, sent nothing more
+  std::vector<std::string> hosts_;           // per rank: its host name, once it said it
+  std::vector<std::deque<Held>> held_;       // per rank: the tasks it holds, oldest first
+  std::vector<Clock::time_point> answered_;  // per rank: when its last result came
+  std::vector<double> task_s_;               // wall time of every remote task so far
 };
 
 // Sends Tag::Stop to every worker rank of comm; each leaves its loop and exits 0.

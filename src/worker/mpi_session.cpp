@@ -1,6 +1,7 @@
 #include "mpi_session.hpp"
 
 #include <cstdlib>
+#include <iostream>
 #include <ctime>
 #include <stdexcept>
 #include <string>
@@ -37,6 +38,12 @@ Session::~Session() {
 void Session::abort(int code) const {
   MPI_Abort(MPI_COMM_WORLD, code);
   std::abort();  // MPI_Abort does not return; keeps [[noreturn]] honest
+}
+
+void Session::leave(int code) const {
+  std::cout << std::flush;
+  std::cerr << std::flush;
+  std::_Exit(code);
 }
 
 void Backoff::wait() {

@@ -23,6 +23,10 @@ class Session {
   MPI_Comm comm() const { return MPI_COMM_WORLD; }
   // Ends the job at once (MPI_Abort): for failures that would otherwise leave ranks waiting.
   [[noreturn]] void abort(int code) const;
+  // Ends this process with `code` without MPI_Finalize, which would wait for a rank that
+  // hangs: mpirun then ends the job with this exit code (MPI_Abort would make OpenMPI 4.1's
+  // mpirun crash in PMIx_server_finalize while a rank is stopped).
+  [[noreturn]] void leave(int code) const;
 
  private:
   int rank_ = 0;

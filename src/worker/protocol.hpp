@@ -9,6 +9,12 @@
 //   master -> worker  Tag::Stop    (empty)   the worker leaves its loop and exits 0
 //   worker -> master  Tag::Usage   double[2] after Stop, `bench --scheduler` only: the
 //                                            worker's CPU seconds and seconds spent waiting
+//   worker -> master  Tag::Host    char[]    after Config: the worker's host name, for the
+//                                            master's message about a rank that hangs
+//
+// The job index is the task's id: unique over the whole run (each batch's first id follows
+// the last batch's), so a result that arrives after its task was given to another rank, or
+// after its batch ended, is recognised and discarded.
 //
 // A worker may receive Stop at any time, also before any Config. Messages from one sender
 // arrive in the order sent, so a Stop is handled after every genome sent before it.
@@ -23,7 +29,7 @@
 
 namespace gaitevo::mpi {
 
-enum class Tag : int { Config = 1, Genome = 2, Result = 3, Stop = 4, Usage = 5 };
+enum class Tag : int { Config = 1, Genome = 2, Result = 3, Stop = 4, Usage = 5, Host = 6 };
 
 inline constexpr int kMasterRank = 0;
 inline constexpr int kResultMessageSize = 1 + kPackedResultSize;  // doubles
@@ -31,7 +37,7 @@ inline constexpr int kResultMessageSize = 1 + kPackedResultSize;  // doubles
 inline constexpr int kGenomeHeaderSize = 5;  // doubles before the genes
 
 // Job indices and task fields travel as doubles; they are exact far beyond any population.
-inline std::vector<double> genome_message(int job, const TaskSpec& task, std::span<const double> genes) {
+inline std::vector<double> genome_message(long long job, const TaskSpec& task, std::span<const double> genes) {
   std::vector<double> msg;
   msg.reserve(genes.size() + kGenomeHeaderSize);
   msg.push_back(static_cast<double>(job));
@@ -51,7 +57,7 @@ inline TaskSpec task_of_message(std::span<const double> msg) {
   return {static_cast<TrialKind>(kind), static_cast<int>(msg[2]), static_cast<int>(msg[3]), static_cast<int>(msg[4])};
 }
 
-inline std::array<double, kResultMessageSize> result_message(int job, const TrialResult& r) {
+inline std::array<double, kResultMessageSize> result_message(double job, const TrialResult& r) {
   std::array<double, kResultMessageSize> msg{};
   msg[0] = static_cast<double>(job);
   const auto packed = pack(r);

@@ -13,14 +13,15 @@
 namespace gaitevo::mpi {
 
 // Why a result message cannot be accepted, "" when it can: `count` doubles where
-// kResultMessageSize are due; a job index that is not a whole number in [0, jobs); a packed
-// result with a packed_result_problem (finite values required unless the trial diverged).
-std::string result_message_problem(std::span<const double> msg, int count, int jobs);
+// kResultMessageSize are due; a task id that is not a whole number in [0, ids) (every id sent
+// so far); a packed result with a packed_result_problem (finite values required unless the
+// trial diverged).
+std::string result_message_problem(std::span<const double> msg, int count, long long ids);
 
 // Receives the result message that `probed` (an MPI_Iprobe status) announced into msg and
-// returns its job index. Throws std::runtime_error naming the sending rank when the message
-// is refused (a wrong size is refused before receiving).
-int receive_result(MPI_Comm comm, const MPI_Status& probed, int jobs,
-                   std::array<double, kResultMessageSize>& msg);
+// returns its task id. Throws std::runtime_error naming the sending rank when the message is
+// refused (a wrong size is refused before receiving).
+long long receive_result(MPI_Comm comm, const MPI_Status& probed, long long ids,
+                         std::array<double, kResultMessageSize>& msg);
 
 }  // namespace gaitevo::mpi

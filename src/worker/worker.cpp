@@ -45,6 +45,10 @@ int run_worker(MPI_Comm comm, const TrialFunction& trial, double* wait_s) {
         MPI_Recv(text.data(), count, MPI_CHAR, mpi::kMasterRank, status.MPI_TAG, comm,
                  MPI_STATUS_IGNORE);
         cfg = parse_config(text, "configuration sent by the master");
+        char host[MPI_MAX_PROCESSOR_NAME] = {};
+        int length = 0;
+        MPI_Get_processor_name(host, &length);
+        MPI_Send(host, length, MPI_CHAR, mpi::kMasterRank, static_cast<int>(Tag::Host), comm);
         break;
       }
       case Tag::Genome: {
@@ -55,7 +59,7 @@ int run_worker(MPI_Comm comm, const TrialFunction& trial, double* wait_s) {
                  MPI_STATUS_IGNORE);
         if (!cfg) throw std::runtime_error("worker: genome received before any configuration");
         const TaskSpec task = mpi::task_of_message(genome);
-        const int job = static_cast<int>(genome[0]);
+        const double job = genome[0];  // the task id, echoed
         const TrialResult r = run(*cfg, task, std::span<const double>(genome).subspan(mpi::kGenomeHeaderSize));
         auto msg = mpi::result_message(job, r);
         MPI_Send(msg.data(), mpi::kResultMessageSize, MPI_DOUBLE, mpi::kMasterRank,

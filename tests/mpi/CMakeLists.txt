@@ -8,7 +8,8 @@ set(GAITEVO_MPI_TESTS
   refusals
   worker_death
   bench_scheduler
-  randomised)
+  randomised
+  hung_worker)
 foreach(t IN LISTS GAITEVO_MPI_TESTS)
   add_test(NAME mpi.${t}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.sh $<TARGET_FILE:gaitevo>)

@@ -47,7 +47,7 @@ TEST(Protocol, MalformedResultMessagesAreRefusedWithTheReason) {
   const std::span<const double> msg(good);
   EXPECT_EQ(mpi::result_message_problem(msg, mpi::kResultMessageSize, 10), "");
   EXPECT_NE(mpi::result_message_problem(msg, mpi::kResultMessageSize - 1, 10).find("doubles where"), std::string::npos);
-  EXPECT_NE(mpi::result_message_problem(msg, mpi::kResultMessageSize, 3).find("job index 3"), std::string::npos);
+  EXPECT_NE(mpi::result_message_problem(msg, mpi::kResultMessageSize, 3).find("task id 3"), std::string::npos);
   auto with = [&](std::string_view field, double v) {
     auto m = good;
     for (const ResultField& f : kResultFields)
