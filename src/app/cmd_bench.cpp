@@ -4,6 +4,7 @@
 #include <chrono>
 #include <iostream>
 
+#include "scheduler_bench.hpp"
 #include "cli_common.hpp"
 #include "controller.hpp"
 #include "errors.hpp"
@@ -25,6 +26,9 @@ struct BenchOptions {
   int rounds = 5;
   bool scheduler = false;
   int generations = 3;
+  double synthetic_ms = -1.0;
+  double synthetic_spread = 1.0;
+  bool no_local = false;
 };
 
 int trial_bench(const BenchOptions& o) {
@@ -106,8 +110,20 @@ void register_bench(CLI::App& app, int& exit_code) {
   cmd->add_option("--rounds", o->rounds, "timed rounds; the medians are reported")->check(CLI::Range(1, 1000));
   cmd->add_flag("--scheduler", o->scheduler, "benchmark the MPI master/worker loop (run under mpirun)");
   cmd->add_option("--generations", o->generations, "generations for --scheduler")->check(CLI::Range(1, 100000));
+  cmd->add_option("--synthetic-ms", o->synthetic_ms,
+                  "--scheduler: ranks sleep instead of simulating, a task's median time in ms (0: the master's ceiling)")
+      ->check(CLI::Range(0.0, 60000.0));
+  cmd->add_option("--synthetic-spread", o->synthetic_spread,
+                  "--synthetic-ms: sigma of the log task time in a random population (docs/SCALING.md)")
+      ->check(CLI::Range(0.0, 3.0));
+  cmd->add_flag("--no-local", o->no_local, "--scheduler: rank 0 only dispatches, its own thread runs no task");
   cmd->callback([o, &exit_code] {
-    exit_code = o->scheduler ? run_scheduler_bench(build_config(o->config), o->generations) : trial_bench(*o);
+    SchedulerBenchOptions so;
+    so.generations = o->generations;
+    so.synthetic_ms = o->synthetic_ms;
+    so.synthetic_spread = o->synthetic_spread;
+    so.local = !o->no_local;
+    exit_code = o->scheduler ? run_scheduler_bench(build_config(o->config), so) : trial_bench(*o);
   });
 }
 

@@ -155,8 +155,8 @@ void register_evolve(CLI::App& app, int& exit_code) {
   });
 }
 
-int run_scheduler_bench(const Config& cfg, int generations) {
-  return scheduler_bench(cfg, generations);
+int run_scheduler_bench(const Config& cfg, const SchedulerBenchOptions& options) {
+  return scheduler_bench(cfg, options);
 }
 
 }  // namespace gaitevo::cli

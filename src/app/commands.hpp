@@ -24,8 +24,8 @@ void register_robustness(CLI::App& app, int& exit_code);  // cmd_robustness.cpp
 // `gaitevo bench --scheduler`: the master/worker loop over the configured population with
 // full-length trials; prints one line of JSON. Defined with the master (cmd_evolve.cpp).
 }  // namespace gaitevo::cli
-namespace gaitevo { struct Config; }
+namespace gaitevo { struct Config; struct SchedulerBenchOptions; }
 namespace gaitevo::cli {
-int run_scheduler_bench(const gaitevo::Config& cfg, int generations);
+int run_scheduler_bench(const gaitevo::Config& cfg, const gaitevo::SchedulerBenchOptions& options);
 
 }  // namespace gaitevo::cli

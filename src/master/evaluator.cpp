@@ -4,9 +4,12 @@
 
 namespace gaitevo {
 
-std::vector<TrialResult> Evaluator::evaluate(const std::vector<Genes>& genomes) {
+std::vector<TrialResult> Evaluator::evaluate(const std::vector<Genes>& genomes, const std::vector<double>& expected_s) {
   std::vector<Task> tasks(genomes.size());
-  for (std::size_t i = 0; i < tasks.size(); ++i) tasks[i].genome = int(i);
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    tasks[i].genome = int(i);
+    if (i < expected_s.size()) tasks[i].expected_s = expected_s[i];
+  }
   return run(genomes, tasks);
 }
 

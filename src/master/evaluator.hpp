@@ -23,6 +23,8 @@ struct EvaluationInterrupted : std::runtime_error {
 struct Task {
   int genome = 0;
   TaskSpec spec;
+  double expected_s = 0.0;  // a guess of its cost (the parent's trial time): an evaluator may
+                            // start the longest first; results never depend on it
 };
 
 class Evaluator {
@@ -31,7 +33,8 @@ class Evaluator {
   // results[i] is the trial of tasks[i] (run_task of its genome), whatever order they ran in.
   virtual std::vector<TrialResult> run(const std::vector<Genes>& genomes, const std::vector<Task>& tasks) = 0;
   // The plain evaluation of every genome: results[i] belongs to genomes[i].
-  std::vector<TrialResult> evaluate(const std::vector<Genes>& genomes);
+  // `expected_s`, when not empty: each genome's guessed cost (Task::expected_s).
+  std::vector<TrialResult> evaluate(const std::vector<Genes>& genomes, const std::vector<double>& expected_s = {});
   // Ranks (processes) that evaluate.
   virtual int ranks() const { return 1; }
 

@@ -187,6 +187,7 @@ Offspring breed(const GaConfig& ga, const std::vector<Genes>& parents,
   for (int k = 0; k < elites; ++k) {
     out.genomes.push_back(parents[order[k]]);
     out.elite_parent.push_back(order[k]);
+    out.parent.push_back(order[k]);
   }
   // 2 - Scaling of the parents' fitness for selection.
   const bool tournament = ga.selection == "tournament";
@@ -209,6 +210,7 @@ Offspring breed(const GaConfig& ga, const std::vector<Genes>& parents,
     // 5 - Mutation.
     mutate(genes, ga.mutation_rate, ga.mutation_sigma, bounds, engine);
     out.genomes.push_back(std::move(genes));
+    out.parent.push_back(a);
   }
   return out;
 }
@@ -274,10 +276,12 @@ bool survived(const TrialResult& r) { return !r.fell && !r.diverged; }
 }  // namespace
 
 GeneticAlgorithm::Judged GeneticAlgorithm::train(Evaluator& evaluator, const std::vector<Genes>& pop, int gen,
-                                                 int level) const {
+                                                 int level, const std::vector<double>& expected_s) const {
   std::vector<Task> tasks;
-  for (int g = 0; g < static_cast<int>(pop.size()); ++g)
-    for (int t = 0; t < rz_.trials; ++t) tasks.push_back({g, {TrialKind::Training, gen, t, level}});
+  for (int g = 0; g < static_cast<int>(pop.size()); ++g) {
+    const double guess = std::size_t(g) < expected_s.size() ? expected_s[std::size_t(g)] : 0.0;
+    for (int t = 0; t < rz_.trials; ++t) tasks.push_back({g, {TrialKind::Training, gen, t, level}, guess});
+  }
   return aggregate(evaluator.run(pop, tasks), pop.size(), rz_.trials);
 }
 
@@ -330,6 +334,7 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
   set_engine_state(engine, state_.engine);
   std::vector<Genes> pop;
   std::vector<TrialResult> results;
+  std::vector<double> expected_s;  // each genome's parent's trial time: a guess of its own
   int first_new = 0;
   if (state_.generation == 0) {
     pop = initial_population(ga_.population, gene_count_, engine);
@@ -338,6 +343,7 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
     for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = state_.results[i].fitness;
     Offspring off = breed(ga_, state_.population, fitness, engine);
     pop = std::move(off.genomes);
+    for (int p : off.parent) expected_s.push_back(state_.results[std::size_t(p)].time_s);
     first_new = static_cast<int>(off.elite_parent.size());
     // Elites keep their results: trials are deterministic.
     for (int p : off.elite_parent) results.push_back(state_.results[p]);
@@ -349,13 +355,14 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
   std::vector<double> survival;
   if (randomised_generation(rz_, gen)) {
     level = level_of(gen);
-    Judged trained = train(evaluator, pop, gen, rz_.schedule == "adaptive" ? level : -1);
+    Judged trained = train(evaluator, pop, gen, rz_.schedule == "adaptive" ? level : -1, expected_s);
     results = std::move(trained.results);
     survival = std::move(trained.survival);
     evaluations = static_cast<int>(pop.size()) * rz_.trials;
   } else {
     const std::vector<Genes> todo(pop.begin() + first_new, pop.end());
-    std::vector<TrialResult> fresh = evaluator.evaluate(todo);
+    const std::vector<double> todo_s(expected_s.begin() + std::min<std::ptrdiff_t>(first_new, std::ssize(expected_s)), expected_s.end());
+    std::vector<TrialResult> fresh = evaluator.evaluate(todo, todo_s);
     if (fresh.size() != todo.size()) throw std::logic_error("evaluator returned a wrong result count");
     results.insert(results.end(), fresh.begin(), fresh.end());
     evaluations = static_cast<int>(todo.size());

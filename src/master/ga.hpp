@@ -68,6 +68,7 @@ double bound_gene(double x, Bounds bounds);
 struct Offspring {
   std::vector<Genes> genomes;
   std::vector<int> elite_parent;  // parent index of each elite; size elites
+  std::vector<int> parent;        // of every genome: its (first) parent's index
 };
 Offspring breed(const GaConfig& ga, const std::vector<Genes>& parents,
                 std::span<const double> fitness, Engine& engine);
@@ -150,7 +151,8 @@ class GeneticAlgorithm {
     std::vector<double> survival;
   };
   // Every genome's training trials of generation `gen` at `level`, aggregated per genome.
-  Judged train(Evaluator& evaluator, const std::vector<Genes>& pop, int gen, int level) const;
+  Judged train(Evaluator& evaluator, const std::vector<Genes>& pop, int gen, int level,
+               const std::vector<double>& expected_s) const;
   // The validation-set result of each candidate genome.
   Judged judge(Evaluator& evaluator, const std::vector<Genes>& pop, const std::vector<int>& candidates) const;
   Judged aggregate(const std::vector<TrialResult>& trials, std::size_t count, int k) const;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <iostream>
 #include <list>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -21,15 +22,16 @@ namespace gaitevo {
 using mpi::Tag;
 
 MpiEvaluator::MpiEvaluator(MPI_Comm comm, const Config& cfg, StopPredicate stop,
-                           TrialFunction local_trial)
-    : comm_(comm), cfg_(cfg), stop_(std::move(stop)), trial_(std::move(local_trial)) {
+                           TrialFunction local_trial, bool local)
+    : comm_(comm), local_(local), cfg_(cfg), stop_(std::move(stop)), trial_(std::move(local_trial)) {
   if (!trial_) trial_ = TrialFunction(&run_task);
   MPI_Comm_size(comm_, &size_);
   std::string text = to_toml(cfg_);
   for (int w = 1; w < size_; ++w) {
     MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, w, static_cast<int>(Tag::Config), comm_);
   }
-  thread_ = std::thread([this] { local_loop(); });
+  if (size_ < 2) local_ = true;  // nobody else to run the tasks
+  if (local_) thread_ = std::thread([this] { local_loop(); });
 }
 
 MpiEvaluator::~MpiEvaluator() {
@@ -49,8 +51,9 @@ int MpiEvaluator::claim(int w) {
     i = redo_.front();
     redo_.pop_front();
   } else if (next_.load() < batch_size_) {
-    i = next_.fetch_add(1);
-    if (i >= batch_size_) return -1;
+    const int k = next_.fetch_add(1);
+    if (k >= batch_size_) return -1;
+    i = order_[static_cast<std::size_t>(k)];
   } else {
     return -1;
   }
@@ -200,10 +203,16 @@ std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, co
     batch_over_ = false;
     redo_.clear();
     owner_.assign(static_cast<std::size_t>(n), -1);
+    order_.resize(static_cast<std::size_t>(n));
+    std::iota(order_.begin(), order_.end(), 0);
+    std::stable_sort(order_.begin(), order_.end(), [&](int a, int b) {
+      return tasks[static_cast<std::size_t>(a)].expected_s > tasks[static_cast<std::size_t>(b)].expected_s;
+    });
     local_done_.store(0);
     local_error_ = nullptr;
     batch = ++batch_;
   }
+  if (!local_) finished_batch_.store(batch, std::memory_order_release);  // no local thread
   wake_.notify_all();
   // Until the batch completes normally, leaving run() (a malformed result message, an MPI
   // error) first takes the local thread out of the batch (found by ASan, docs/RELIABILITY.md).
@@ -323,6 +332,7 @@ std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, co
       if (late < deadline) continue;
       declare_hung(static_cast<int>(w), late, deadline);
       --live_workers;
+      if (live_workers == 0 && !local_) throw std::runtime_error("every worker rank hung and rank 0 runs no tasks (--no-local)");
       for (int v = 1; v < size_; ++v) top_up(v);  // the others take its tasks
       progress = true;
     }

@@ -25,15 +25,18 @@ class MpiEvaluator : public Evaluator {
  public:
   // Sends the configuration to every worker and starts the local evaluating thread.
   // `local_trial` replaces evaluate_genes in rank 0's thread (tests).
+  // `local` false: rank 0 only dispatches (`bench --scheduler --no-local`, the master's ceiling).
   MpiEvaluator(MPI_Comm comm, const Config& cfg, StopPredicate stop = {},
-               TrialFunction local_trial = {});
+               TrialFunction local_trial = {}, bool local = true);
   // Joins the local thread. Does not stop the workers (stop_workers does).
   ~MpiEvaluator() override;
   MpiEvaluator(const MpiEvaluator&) = delete;
   MpiEvaluator& operator=(const MpiEvaluator&) = delete;
 
   // Each worker is kept fed one task ahead (two in flight) while enough tasks remain; the
-  // next task goes to whoever is free first. Results are stored by task index.
+  // next task goes to whoever is free first, the longest expected (Task::expected_s) first,
+  // so that the generation's barrier does not wait for a long trial started last. Results are
+  // stored by task index: the order changes no bit.
   // On a stop request: dispatches nothing more, waits for the trials in flight, throws
   // EvaluationInterrupted.
   // A worker that holds a task past the deadline (run.task_timeout_s; 0: max(30 s, 20 x the
@@ -44,6 +47,9 @@ class MpiEvaluator : public Evaluator {
   int ranks() const override { return size_; }
   // Worker ranks found hung so far (they never finish: the job must end without MPI_Finalize).
   int hung_ranks() const;
+  // Wall seconds rank 0's own thread has spent in trials, and how many it ran.
+  double local_busy_s() const { return 1e-9 * double(local_trial_ns_.load()); }
+  long local_trials() const { return local_trials_.load(); }
 
  private:
   // A genome message in flight: its buffer must stay put until the send completes.
@@ -74,6 +80,7 @@ class MpiEvaluator : public Evaluator {
 
   MPI_Comm comm_;
   int size_ = 1;
+  bool local_ = true;
   Config cfg_;
   StopPredicate stop_;
   TrialFunction trial_;
@@ -89,6 +96,7 @@ class MpiEvaluator : public Evaluator {
   bool batch_over_ = false;             // every task of the batch has its result (mutex_)
   std::deque<int> redo_;                // tasks given back by a hung rank (mutex_)
   std::vector<int> owner_;              // who runs task i: a rank, -1 nobody (yet), -2 done (mutex_)
+  std::vector<int> order_;              // dispatch order: longest expected first (Task::expected_s)
   std::atomic<int> local_done_{0};      // tasks the local thread finished in this batch
   int batch_size_ = 0;
   const std::vector<Genes>* genomes_ = nullptr;

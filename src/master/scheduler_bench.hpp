@@ -5,11 +5,28 @@
 // fall). Rank 0 prints one line of JSON: ranks, evaluations, evals_per_s, per-rank counts,
 // the mean cost of a checkpoint write and the master's resident memory at the end.
 #include "config.hpp"
+#include "worker.hpp"
 
 namespace gaitevo {
 
+struct SchedulerBenchOptions {
+  int generations = 3;
+  // A synthetic trial (--synthetic-ms): ranks sleep instead of simulating, to measure the
+  // scheduler at more ranks than cores. < 0: real trials.
+  double synthetic_ms = -1.0;
+  double synthetic_spread = 1.0;  // sigma of the log task time in a random population
+  bool local = true;              // false: rank 0's own thread runs no task (--no-local)
+};
+
+// The synthetic trial: a genome's task takes ms x exp(spread x z) milliseconds (asleep),
+// z = (mean of its first 8 genes - 1/2) / sqrt(1/96), about N(0, 1) in a random population,
+// the factor kept within [1/20, 20]; its fitness is that factor, so selection breeds longer
+// tasks, as a real run breeds genomes that fall later, and a child's time follows from its
+// parents' genes. Deterministic: a function of the genes.
+TrialFunction synthetic_trial(double ms, double spread);
+
 // Decides the role itself (MPI when started by mpirun, in-process otherwise); every rank
 // calls it. Returns the exit code.
-int scheduler_bench(const Config& cfg, int generations);
+int scheduler_bench(const Config& cfg, const SchedulerBenchOptions& options);
 
 }  // namespace gaitevo

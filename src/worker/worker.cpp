@@ -1,6 +1,9 @@
 #include "worker.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <thread>
 #include <csignal>
 #include <optional>
 #include <stdexcept>
@@ -17,13 +20,28 @@ void ignore_forwarded_signals() {
   std::signal(SIGUSR2, SIG_IGN);
 }
 
-int run_worker(MPI_Comm comm, const TrialFunction& trial, double* wait_s) {
+long worker_poll_max_us() {
+  // Ranks on this node (OpenMPI's, else Slurm's count) over its cores: a rank that waits
+  // sleeps up to 1 ms between polls, longer when ranks outnumber cores (up to 20 ms), so that
+  // 256 waiting ranks on 2 cores leave the master the CPU (its next task is queued anyway).
+  long local = 1;
+  for (const char* var : {"OMPI_COMM_WORLD_LOCAL_SIZE", "SLURM_NTASKS_PER_NODE"}) {
+    if (const char* v = std::getenv(var)) {
+      local = std::max(1L, std::atol(v));
+      break;
+    }
+  }
+  const long cores = std::max(1L, static_cast<long>(std::thread::hardware_concurrency()));
+  return std::clamp(1000L * ((local + cores - 1) / cores), 1000L, 20000L);
+}
+
+int run_worker(MPI_Comm comm, const TrialFunction& trial, double* wait_s, double* busy_s) {
   using mpi::Tag;
   ignore_forwarded_signals();
   const TrialFunction run = trial ? trial : TrialFunction(&run_task);
   std::optional<Config> cfg;
   std::vector<double> genome;
-  mpi::Backoff backoff;
+  mpi::Backoff backoff(worker_poll_max_us());
   for (;;) {
     // 1 - Wait for the master's next message without spinning.
     MPI_Status status;
@@ -60,7 +78,9 @@ int run_worker(MPI_Comm comm, const TrialFunction& trial, double* wait_s) {
         if (!cfg) throw std::runtime_error("worker: genome received before any configuration");
         const TaskSpec task = mpi::task_of_message(genome);
         const double job = genome[0];  // the task id, echoed
+        const auto t1 = std::chrono::steady_clock::now();
         const TrialResult r = run(*cfg, task, std::span<const double>(genome).subspan(mpi::kGenomeHeaderSize));
+        if (busy_s) *busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
         auto msg = mpi::result_message(job, r);
         MPI_Send(msg.data(), mpi::kResultMessageSize, MPI_DOUBLE, mpi::kMasterRank,
                  static_cast<int>(Tag::Result), comm);

@@ -19,8 +19,13 @@ using TrialFunction = TaskFunction;
 // Runs until the master sends Tag::Stop, then returns 0. SIGUSR1 and SIGUSR2 (which
 // OpenMPI's mpirun forwards to every rank) are ignored here: the master decides when the
 // run stops and tells the worker. Throws std::runtime_error on a protocol violation.
-// `wait_s`, when given, receives the wall seconds spent waiting for the master's messages.
-int run_worker(MPI_Comm comm, const TrialFunction& trial = {}, double* wait_s = nullptr);
+// `wait_s`, when given, receives the wall seconds spent waiting for the master's messages;
+// `busy_s` the wall seconds spent in trials.
+int run_worker(MPI_Comm comm, const TrialFunction& trial = {}, double* wait_s = nullptr, double* busy_s = nullptr);
+
+// The longest sleep, in us, of a waiting worker between polls: 1 ms, times the ranks per core
+// of this node when they outnumber its cores, at most 20 ms.
+long worker_poll_max_us();
 
 // Makes this process ignore the signals mpirun forwards (SIGUSR1, SIGUSR2).
 void ignore_forwarded_signals();
