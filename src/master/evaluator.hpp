@@ -39,16 +39,20 @@ class Evaluator {
   virtual int ranks() const { return 1; }
 
   // What the evaluator did since the previous call (for timing.csv): trials per rank (rank 0
-  // first) and the simulated seconds of all of them.
+  // first), the wall seconds each rank spent in them (a worker's as the master saw it: from
+  // the task's send, or the rank's previous result when later, to its result), and the
+  // simulated seconds of all of them.
   struct Usage {
     std::vector<long> per_rank;
+    std::vector<double> busy_s;
     double simulated_s = 0.0;
   };
   Usage take_usage();
 
  protected:
   // Adds one run()'s trials per rank and their results to the usage.
-  void account(const std::vector<long>& per_rank, const std::vector<TrialResult>& results);
+  void account(const std::vector<long>& per_rank, const std::vector<double>& busy_s,
+               const std::vector<TrialResult>& results);
 
  private:
   Usage usage_;

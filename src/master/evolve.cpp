@@ -238,7 +238,7 @@ void EvolveRun::write_generation(const GaState& st, double wall_s, const Evaluat
   ck.state = st;
   save_checkpoint((d / "checkpoints").string(), ck, cfg_.run.checkpoint_keep);
   const double ck_s = seconds_since(t0);
-  timing_ += timing_csv_row(s.generation, wall_s, s.evaluations, ck_s, usage.per_rank, usage.simulated_s);
+  timing_ += timing_csv_row(s.generation, wall_s, s.evaluations, ck_s, usage.per_rank, usage.simulated_s, usage.busy_s);
   write_file_atomic((d / "timing.csv").string(), timing_);
 }
 

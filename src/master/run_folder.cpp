@@ -121,11 +121,13 @@ std::string stats_csv(const std::vector<GenerationStats>& history) {
 }
 
 std::string timing_csv_header() {
-  return "generation,wall_s,evaluations,evals_per_s,checkpoint_s,ranks,per_rank_evaluations,simulated_s\n";
+  return "generation,wall_s,evaluations,evals_per_s,checkpoint_s,ranks,per_rank_evaluations,simulated_s,"
+         "per_rank_busy_s\n";
 }
 
 std::string timing_csv_row(int generation, double wall_s, int evaluations, double checkpoint_s,
-                           const std::vector<long>& per_rank, double simulated_s) {
+                           const std::vector<long>& per_rank, double simulated_s,
+                           const std::vector<double>& busy_s) {
   char buf[160];
   const double rate = wall_s > 0 ? evaluations / wall_s : 0.0;
   std::snprintf(buf, sizeof buf, "%d,%.6f,%d,%.3f,%.6f,%zu,", generation, wall_s, evaluations, rate,
@@ -135,15 +137,22 @@ std::string timing_csv_row(int generation, double wall_s, int evaluations, doubl
     if (i) row += ';';
     row += std::to_string(per_rank[i]);
   }
-  std::snprintf(buf, sizeof buf, ",%.3f", simulated_s);
-  return row + buf + '\n';
+  std::snprintf(buf, sizeof buf, ",%.3f,", simulated_s);
+  row += buf;
+  for (std::size_t i = 0; i < busy_s.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%s%.3f", i ? ";" : "", busy_s[i]);
+    row += buf;
+  }
+  return row + '\n';
 }
 
 std::string timing_csv_truncate(const std::string& text, int last) {
   std::string out = timing_csv_header();
   for (const CsvRow& row : parse_csv(text).rows) {
     const std::optional<double> gen = parse_number(row.fields[0]);
-    if (gen && *gen >= 1 && *gen <= last && *gen == static_cast<int>(*gen)) out += row.text + '\n';
+    // A row of a gaitevo before per_rank_busy_s gets that column empty.
+    if (gen && *gen >= 1 && *gen <= last && *gen == static_cast<int>(*gen))
+      out += row.text + (row.fields.size() == 8 ? ",\n" : "\n");
   }
   return out;
 }

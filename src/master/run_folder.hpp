@@ -41,8 +41,11 @@ std::string stats_csv(const std::vector<GenerationStats>& history);
 
 // timing.csv (informational, not compared between runs).
 std::string timing_csv_header();
+// per_rank_busy_s: each rank's wall seconds in trials (Evaluator::Usage::busy_s); a rank's
+// idle time in the generation is wall_s minus it.
 std::string timing_csv_row(int generation, double wall_s, int evaluations, double checkpoint_s,
-                           const std::vector<long>& per_rank, double simulated_s);
+                           const std::vector<long>& per_rank, double simulated_s,
+                           const std::vector<double>& busy_s);
 // Keeps the header and the rows of generations <= last of an existing timing.csv text.
 std::string timing_csv_truncate(const std::string& text, int last);
 

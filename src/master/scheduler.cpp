@@ -180,6 +180,8 @@ std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, co
   const int n = static_cast<int>(tasks.size());
   std::vector<TrialResult> results(static_cast<std::size_t>(n));
   std::vector<long> counts(static_cast<std::size_t>(size_), 0);
+  std::vector<double> busy(static_cast<std::size_t>(size_), 0.0);
+  const long long local_ns_before = local_trial_ns_.load();
   std::list<PendingSend> sends;  // buffers must stay put until their send completes
   const std::size_t ranks = static_cast<std::size_t>(size_);
   if (hung_.size() != ranks) {
@@ -289,9 +291,10 @@ std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, co
       const auto now = Clock::now();
       auto& held = held_[r];
       const auto it = std::find_if(held.begin(), held.end(), [&](const Held& h) { return h.id == id; });
+      double took = 0.0;
       if (it != held.end()) {
-        const auto start = std::max(it->sent, answered_[r]);
-        task_s_.push_back(std::chrono::duration<double>(now - start).count());
+        took = std::chrono::duration<double>(now - std::max(it->sent, answered_[r])).count();
+        task_s_.push_back(took);
         held.erase(it);
       }
       answered_[r] = now;
@@ -306,6 +309,7 @@ std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, co
       if (mine) {
         results[static_cast<std::size_t>(i)] = mpi::result_from_message(msg);
         ++counts[r];
+        busy[r] += took;
         ++remote_done;
       }
       progress = true;
@@ -379,7 +383,8 @@ std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, co
   if (local_error_) std::rethrow_exception(local_error_);
   const long done = counts[0] + remote_done;
   if (done < n) throw EvaluationInterrupted();
-  account(counts, results);
+  busy[0] = 1e-9 * double(local_trial_ns_.load() - local_ns_before);
+  account(counts, busy, results);
   return results;
 }
 

@@ -10,6 +10,7 @@
 #include "test_support.hpp"
 #include "fsutil.hpp"
 #include "report_hook.hpp"
+#include "run_folder.hpp"
 
 namespace gaitevo {
 namespace fs = std::filesystem;
@@ -148,6 +149,19 @@ TEST(Evolve, StatsCsvHasTheDocumentedColumns) {
                       0),
             0u);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
+}
+
+// timing.csv: each rank's busy seconds in the last column; a resume that truncates a
+// timing.csv of an older gaitevo (no per_rank_busy_s) gives its rows that column empty, so
+// every row has as many fields as the header.
+TEST(TimingCsv, BusyColumnAndOldRowsKeepTheShape) {
+  const std::string row = timing_csv_row(4, 2.5, 12, 0.01, {4, 8}, 30.0, {2.25, 2.0});
+  EXPECT_EQ(row, "4,2.500000,12,4.800,0.010000,2,4;8,30.000,2.250;2.000\n");
+  const std::string old = "generation,wall_s,evaluations,evals_per_s,checkpoint_s,ranks,per_rank_evaluations,simulated_s\n"
+                          "1,1.0,10,10.0,0.01,2,5;5,20.0\n2,1.0,8,8.0,0.01,2,4;4,20.0\n";
+  const std::string kept = timing_csv_truncate(old + row, 4);
+  EXPECT_EQ(kept, timing_csv_header() + "1,1.0,10,10.0,0.01,2,5;5,20.0,\n2,1.0,8,8.0,0.01,2,4;4,20.0,\n" + row);
+  EXPECT_EQ(timing_csv_truncate(kept, 1), timing_csv_header() + "1,1.0,10,10.0,0.01,2,5;5,20.0,\n");
 }
 
 }  // namespace
