@@ -88,6 +88,7 @@ int evolve_mpi(const EvolveOptions& o) {
   // graceful stop it forwards.
   install_stop_handlers(false);
   int hung = 0;
+  std::vector<char> hung_mask;
   try {
     int code = kExitOk;
     {
@@ -98,14 +99,16 @@ int evolve_mpi(const EvolveOptions& o) {
           code = run.run(evaluator, &stop_requested);
         } catch (...) {
           hung = evaluator.hung_ranks();
+          hung_mask = evaluator.hung_mask();
           throw;
         }
         hung = evaluator.hung_ranks();
+        hung_mask = evaluator.hung_mask();
       } else {
         run.restore_report();
       }
     }
-    stop_workers(session.comm());
+    stop_workers(session.comm(), hung_mask);
     // A hung rank never reaches MPI_Finalize, which would wait for it: the files are final,
     // so the job ends here (docs/EVOLVE.md, "Hung workers").
     // An interrupted run keeps 75 (resumable, requeued); a finished one gets 76 (not requeued
@@ -119,7 +122,7 @@ int evolve_mpi(const EvolveOptions& o) {
     return code;
   } catch (...) {
     // Refusals and errors: release the workers so that every rank ends, then report.
-    stop_workers(session.comm());
+    stop_workers(session.comm(), hung_mask);
     if (hung > 0) {
       try {
         throw;

@@ -128,13 +128,23 @@ int MpiEvaluator::hung_ranks() const {
   return static_cast<int>(std::count(hung_.begin(), hung_.end(), 1));
 }
 
+void MpiEvaluator::record_task_time(double s) {
+  if (task_s_.size() < kTaskSample) task_s_.push_back(s);
+  else task_s_[task_count_ % kTaskSample] = s;
+  ++task_count_;
+  if (task_count_ - median_at_ >= 64 || median_at_ == 0) {
+    std::vector<double> t = task_s_;
+    auto mid = t.begin() + static_cast<std::ptrdiff_t>(t.size() / 2);
+    std::nth_element(t.begin(), mid, t.end());
+    median_s_ = *mid;
+    median_at_ = task_count_;
+  }
+}
+
 double MpiEvaluator::task_deadline() const {
   if (cfg_.run.task_timeout_s > 0) return cfg_.run.task_timeout_s;
   if (task_s_.empty()) return 30.0;
-  std::vector<double> t = task_s_;
-  auto mid = t.begin() + static_cast<std::ptrdiff_t>(t.size() / 2);
-  std::nth_element(t.begin(), mid, t.end());
-  return std::max(30.0, 20.0 * *mid);
+  return std::max(30.0, 20.0 * median_s_);
 }
 
 void MpiEvaluator::receive_hosts() {
@@ -294,7 +304,7 @@ std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, co
       double took = 0.0;
       if (it != held.end()) {
         took = std::chrono::duration<double>(now - std::max(it->sent, answered_[r])).count();
-        task_s_.push_back(took);
+        record_task_time(took);
         held.erase(it);
       }
       answered_[r] = now;
@@ -388,10 +398,11 @@ std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, co
   return results;
 }
 
-void stop_workers(MPI_Comm comm) {
+void stop_workers(MPI_Comm comm, const std::vector<char>& skip) {
   int size = 1;
   MPI_Comm_size(comm, &size);
   for (int w = 1; w < size; ++w) {
+    if (static_cast<std::size_t>(w) < skip.size() && skip[static_cast<std::size_t>(w)]) continue;
     MPI_Send(nullptr, 0, MPI_CHAR, w, static_cast<int>(Tag::Stop), comm);
   }
 }

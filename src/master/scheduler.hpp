@@ -47,6 +47,7 @@ class MpiEvaluator : public Evaluator {
   int ranks() const override { return size_; }
   // Worker ranks found hung so far (they never finish: the job must end without MPI_Finalize).
   int hung_ranks() const;
+  std::vector<char> hung_mask() const { return hung_; }
   // Wall seconds rank 0's own thread has spent in trials, and how many it ran.
   double local_busy_s() const { return 1e-9 * double(local_trial_ns_.load()); }
   long local_trials() const { return local_trials_.load(); }
@@ -114,10 +115,18 @@ class MpiEvaluator : public Evaluator {
   std::vector<std::string> hosts_;           // per rank: its host name, once it said it
   std::vector<std::deque<Held>> held_;       // per rank: the tasks it holds, oldest first
   std::vector<Clock::time_point> answered_;  // per rank: when its last result came
-  std::vector<double> task_s_;               // wall time of every remote task so far
+  // Wall times of the last kTaskSample remote tasks (a ring), and their median, recomputed
+  // every 64 new ones (the deadline's "20 x the median").
+  static constexpr std::size_t kTaskSample = 4096;
+  std::vector<double> task_s_;
+  std::size_t task_count_ = 0;
+  std::size_t median_at_ = 0;
+  double median_s_ = 0.0;
+  void record_task_time(double s);
 };
 
-// Sends Tag::Stop to every worker rank of comm; each leaves its loop and exits 0.
-void stop_workers(MPI_Comm comm);
+// Sends Tag::Stop to every worker rank of comm; each leaves its loop and exits 0. Ranks marked
+// in `skip` (hung: MpiEvaluator::hung_mask) get nothing: a send to a stopped rank may block.
+void stop_workers(MPI_Comm comm, const std::vector<char>& skip = {});
 
 }  // namespace gaitevo

@@ -1,5 +1,6 @@
 #include "mpi_session.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <ctime>
@@ -43,6 +44,7 @@ void Session::abort(int code) const {
 void Session::leave(int code) const {
   std::cout << std::flush;
   std::cerr << std::flush;
+  std::fflush(nullptr);
   std::_Exit(code);
 }
 
