@@ -3,12 +3,17 @@
 #
 #   sbatch [sbatch options] jobs/evolve.sbatch CONFIG OUTDIR [gaitevo evolve flags...]
 #
-# Runs `mpirun -np $SLURM_NTASKS gaitevo evolve --config CONFIG --out OUTDIR --resume ...`.
+# Runs `srun --mpi=pmix -K gaitevo evolve --config CONFIG --out OUTDIR --resume ...` when the
+# cluster's srun has the PMIx plugin and a preflight step shows that it makes one MPI world
+# of $SLURM_NTASKS ranks; otherwise `mpirun -np $SLURM_NTASKS gaitevo evolve ...` (the log
+# says which and why). Either way gaitevo gets --expect-ranks $SLURM_NTASKS, so a launch
+# that starts separate one-rank copies is refused (exit 2) before it touches OUTDIR.
 # Every start passes --resume: an OUTDIR with a checkpoint continues from it, an empty or
 # new OUTDIR starts fresh, a finished run exits at once (add --generations N to extend it),
 # and an OUTDIR holding a run with another configuration is refused by gaitevo.
 # Before the time limit Slurm sends USR1 to this script (--signal below); the script
-# forwards it to mpirun, the run writes its checkpoint and exits 75, and the script requeues
+# forwards it to the launcher (srun or mpirun, which pass it to the ranks), the run writes
+# its checkpoint and exits 75, and the script requeues
 # the job (same job id, same log) to carry on. See docs/SLURM.md.
 #
 # Signals, for `scancel --batch --signal=SIG JOB`:
@@ -17,12 +22,14 @@
 # A plain `scancel JOB` ends the job for good; the last per-generation checkpoint stays.
 #
 # Environment: GAITEVO (executable; default <repo>/build/bin/gaitevo), GAITEVO_ROOT (the
-# repository; default: found from this script's submitted path), GAITEVO_MPIRUN (default
-# mpirun), GAITEVO_MPIRUN_ARGS (extra mpirun arguments, split on spaces),
-# GAITEVO_MAX_RESTARTS (requeue at most this many times; default 50).
+# repository; default: found from this script's submitted path), GAITEVO_LAUNCHER (auto,
+# the default: srun if its preflight passes, else mpirun; srun: srun or fail; mpirun),
+# GAITEVO_MPIRUN (default mpirun), GAITEVO_MPIRUN_ARGS and GAITEVO_SRUN_ARGS (extra
+# arguments, split on spaces), GAITEVO_MAX_RESTARTS (requeue at most this many times;
+# default 50).
 #
 # Exit: 0 run finished; the run's code when it failed (2 config error, 3 bad data,
-# 1 other); 75 stopped at a checkpoint and not requeued; 76 run finished with a worker rank
+# 1 other, or the launcher's code when a rank died); 75 stopped at a checkpoint and not requeued; 76 run finished with a worker rank
 # hung (its files are complete; not requeued, so the job does not land on the bad node again).
 #
 # What to change for your cluster: partition, account, tasks, time and memory below (or
@@ -91,23 +98,20 @@ generations_done() {
   echo $((n < 0 ? 0 : n))
 }
 
-cmd=("$mpirun" -np "$ntasks" "${mpirun_args[@]}" "$bin" evolve --config "$config" --out "$out"
-  --resume "${flags[@]}")
 done_before="$(generations_done)"
 if [ "$restarts" -gt 0 ]; then
   note "job $job restart $restarts on $(hostname -s): resuming $out ($done_before generations done)"
 else
   note "job $job start on $(hostname -s): $out ($done_before generations done)"
 fi
-note "running: ${cmd[*]}"
 
-# The signal may come at any moment, mpirun running or not yet.
+# The signal may come at any moment: during the preflight, the launcher running or not yet.
 pid=""
 stop_signal=""  # the signal that asked for a stop: USR1 (requeue), USR2 or TERM (no requeue)
 # shellcheck disable=SC2317  # called from the traps below
 forward() {
   if [ -n "$stop_signal" ]; then
-    # A second signal to mpirun would make the run exit without its checkpoint.
+    # A second signal to the launcher would make the run exit without its checkpoint.
     if [ "$stop_signal" = USR1 ] && [ "$1" != USR1 ]; then
       stop_signal="$1"
       note "got SIG$1: the job will not be requeued"
@@ -123,15 +127,64 @@ trap 'forward USR1' USR1
 trap 'forward USR2' USR2
 trap 'forward TERM' TERM
 
+# The launcher. srun --mpi=pmix: Slurm starts, signals and accounts every rank itself, and
+# -K ends the step when a rank exits badly (a hung rank left behind by exit 76, a dead
+# one). Without the plugin srun would start N one-rank copies; the preflight step (and
+# --expect-ranks) catches that.
+launcher="${GAITEVO_LAUNCHER:-auto}"
+read -r -a srun_args <<<"${GAITEVO_SRUN_ARGS:-}"
+srun_cmd=(srun --mpi=pmix -K -n "$ntasks" "${srun_args[@]}")
+srun_usable() {
+  local why="" out
+  if [ -z "${SLURM_JOB_ID:-}" ]; then
+    why="not in a Slurm job"
+  elif ! command -v srun >/dev/null 2>&1; then
+    why="no srun"
+  elif ! srun --mpi=list 2>&1 | grep -qw pmix; then
+    why="srun has no pmix plugin (srun --mpi=list)"
+  elif ! out="$(timeout 120 "${srun_cmd[@]}" "$bin" preflight --ranks "$ntasks" 2>&1)"; then
+    why="preflight failed: $(echo "$out" | grep -m 1 -E 'gaitevo|error' || echo "$out" | head -n 1)"
+  else
+    note "srun --mpi=pmix: $(echo "$out" | grep -m 1 'gaitevo preflight:')"
+    return 0
+  fi
+  note "srun --mpi=pmix not used: $why"
+  return 1
+}
+case "$launcher" in
+  auto) if srun_usable; then launcher=srun; else launcher=mpirun; fi ;;
+  srun) srun_usable || die "GAITEVO_LAUNCHER=srun, but srun --mpi=pmix cannot launch the run; not requeued" 1 ;;
+  mpirun) ;;
+  *) die "GAITEVO_LAUNCHER=$launcher: use auto, srun or mpirun" 2 ;;
+esac
+if [ "$launcher" = srun ]; then
+  cmd=("${srun_cmd[@]}")
+else
+  cmd=("$mpirun" -np "$ntasks" "${mpirun_args[@]}")
+fi
+# Rank 0 (on this node, task 0 of the step) writes its own exit code here: srun's is the
+# highest over all ranks (143 when -K terminates a hung rank after rank 0's exit 76).
+status_file="$(mktemp "${TMPDIR:-/tmp}/gaitevo-status.XXXXXX")"
+cmd+=("$bin" evolve --config "$config" --out "$out" --resume --expect-ranks "$ntasks"
+  --status-file "$status_file" "${flags[@]}")
+note "running: ${cmd[*]}"
+
 "${cmd[@]}" &
 pid=$!
 [ -n "$stop_signal" ] && kill -USR1 "$pid" 2>/dev/null
-# wait returns early whenever a trap runs; wait again until mpirun itself has ended.
+# wait returns early whenever a trap runs; wait again until the launcher itself has ended.
 while :; do
   wait "$pid"
   rc=$?
   kill -0 "$pid" 2>/dev/null || break
 done
+launcher_rc=$rc
+rank0_rc="$(tr -dc '0-9' <"$status_file" 2>/dev/null)"
+rm -f "$status_file"
+if [ -n "$rank0_rc" ] && [ "$rank0_rc" != "$rc" ]; then
+  note "$launcher exit $launcher_rc (the highest over the ranks); rank 0 exit $rank0_rc"
+  rc=$rank0_rc
+fi
 done_after="$(generations_done)"
 
 if [ "$rc" -eq 0 ]; then

@@ -2,6 +2,7 @@
 // without mpirun). Only the role is decided here; src/master and src/worker do the work.
 #include <cmath>
 #include <csignal>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -28,7 +29,18 @@ struct EvolveOptions {
   std::optional<int> population;
   std::optional<std::uint64_t> seed;
   bool resume = false;
+  int expect_ranks = 0;  // 0: any world size
+  std::string status_file;  // rank 0 writes its exit code here as it ends ("" = none)
 };
+
+// Rank 0's exit code, written to --status-file as the run ends: srun reports the highest
+// code over all ranks (143 when it terminates a hung rank after rank 0's exit 76), so the
+// job script reads rank 0's own code from this file.
+void write_status(const std::string& path, int code) {
+  if (path.empty() || mpi::launched_rank() != 0) return;
+  std::ofstream f(path, std::ios::trunc);
+  f << code << "\n";
+}
 
 // Defaults, the --config file, every --set, then --generations/--population/--seed; checked.
 EvolveRequest make_request(const EvolveOptions& o) {
@@ -59,6 +71,7 @@ TrialFunction worker_trial() {
 }
 
 int evolve_in_process(const EvolveOptions& o) {
+  mpi::check_world_size(1, o.expect_ranks);  // before the run folder is touched
   install_stop_handlers(true);
   EvolveRun run(make_request(o));
   if (run.nothing_to_do()) {
@@ -75,6 +88,7 @@ int evolve_mpi(const EvolveOptions& o) {
   std::signal(SIGUSR1, SIG_IGN);
   std::signal(SIGUSR2, SIG_IGN);
   mpi::Session session;
+  mpi::check_world_size(session.size(), o.expect_ranks);  // every rank alike, before any file
   if (session.rank() != 0) {
     try {
       return run_worker(session.comm(), worker_trial());
@@ -117,6 +131,7 @@ int evolve_mpi(const EvolveOptions& o) {
       const int end = code == kExitInterrupted ? kExitInterrupted : kExitHungRank;
       std::cerr << "gaitevo: warning: " << hung << " worker rank(s) stopped answering during the run; the run's "
                 << "files are complete; ending the job without MPI_Finalize, exit " << end << "\n";
+      write_status(o.status_file, end);
       session.leave(end);
     }
     return code;
@@ -130,6 +145,7 @@ int evolve_mpi(const EvolveOptions& o) {
         std::cerr << "gaitevo: " << e.what() << "\n";
       } catch (...) {
       }
+      write_status(o.status_file, kExitFailure);
       session.leave(kExitFailure);  // MPI_Finalize would wait for the hung rank
     }
     throw;
@@ -153,8 +169,21 @@ void register_evolve(CLI::App& app, int& exit_code) {
   cmd->add_flag("--resume", o->resume,
                 "continue the run in --out from its newest valid checkpoint (a fresh start when "
                 "there is none yet)");
+  cmd->add_option("--expect-ranks", o->expect_ranks,
+                  "refuse to start (exit 2) unless the MPI world has exactly this many ranks (jobs/evolve.sbatch "
+                  "passes the job's task count)")
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--status-file", o->status_file,
+                  "rank 0 writes its exit code to this file as it ends (the job script reads it: srun "
+                  "reports the highest code over all ranks)");
   cmd->callback([o, &exit_code] {
-    exit_code = mpi::launched_by_mpi() ? evolve_mpi(*o) : evolve_in_process(*o);
+    try {
+      exit_code = mpi::launched_by_mpi() ? evolve_mpi(*o) : evolve_in_process(*o);
+    } catch (...) {
+      write_status(o->status_file, exit_code_for(std::current_exception()));
+      throw;
+    }
+    write_status(o->status_file, exit_code);
   });
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Exceptions for user input and I/O, caught once at the top of main and turned into a
 // message and one of the documented exit codes (README, "Exit codes").
+#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -25,5 +26,18 @@ struct ConfigError : std::runtime_error {
 struct DataError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// The exit code main gives an exception (2, 3 or 1), for code that must record it first.
+inline int exit_code_for(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const ConfigError&) {
+    return kExitUsage;
+  } catch (const DataError&) {
+    return kExitBadData;
+  } catch (...) {
+    return kExitFailure;
+  }
+}
 
 }  // namespace gaitevo

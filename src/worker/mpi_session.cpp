@@ -1,11 +1,16 @@
 #include "mpi_session.hpp"
 
+#include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <ctime>
 #include <stdexcept>
 #include <string>
+#include <utility>
+
+#include "errors.hpp"
 
 namespace gaitevo::mpi {
 
@@ -14,6 +19,54 @@ bool launched_by_mpi() {
     if (std::getenv(var) != nullptr) return true;
   }
   return false;
+}
+
+int launched_rank() {
+  for (const char* var : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"}) {
+    if (const char* v = std::getenv(var)) return std::atoi(v);
+  }
+  return 0;
+}
+
+void check_world_size(int size, int expected) {
+  if (expected <= 0 || size == expected) return;
+  throw ConfigError("the MPI world has " + std::to_string(size) + " rank(s), expected " + std::to_string(expected) +
+                    (size == 1 ? ": the launcher started separate one-rank copies instead of one job (srun needs "
+                                 "--mpi=pmix with Debian's OpenMPI)"
+                               : ": the launcher's rank count (mpirun -np, srun -n) is not the job's task count"));
+}
+
+std::vector<std::string> gather_host_names(MPI_Comm comm) {
+  int rank = 0, size = 1, len = 0;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  std::array<char, MPI_MAX_PROCESSOR_NAME> mine{};
+  MPI_Get_processor_name(mine.data(), &len);
+  std::vector<char> all(rank == 0 ? static_cast<std::size_t>(size) * mine.size() : 0);
+  MPI_Gather(mine.data(), static_cast<int>(mine.size()), MPI_CHAR, all.data(), static_cast<int>(mine.size()),
+             MPI_CHAR, 0, comm);
+  std::vector<std::string> hosts;
+  for (int r = 0; rank == 0 && r < size; ++r) {
+    const char* name = all.data() + static_cast<std::size_t>(r) * mine.size();
+    hosts.emplace_back(name, strnlen(name, mine.size()));
+  }
+  return hosts;
+}
+
+std::string summarize_hosts(const std::vector<std::string>& hosts) {
+  std::vector<std::pair<std::string, int>> counts;
+  for (const std::string& h : hosts) {
+    auto it = counts.begin();
+    while (it != counts.end() && it->first != h) ++it;
+    if (it == counts.end()) counts.emplace_back(h, 1);
+    else ++it->second;
+  }
+  std::string out;
+  for (const auto& [host, n] : counts) {
+    if (!out.empty()) out += ", ";
+    out += host + (n > 1 ? " x" + std::to_string(n) : "");
+  }
+  return out;
 }
 
 Session::Session() {

@@ -3,11 +3,30 @@
 // `gaitevo evolve` started without mpirun never initialises MPI.
 #include <mpi.h>
 
+#include <string>
+#include <vector>
+
 namespace gaitevo::mpi {
 
 // True when an MPI launcher (OpenMPI's mpirun, a PMI/PMIx launcher such as srun --mpi)
 // started this process, judged by the variables those launchers set.
 bool launched_by_mpi();
+
+// This process's rank as the launcher's environment gives it (PMIX_RANK,
+// OMPI_COMM_WORLD_RANK, PMI_RANK); 0 without a launcher. Usable before MPI_Init.
+int launched_rank();
+
+// Refuses (ConfigError naming both numbers) a world of `size` ranks when `expected` (> 0)
+// differs: `srun` without an MPI plugin (or mpirun's -np and the job's ntasks out of step)
+// starts N separate copies of one rank each, every one of which would run the whole job in
+// the same folder. expected = 0 accepts any size.
+void check_world_size(int size, int expected);
+
+// The processor (host) name of every rank, gathered on rank 0 (empty on the others).
+std::vector<std::string> gather_host_names(MPI_Comm comm);
+
+// "vm x2, node7" style summary of host names, in first-seen order.
+std::string summarize_hosts(const std::vector<std::string>& hosts);
 
 // MPI_Init_thread(MPI_THREAD_FUNNELED) in the constructor, MPI_Finalize in the
 // destructor: only the thread that constructed it calls MPI. Not copyable.

@@ -61,4 +61,22 @@ kill -TERM "$pid"; wait "$pid" || true
 note "a bad configuration value: exit 2"
 expect_rc 2 "$BIN" evolve --out "$WORK/bad" --set ga.crossover_rate=1.5 2>"$WORK/e"
 [ ! -e "$WORK/bad" ] || fail "a bad configuration created the folder"
+note "a world of another size than --expect-ranks: exit 2 on every rank, nothing written"
+expect_rc 2 "$BIN" evolve --out "$WORK/ranks1" "${SMALL[@]}" --expect-ranks 2 2>"$WORK/e"
+grep -q "the MPI world has 1 rank(s), expected 2: the launcher started separate one-rank copies" "$WORK/e" ||
+  fail "no explanation: $(cat "$WORK/e")"
+[ ! -e "$WORK/ranks1" ] || fail "a refused launch created the folder"
+expect_rc 2 mpi 3 "$BIN" evolve --out "$WORK/ranks3" "${SMALL[@]}" --expect-ranks 2 2>"$WORK/e"
+grep -q "the MPI world has 3 rank(s), expected 2" "$WORK/e" || fail "no explanation under mpirun: $(cat "$WORK/e")"
+[ ! -e "$WORK/ranks3" ] || fail "a refused launch created the folder"
+expect_rc 0 mpi 2 "$BIN" evolve --out "$WORK/ranks2" "${SMALL[@]}" --generations 1 --expect-ranks 2 \
+  --status-file "$WORK/status" 2>/dev/null
+[ "$(cat "$WORK/status")" = 0 ] || fail "--status-file holds '$(cat "$WORK/status")', not 0"
+expect_rc 2 "$BIN" evolve --out "$WORK/bad2" --set ga.crossover_rate=1.5 --status-file "$WORK/status" 2>/dev/null
+[ "$(cat "$WORK/status")" = 2 ] || fail "--status-file holds '$(cat "$WORK/status")' after a refusal, not 2"
+note "gaitevo preflight: exit 0 for the right world size, 2 (with the sizes) otherwise"
+mpi 2 "$BIN" preflight --ranks 2 >"$WORK/o" 2>&1 || fail "preflight -np 2 --ranks 2: $(cat "$WORK/o")"
+grep -q "gaitevo preflight: 2 ranks in one MPI world on " "$WORK/o" || fail "preflight said: $(cat "$WORK/o")"
+expect_rc 2 mpi 2 "$BIN" preflight --ranks 3 2>"$WORK/e" >/dev/null
+grep -q "the MPI world has 2 rank(s), expected 3" "$WORK/e" || fail "no explanation: $(cat "$WORK/e")"
 echo "PASS: refusals"

@@ -16,17 +16,28 @@ set_tests_properties(slurm.cluster_stop PROPERTIES FIXTURES_CLEANUP slurm_cluste
 add_test(NAME slurm.baseline COMMAND bash ${slurm_dir}/evolve_sbatch_test.sh baseline ${slurm_args})
 set_tests_properties(slurm.baseline PROPERTIES FIXTURES_SETUP slurm_baseline TIMEOUT 120)
 
-foreach(case matches_mpirun requeue_resume bad_config)
-  add_test(NAME slurm.evolve_sbatch.${case}
-    COMMAND bash ${slurm_dir}/evolve_sbatch_test.sh ${case} ${slurm_args})
+# Each job case under both launchers of jobs/evolve.sbatch: srun --mpi=pmix and mpirun.
+set(slurm_tests slurm.seeds_sbatch)
+set(slurm_baseline_tests)
+foreach(launcher srun mpirun)
+  foreach(case matches_mpirun requeue_resume bad_config worker_death hung_worker)
+    set(name slurm.evolve_sbatch.${launcher}.${case})
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E env GAITEVO_LAUNCHER=${launcher}
+      bash ${slurm_dir}/evolve_sbatch_test.sh ${case} ${slurm_args})
+    list(APPEND slurm_tests ${name})
+    if(case STREQUAL matches_mpirun OR case STREQUAL requeue_resume OR case STREQUAL worker_death)
+      list(APPEND slurm_baseline_tests ${name})
+    endif()
+  endforeach()
 endforeach()
 add_test(NAME slurm.seeds_sbatch COMMAND bash ${slurm_dir}/seeds_sbatch_test.sh seeds ${slurm_args})
+# Two slurmd on this host (its own cluster, started and stopped by the test): a two-node job.
+add_test(NAME slurm.two_nodes COMMAND bash ${slurm_dir}/two_nodes_test.sh two_nodes ${slurm_args})
+set_tests_properties(slurm.two_nodes PROPERTIES FIXTURES_REQUIRED slurm_baseline TIMEOUT 400
+  RESOURCE_LOCK slurm SKIP_RETURN_CODE 77 LABELS slurm PROCESSORS 2)
 
-set(slurm_tests slurm.evolve_sbatch.matches_mpirun slurm.evolve_sbatch.requeue_resume
-  slurm.evolve_sbatch.bad_config slurm.seeds_sbatch)
 set_tests_properties(${slurm_tests} PROPERTIES FIXTURES_REQUIRED slurm_cluster TIMEOUT 240)
-set_tests_properties(slurm.evolve_sbatch.matches_mpirun slurm.evolve_sbatch.requeue_resume
-  PROPERTIES FIXTURES_REQUIRED "slurm_cluster;slurm_baseline")
+set_tests_properties(${slurm_baseline_tests} PROPERTIES FIXTURES_REQUIRED "slurm_cluster;slurm_baseline")
 set_tests_properties(slurm.cluster_start slurm.cluster_stop slurm.baseline ${slurm_tests}
   PROPERTIES RESOURCE_LOCK slurm SKIP_RETURN_CODE 77 LABELS slurm)
 set_tests_properties(slurm.baseline ${slurm_tests} PROPERTIES PROCESSORS 2)

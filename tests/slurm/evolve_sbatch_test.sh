@@ -4,6 +4,12 @@
 #   matches_mpirun   the run submitted with sbatch completes with identical results
 #   requeue_resume   signalled mid-run, it checkpoints, requeues, resumes, same results
 #   bad_config       a run that fails ends FAILED with its message, never requeued
+#   worker_death     kill -9 of a worker rank: FAILED at once, rank named, not requeued;
+#                    the same command again finishes with identical results
+#   hung_worker      kill -STOP of the worker rank: the run finishes on rank 0 alone, the
+#                    job ends FAILED with exit 76 (not requeued), files identical
+# GAITEVO_LAUNCHER (srun, mpirun or auto) picks the job script's launcher; ctest runs the
+# job cases under srun --mpi=pmix and under mpirun.
 # Usage: evolve_sbatch_test.sh CASE GAITEVO_BIN SOURCE_DIR WORK_DIR STATE_FILE
 # shellcheck source=lib.sh
 . "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
@@ -36,6 +42,7 @@ case_matches_mpirun() {
   [ "$(job_field "$job" ExitCode)" = 0:0 ] || fail "job $job exit code $(job_field "$job" ExitCode)"
   [ "$(job_field "$job" Restarts)" = 0 ] || fail "job $job restarted"
   grep -q "run finished ($GENERATIONS generations)" "$log" || fail "log does not say the run finished"
+  check_launcher "$log"
   same_files "$d/run" "$BASELINE"
 }
 
@@ -52,11 +59,7 @@ case_requeue_resume() {
   say "submitted job $job"
 
   # 1 - Let it get a few generations in, then send what Slurm sends before the time limit.
-  local deadline=$((SECONDS + 90))
-  until [ "$(rows "$d/run/stats.csv")" -ge 2 ]; do
-    [ $SECONDS -lt $deadline ] || fail "no 2 generations after 90 s (state $(job_field "$job" JobState))"
-    sleep 0.1
-  done
+  wait_rows "$d/run" 2 "$job"
   n_signal="$(rows "$d/run/stats.csv")"
   [ "$n_signal" -lt "$GENERATIONS" ] || fail "the run finished before the signal"
   scancel --batch --signal=USR1 "$job"
@@ -76,7 +79,7 @@ case_requeue_resume() {
   # 3 - Shorten the requeue delay (users wait it out) once Slurm holds the job for it, and
   # let it finish. Not to zero: slurmd refuses a start within a second or so of the requeue
   # ("Job credential revoked") and the job ends FAILED; measured here 2 in 6 with now.
-  deadline=$((SECONDS + 30))
+  local deadline=$((SECONDS + 30))
   until [ "$(job_field "$job" JobState)" = PENDING ] && [ "$(job_field "$job" Reason)" = BeginTime ]; do
     [ $SECONDS -lt $deadline ] || fail "job $job not held for its begin time: $(job_field "$job" JobState) $(job_field "$job" Reason)"
     sleep 0.3
@@ -97,7 +100,86 @@ case_requeue_resume() {
   [ "$(grep -c "job $job restart [0-9]* on" "$log")" -eq "$restarts" ] || fail "restarts in log != Restarts=$restarts"
   grep -q "run finished ($GENERATIONS generations)" "$log" || fail "log does not say the run finished"
   say "log shows the start, $restarts restart(s) and the finish"
+  check_launcher "$log"
   same_files "$d/run" "$BASELINE"
+}
+
+# Submits the small run into $d/run (extra evolve flags after the log), sets JOB.
+submit_run() {
+  local log="$1"
+  shift
+  JOB="$(sbatch --parsable -n "$NTASKS" -o "$log" -D "$d" "$SBATCH_SCRIPT" \
+    "$CONFIG" "$d/run" "${RUN_FLAGS[@]}" "$@")"
+  say "submitted job $JOB"
+}
+
+wait_end() { wait_state "$1" 'COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY' "$2"; }
+
+case_worker_death() {
+  use_cluster
+  require_config
+  local d log victim rc n_killed
+  d="$(case_dir)"
+  log="$d/job.log"
+  show_log_on_failure "$log"
+  submit_run "$log"
+  wait_rows "$d/run" 2 "$JOB"
+  victim="$(rank_pid_of_run "$d/run" 1)"
+  n_killed="$(rows "$d/run/stats.csv")"
+  [ "$n_killed" -lt "$GENERATIONS" ] || fail "the run finished before the kill"
+  kill -9 "$victim"
+  say "kill -9 of rank 1 (pid $victim) after $n_killed generations"
+  wait_end "$JOB" 60
+  [ "$(job_field "$JOB" JobState)" = FAILED ] || fail "job $JOB ended $(job_field "$JOB" JobState), wanted FAILED"
+  rc="$(job_field "$JOB" ExitCode)"
+  [ "$rc" != 0:0 ] || fail "exit code 0:0 after a rank died"
+  grep -Eq "(rank|task) 1[: ].*(signal 9|Killed)" "$log" || fail "the log does not name the dead rank 1"
+  grep -q "not requeued" "$log" || fail "the log does not say the job is not requeued"
+  sleep 4
+  [ "$(job_field "$JOB" Restarts)" = 0 ] || fail "job $JOB was requeued after a rank died"
+  [ "$(rows "$d/run/stats.csv")" -lt "$GENERATIONS" ] || fail "stats.csv complete after the kill"
+  say "FAILED ($rc), rank 1 named, not requeued; submitting the same command again"
+  local log2="$d/job2.log"
+  show_log_on_failure "$log2"
+  submit_run "$log2"
+  wait_end "$JOB" 120
+  [ "$(job_field "$JOB" JobState)" = COMPLETED ] || fail "job $JOB ended $(job_field "$JOB" JobState)"
+  grep -q "start on .*: $d/run ([1-9][0-9]* generations done)" "$log2" || fail "the second job did not resume"
+  grep -q "run finished ($GENERATIONS generations)" "$log2" || fail "the second job does not say the run finished"
+  check_launcher "$log2"
+  same_files "$d/run" "$BASELINE"
+}
+
+case_hung_worker() {
+  use_cluster
+  require_config
+  local d log victim t0 s
+  d="$(case_dir)"
+  log="$d/job.log"
+  show_log_on_failure "$log"
+  # The task deadline is part of run.toml, so the reference is run here with the same one.
+  local deadline_set=(--set run.task_timeout_s=2)
+  "$BIN" evolve --config "$CONFIG" --out "$d/ref" "${RUN_FLAGS[@]}" "${deadline_set[@]}" 2>"$d/ref.log" ||
+    { cat "$d/ref.log" >&2; fail "reference run failed"; }
+  submit_run "$log" "${deadline_set[@]}"
+  wait_rows "$d/run" 2 "$JOB"
+  victim="$(rank_pid_of_run "$d/run" 1)"
+  kill -STOP "$victim"
+  t0=$SECONDS
+  say "kill -STOP of rank 1 (pid $victim) after $(rows "$d/run/stats.csv") generations"
+  wait_end "$JOB" 120
+  s=$((SECONDS - t0))
+  [ "$(job_field "$JOB" JobState)" = FAILED ] || fail "job $JOB ended $(job_field "$JOB" JobState), wanted FAILED (76)"
+  [ "$(job_field "$JOB" ExitCode)" = 76:0 ] || fail "exit code $(job_field "$JOB" ExitCode), wanted 76:0"
+  grep -q "rank 1 (host [^)]*) has held a task" "$log" || fail "no warning naming rank 1 and its host"
+  grep -q "a worker rank stopped answering and was left behind" "$log" || fail "the job script did not explain 76"
+  sleep 4
+  [ "$(job_field "$JOB" Restarts)" = 0 ] || fail "job $JOB was requeued after exit 76"
+  for _ in $(seq 50); do kill -0 "$victim" 2>/dev/null || break; sleep 0.2; done
+  ! kill -0 "$victim" 2>/dev/null || { kill -9 "$victim"; fail "the stopped rank outlived the job"; }
+  check_launcher "$log"
+  same_files "$d/run" "$d/ref"
+  say "the run finished $s s after the stop on rank 0 alone; exit 76, not requeued, the stopped rank gone"
 }
 
 case_bad_config() {
@@ -131,11 +213,12 @@ case_bad_config() {
   [ "$(job_field "$job" JobState)" = FAILED ] || fail "job $job is $(job_field "$job" JobState) after failing"
   [ "$(job_field "$job" Restarts)" = 0 ] || fail "job $job restarted $(job_field "$job" Restarts) times"
   [ "$(grep -c "evolve.sbatch: .* job $job \(start\|restart\)" "$log")" -eq 1 ] || fail "the job started more than once"
+  check_launcher "$log"
   say "FAILED with exit 2 and the run's message, not requeued"
 }
 
 case "$CASE" in
-  baseline | matches_mpirun | requeue_resume | bad_config) "case_$CASE" ;;
+  baseline | matches_mpirun | requeue_resume | bad_config | worker_death | hung_worker) "case_$CASE" ;;
   *) fail "unknown case $CASE" ;;
 esac
 say "ok"

@@ -7,6 +7,9 @@ set -euo pipefail
 [ $# -eq 5 ] || { echo "usage: $0 CASE GAITEVO_BIN SOURCE_DIR WORK_DIR STATE_FILE" >&2; exit 1; }
 CASE="$1" BIN="$2" SRC="$3" WORK="$4" STATE="$5"
 export GAITEVO="$BIN"
+# The job script's launcher (auto, srun or mpirun; ctest runs the cases under each).
+LAUNCHER="${GAITEVO_LAUNCHER:-auto}"
+export GAITEVO_LAUNCHER="$LAUNCHER"
 if [ "$(id -u)" = 0 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 fi
@@ -21,9 +24,9 @@ RUN_SETS=(--set trial.duration=5 --set trial.stop_on_fall=false)
 RUN_FLAGS=(--population "$POPULATION" --generations "$GENERATIONS" "${RUN_SETS[@]}")
 NTASKS=2
 
-say() { echo "[$CASE $(date +%T)] $*" >&2; }
+say() { echo "[$CASE $LAUNCHER $(date +%T)] $*" >&2; }
 fail() {
-  echo "FAIL [$CASE]: $*" >&2
+  echo "FAIL [$CASE $LAUNCHER]: $*" >&2
   exit 1
 }
 
@@ -42,9 +45,10 @@ require_config() {
   [ -x "$BIN" ] || fail "$BIN is not built"
 }
 
-# A fresh folder for this case under WORK.
+# A fresh folder for this case (and launcher) under WORK.
 case_dir() {
   local d="$WORK/$CASE"
+  [ "$CASE" = baseline ] || d+="-$LAUNCHER"
   rm -rf "$d"
   mkdir -p "$d"
   echo "$d"
@@ -85,9 +89,9 @@ on_failure_show() {
       echo "----- scontrol show job $JOB" >&2
       scontrol show job "$JOB" >&2 2>/dev/null || true
       local f
-      for f in slurmctld slurmd; do
-        echo "----- $f.log on job $JOB" >&2
-        grep -E "(JobId=|job |job_id=|StepId=)$JOB([^0-9]|$)" "$GAITEVO_SLURM_DIR/log/$f.log" >&2 || true
+      for f in "$GAITEVO_SLURM_DIR"/log/slurm*.log; do
+        echo "----- $(basename "$f") on job $JOB" >&2
+        grep -E "(JobId=|job |job_id=|StepId=)$JOB([^0-9]|$)" "$f" >&2 || true
       done
     fi
   }
@@ -96,6 +100,42 @@ on_failure_show() {
 show_log_on_failure() {
   # shellcheck disable=SC2064
   trap "on_failure_show '$1'" EXIT
+}
+
+# The job used the launcher the case asked for (auto: either); the log says which.
+check_launcher() {
+  local log="$1"
+  case "$LAUNCHER" in
+    srun) grep -q "running: srun --mpi=pmix -K " "$log" || fail "the job did not launch with srun --mpi=pmix" ;;
+    mpirun) grep -q "running: mpirun " "$log" || fail "the job did not launch with mpirun" ;;
+  esac
+  grep -q -- "--expect-ranks $NTASKS" "$log" || fail "the job did not pass --expect-ranks $NTASKS"
+}
+
+# The pid of MPI rank R of the run writing to OUTDIR, under srun or mpirun (the launchers
+# put the rank in the environment: PMIX_RANK, OMPI_COMM_WORLD_RANK); fails after 30 s.
+rank_pid_of_run() {
+  local out="$1" r="$2" p deadline=$((SECONDS + 30))
+  while [ $SECONDS -lt $deadline ]; do
+    for p in $(pgrep -x gaitevo); do
+      tr '\0' ' ' <"/proc/$p/cmdline" 2>/dev/null | grep -q -- "--out $out " || continue
+      if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qxE "(OMPI_COMM_WORLD_RANK|PMIX_RANK)=$r"; then
+        echo "$p"
+        return 0
+      fi
+    done
+    sleep 0.2
+  done
+  fail "rank $r of the run in $out not found"
+}
+
+# Waits until OUTDIR's stats.csv has N rows (fails after 90 s).
+wait_rows() {
+  local out="$1" n="$2" job="$3" deadline=$((SECONDS + 90))
+  until [ "$(rows "$out/stats.csv")" -ge "$n" ]; do
+    [ $SECONDS -lt $deadline ] || fail "no $n generations after 90 s (state $(job_field "$job" JobState))"
+    sleep 0.1
+  done
 }
 
 same_files() {

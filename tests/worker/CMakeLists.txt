@@ -1,1 +1,2 @@
 gaitevo_add_test(protocol_test protocol_test.cpp LIBS gaitevo_worker)
+gaitevo_add_test(mpi_session_test mpi_session_test.cpp LIBS gaitevo_worker)
