@@ -114,10 +114,7 @@ void MpiEvaluator::abandon_batch(int batch, std::list<PendingSend>& sends) noexc
   halt_.store(true);
   wake_.notify_all();
   while (finished_batch_.load(std::memory_order_acquire) != batch) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  std::lock_guard<std::mutex> lk(mutex_);
-  genomes_ = nullptr;
-  tasks_ = nullptr;
-  results_ = nullptr;
+  detach_batch();
   // Not the evaluator's: it is destroyed before the workers are stopped, and MPI may read a
   // rendezvous send's buffer until then. Reachable until exit (no leak report), never freed.
   static auto* const kept = new std::list<PendingSend>;
@@ -187,13 +184,51 @@ void MpiEvaluator::declare_hung(int w, double late_s, double deadline_s) {
 }
 
 std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, const std::vector<Task>& tasks) {
-  const int n = static_cast<int>(tasks.size());
-  std::vector<TrialResult> results(static_cast<std::size_t>(n));
-  std::vector<long> counts(static_cast<std::size_t>(size_), 0);
-  std::vector<double> busy(static_cast<std::size_t>(size_), 0.0);
-  const long long local_ns_before = local_trial_ns_.load();
-  std::list<PendingSend> sends;  // buffers must stay put until their send completes
+  Batch b{genomes, tasks};
+  start_batch(b);
+  // Until the batch completes normally, leaving run() (a malformed result message, an MPI
+  // error) first takes the local thread out of the batch (found by ASan, docs/RELIABILITY.md).
+  struct Guard {
+    MpiEvaluator& ev;
+    Batch& b;
+    bool completed = false;
+    ~Guard() {
+      if (!completed) ev.abandon_batch(b.id, b.sends);
+    }
+  } guard{*this, b};
+  for (int w = 1; w < size_; ++w) top_up(b, w);
+
+  // Collect results, refill whoever answered, until every task is back. The master sleeps
+  // between polls (adapt_backoff): well inside one trial, so a worker's queued genome is
+  // replaced before it runs out, yet rarely enough that the polling costs rank 0's
+  // evaluating thread (on the same core) nothing.
+  mpi::Backoff backoff(1000);
+  adapt_backoff(backoff);
+  for (;;) {
+    poll_stop(b);
+    receive_hosts();
+    bool progress = accept_result(b);
+    if (progress) adapt_backoff(backoff);
+    reap_sends(b);
+    progress = check_deadlines(b) || progress;
+    if (batch_complete(b)) break;
+    // Stopped (or the local thread failed): once nothing is in flight on a live rank.
+    const bool local_done = finished_batch_.load(std::memory_order_acquire) == b.id;
+    if ((b.stopping || halt_.load()) && local_done && held_by_live() == 0) break;
+    if (progress) backoff.reset(); else backoff.wait();
+  }
+  settle_sends(b);
+  guard.completed = true;
+  return finish_batch(b);
+}
+
+void MpiEvaluator::start_batch(Batch& b) {
+  b.n = static_cast<int>(b.tasks.size());
   const std::size_t ranks = static_cast<std::size_t>(size_);
+  b.results.assign(static_cast<std::size_t>(b.n), TrialResult{});
+  b.counts.assign(ranks, 0);
+  b.busy.assign(ranks, 0.0);
+  b.local_ns_before = local_trial_ns_.load();
   if (hung_.size() != ranks) {
     hung_.assign(ranks, 0);
     hosts_.assign(ranks, "");
@@ -201,201 +236,193 @@ std::vector<TrialResult> MpiEvaluator::run(const std::vector<Genes>& genomes, co
     answered_.assign(ranks, Clock::now());
   }
   for (auto& h : held_) h.clear();
-
-  // 1 - Start the batch: the local thread claims genomes from the same counter.
-  int batch = 0;
+  for (std::size_t w = 1; w < ranks; ++w) b.live_workers += !hung_[w];
+  // The local thread claims tasks from the same counter.
   {
     std::lock_guard<std::mutex> lk(mutex_);
-    genomes_ = &genomes;
-    tasks_ = &tasks;
-    results_ = &results;
-    batch_size_ = n;
+    genomes_ = &b.genomes;
+    tasks_ = &b.tasks;
+    results_ = &b.results;
+    batch_size_ = b.n;
     next_.store(0);
     halt_.store(false);
     batch_over_ = false;
     redo_.clear();
-    owner_.assign(static_cast<std::size_t>(n), -1);
-    order_.resize(static_cast<std::size_t>(n));
+    owner_.assign(static_cast<std::size_t>(b.n), -1);
+    order_.resize(static_cast<std::size_t>(b.n));
     std::iota(order_.begin(), order_.end(), 0);
-    std::stable_sort(order_.begin(), order_.end(), [&](int a, int b) {
-      return tasks[static_cast<std::size_t>(a)].expected_s > tasks[static_cast<std::size_t>(b)].expected_s;
+    std::stable_sort(order_.begin(), order_.end(), [&](int x, int y) {
+      return b.tasks[static_cast<std::size_t>(x)].expected_s > b.tasks[static_cast<std::size_t>(y)].expected_s;
     });
     local_done_.store(0);
     local_error_ = nullptr;
-    batch = ++batch_;
+    b.id = ++batch_;
   }
-  if (!local_) finished_batch_.store(batch, std::memory_order_release);  // no local thread
+  if (!local_) finished_batch_.store(b.id, std::memory_order_release);  // no local thread
   wake_.notify_all();
-  // Until the batch completes normally, leaving run() (a malformed result message, an MPI
-  // error) first takes the local thread out of the batch (found by ASan, docs/RELIABILITY.md).
-  struct Guard {
-    MpiEvaluator& ev;
-    int batch;
-    std::list<PendingSend>& sends;
-    bool completed = false;
-    ~Guard() {
-      if (!completed) ev.abandon_batch(batch, sends);
-    }
-  } guard{*this, batch, sends};
+}
 
-  bool stopping = false;
-  int remote_done = 0;
-  int live_workers = 0;
-  for (std::size_t w = 1; w < ranks; ++w) live_workers += !hung_[w];
-  auto dispatch = [&](int w) {
-    const int i = claim(w);
-    if (i < 0) return false;
-    const Task& task = tasks[static_cast<std::size_t>(i)];
-    const long long id = base_id_ + i;
-    sends.push_back({MPI_REQUEST_NULL, mpi::genome_message(id, task.spec, genomes[static_cast<std::size_t>(task.genome)]), w});
-    PendingSend& s = sends.back();
-    MPI_Isend(s.buffer.data(), static_cast<int>(s.buffer.size()), MPI_DOUBLE, w,
-              static_cast<int>(Tag::Genome), comm_, &s.request);
-    held_[static_cast<std::size_t>(w)].push_back({id, Clock::now()});
-    return true;
-  };
-  // Two in flight keep a worker busy while its next genome travels; near the end of the
-  // batch one is enough, so that no worker sits on a queued genome while others idle.
-  auto top_up = [&](int w) {
-    while (!stopping && !halt_.load() && !hung_[static_cast<std::size_t>(w)]) {
-      const int remaining = n - std::min(n, next_.load());
-      const int depth = remaining > live_workers + 1 ? 2 : 1;
-      if (static_cast<int>(held_[static_cast<std::size_t>(w)].size()) >= depth || !dispatch(w)) break;
-    }
-  };
-  for (int w = 1; w < size_; ++w) top_up(w);
+bool MpiEvaluator::dispatch(Batch& b, int w) {
+  const int i = claim(w);
+  if (i < 0) return false;
+  const Task& task = b.tasks[static_cast<std::size_t>(i)];
+  const long long id = base_id_ + i;
+  b.sends.push_back({MPI_REQUEST_NULL, mpi::genome_message(id, task.spec, b.genomes[static_cast<std::size_t>(task.genome)]), w});
+  PendingSend& s = b.sends.back();
+  MPI_Isend(s.buffer.data(), static_cast<int>(s.buffer.size()), MPI_DOUBLE, w, static_cast<int>(Tag::Genome), comm_,
+            &s.request);
+  held_[static_cast<std::size_t>(w)].push_back({id, Clock::now()});
+  return true;
+}
 
-  // 2 - Collect results, refill whoever answered, until every task is back.
-  // The master sleeps between polls, up to a twentieth of a trial (0.2 to 5 ms): well inside
-  // one trial, so a worker's queued genome is replaced before it runs out, yet rarely
-  // enough that the polling costs rank 0's evaluating thread (on the same core) nothing.
-  mpi::Backoff backoff(1000);
-  auto adapt_backoff = [&] {
-    const long trials = local_trials_.load();
-    if (trials == 0) return;
-    const long long us = local_trial_ns_.load() / trials / 1000 / 20;
-    backoff.set_max(static_cast<long>(std::clamp<long long>(us, 200, 5000)));
-  };
-  adapt_backoff();
-  std::array<double, mpi::kResultMessageSize> msg{};
-  auto held_by_live = [&] {
-    std::size_t k = 0;
-    for (std::size_t w = 1; w < ranks; ++w) k += hung_[w] ? 0 : held_[w].size();
-    return k;
-  };
-  for (;;) {
-    bool progress = false;
-    if (!stopping && stop_ && stop_()) {
-      stopping = true;
-      halt_.store(true);
-      wake_.notify_all();
-    }
-    receive_hosts();
-    int flag = 0;
-    MPI_Status status;
-    MPI_Iprobe(MPI_ANY_SOURCE, static_cast<int>(Tag::Result), comm_, &flag, &status);
-    if (flag) {
-      const int w = status.MPI_SOURCE;
-      const std::size_t r = static_cast<std::size_t>(w);
-      const long long id = mpi::receive_result(comm_, status, base_id_ + n, msg);  // size, id, values checked
-      const auto now = Clock::now();
-      auto& held = held_[r];
-      const auto it = std::find_if(held.begin(), held.end(), [&](const Held& h) { return h.id == id; });
-      double took = 0.0;
-      if (it != held.end()) {
-        took = std::chrono::duration<double>(now - std::max(it->sent, answered_[r])).count();
-        record_task_time(took);
-        held.erase(it);
-      }
-      answered_[r] = now;
-      // A result of an earlier batch, or of a task given to another rank since: discarded.
-      const long long i = id - base_id_;
-      bool mine = false;
-      if (i >= 0 && !hung_[r]) {
-        std::lock_guard<std::mutex> lk(mutex_);
-        mine = owner_[static_cast<std::size_t>(i)] == w;
-        if (mine) owner_[static_cast<std::size_t>(i)] = -2;
-      }
-      if (mine) {
-        results[static_cast<std::size_t>(i)] = mpi::result_from_message(msg);
-        ++counts[r];
-        busy[r] += took;
-        ++remote_done;
-      }
-      progress = true;
-      top_up(w);
-      adapt_backoff();
-    }
-    for (auto it = sends.begin(); it != sends.end();) {
-      if (hung_[static_cast<std::size_t>(it->rank)]) {
-        ++it;  // may never complete; kept (below)
-        continue;
-      }
-      int done = 0;
-      MPI_Test(&it->request, &done, MPI_STATUS_IGNORE);
-      it = done ? sends.erase(it) : std::next(it);
-    }
-    // A worker whose oldest task is past the deadline is hung (checked from 30 s on, the
-    // smallest deadline, so the median is rarely computed).
-    const auto now = Clock::now();
-    for (std::size_t w = 1; w < ranks; ++w) {
-      if (hung_[w] || held_[w].empty()) continue;
-      const double late = std::chrono::duration<double>(now - std::max(held_[w].front().sent, answered_[w])).count();
-      if (late < std::min(30.0, cfg_.run.task_timeout_s > 0 ? cfg_.run.task_timeout_s : 30.0)) continue;
-      const double deadline = task_deadline();
-      if (late < deadline) continue;
-      declare_hung(static_cast<int>(w), late, deadline);
-      --live_workers;
-      if (live_workers == 0 && !local_) throw std::runtime_error("every worker rank hung and rank 0 runs no tasks (--no-local)");
-      for (int v = 1; v < size_; ++v) top_up(v);  // the others take its tasks
-      progress = true;
-    }
-    const bool local_done = finished_batch_.load(std::memory_order_acquire) == batch;
-    if (remote_done + local_done_.load() == n) {
-      {
-        std::lock_guard<std::mutex> lk(mutex_);
-        batch_over_ = true;
-      }
-      wake_.notify_all();
-      while (finished_batch_.load(std::memory_order_acquire) != batch) std::this_thread::sleep_for(std::chrono::microseconds(50));
-      break;
-    }
-    // Stopped (or the local thread failed): once nothing is in flight on a live rank.
-    if ((stopping || halt_.load()) && local_done && held_by_live() == 0) break;
-    if (progress) backoff.reset(); else backoff.wait();
+void MpiEvaluator::top_up(Batch& b, int w) {
+  while (!b.stopping && !halt_.load() && !hung_[static_cast<std::size_t>(w)]) {
+    const int remaining = b.n - std::min(b.n, next_.load());
+    const int depth = remaining > b.live_workers + 1 ? 2 : 1;
+    if (static_cast<int>(held_[static_cast<std::size_t>(w)].size()) >= depth || !dispatch(b, w)) break;
   }
+}
+
+void MpiEvaluator::poll_stop(Batch& b) {
+  if (b.stopping || !stop_ || !stop_()) return;
+  b.stopping = true;
+  halt_.store(true);
+  wake_.notify_all();
+}
+
+void MpiEvaluator::adapt_backoff(mpi::Backoff& backoff) const {
+  const long trials = local_trials_.load();
+  if (trials == 0) return;
+  const long long us = local_trial_ns_.load() / trials / 1000 / 20;
+  backoff.set_max(static_cast<long>(std::clamp<long long>(us, 200, 5000)));
+}
+
+bool MpiEvaluator::accept_result(Batch& b) {
+  int flag = 0;
+  MPI_Status status;
+  MPI_Iprobe(MPI_ANY_SOURCE, static_cast<int>(Tag::Result), comm_, &flag, &status);
+  if (!flag) return false;
+  std::array<double, mpi::kResultMessageSize> msg{};
+  const int w = status.MPI_SOURCE;
+  const std::size_t r = static_cast<std::size_t>(w);
+  const long long id = mpi::receive_result(comm_, status, base_id_ + b.n, msg);  // size, id, values checked
+  const auto now = Clock::now();
+  auto& held = held_[r];
+  const auto it = std::find_if(held.begin(), held.end(), [&](const Held& h) { return h.id == id; });
+  double took = 0.0;
+  if (it != held.end()) {
+    took = std::chrono::duration<double>(now - std::max(it->sent, answered_[r])).count();
+    record_task_time(took);
+    held.erase(it);
+  }
+  answered_[r] = now;
+  // A result of an earlier batch, or of a task given to another rank since: discarded.
+  const long long i = id - base_id_;
+  bool mine = false;
+  if (i >= 0 && !hung_[r]) {
+    std::lock_guard<std::mutex> lk(mutex_);
+    mine = owner_[static_cast<std::size_t>(i)] == w;
+    if (mine) owner_[static_cast<std::size_t>(i)] = -2;
+  }
+  if (mine) {
+    b.results[static_cast<std::size_t>(i)] = mpi::result_from_message(msg);
+    ++b.counts[r];
+    b.busy[r] += took;
+    ++b.remote_done;
+  }
+  top_up(b, w);
+  return true;
+}
+
+void MpiEvaluator::reap_sends(Batch& b) {
+  for (auto it = b.sends.begin(); it != b.sends.end();) {
+    if (hung_[static_cast<std::size_t>(it->rank)]) {
+      ++it;  // may never complete; kept (settle_sends)
+      continue;
+    }
+    int done = 0;
+    MPI_Test(&it->request, &done, MPI_STATUS_IGNORE);
+    it = done ? b.sends.erase(it) : std::next(it);
+  }
+}
+
+bool MpiEvaluator::check_deadlines(Batch& b) {
+  // A worker whose oldest task is past the deadline is hung (checked from 30 s on, the
+  // smallest deadline, so the median is rarely computed).
+  const auto now = Clock::now();
+  const double first_check_s = std::min(30.0, cfg_.run.task_timeout_s > 0 ? cfg_.run.task_timeout_s : 30.0);
+  bool found = false;
+  for (std::size_t w = 1; w < hung_.size(); ++w) {
+    if (hung_[w] || held_[w].empty()) continue;
+    const double late = std::chrono::duration<double>(now - std::max(held_[w].front().sent, answered_[w])).count();
+    if (late < first_check_s) continue;
+    const double deadline = task_deadline();
+    if (late < deadline) continue;
+    declare_hung(static_cast<int>(w), late, deadline);
+    --b.live_workers;
+    if (b.live_workers == 0 && !local_) throw std::runtime_error("every worker rank hung and rank 0 runs no tasks (--no-local)");
+    for (int v = 1; v < size_; ++v) top_up(b, v);  // the others take its tasks
+    found = true;
+  }
+  return found;
+}
+
+bool MpiEvaluator::batch_complete(const Batch& b) {
+  if (b.remote_done + local_done_.load() != b.n) return false;
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    batch_over_ = true;
+  }
+  wake_.notify_all();
+  while (finished_batch_.load(std::memory_order_acquire) != b.id) std::this_thread::sleep_for(std::chrono::microseconds(50));
+  return true;
+}
+
+std::size_t MpiEvaluator::held_by_live() const {
+  std::size_t k = 0;
+  for (std::size_t w = 1; w < hung_.size(); ++w) k += hung_[w] ? 0 : held_[w].size();
+  return k;
+}
+
+void MpiEvaluator::settle_sends(Batch& b) {
   // Sends to hung ranks may never complete: their buffers are kept until the process ends.
   std::list<PendingSend> to_hung;
-  for (auto it = sends.begin(); it != sends.end();) {
+  for (auto it = b.sends.begin(); it != b.sends.end();) {
     if (hung_[static_cast<std::size_t>(it->rank)]) {
       auto next = std::next(it);
-      to_hung.splice(to_hung.end(), sends, it);
+      to_hung.splice(to_hung.end(), b.sends, it);
       it = next;
     } else {
       MPI_Wait(&it->request, MPI_STATUS_IGNORE);
-      it = sends.erase(it);
+      it = b.sends.erase(it);
     }
   }
   if (!to_hung.empty()) {
     static auto* const kept = new std::list<PendingSend>;
     kept->splice(kept->end(), to_hung);
   }
-  guard.completed = true;
-  base_id_ += n;
+}
 
+void MpiEvaluator::detach_batch() {
+  std::lock_guard<std::mutex> lk(mutex_);
+  genomes_ = nullptr;
+  tasks_ = nullptr;
+  results_ = nullptr;
+}
+
+std::vector<TrialResult> MpiEvaluator::finish_batch(Batch& b) {
+  base_id_ += b.n;
   {
     std::lock_guard<std::mutex> lk(mutex_);
-    counts[0] = local_count_;
-    genomes_ = nullptr;
-    tasks_ = nullptr;
-    results_ = nullptr;
+    b.counts[0] = local_count_;
   }
+  detach_batch();
   if (local_error_) std::rethrow_exception(local_error_);
-  const long done = counts[0] + remote_done;
-  if (done < n) throw EvaluationInterrupted();
-  busy[0] = 1e-9 * double(local_trial_ns_.load() - local_ns_before);
-  account(counts, busy, results);
-  return results;
+  const long done = b.counts[0] + b.remote_done;
+  if (done < b.n) throw EvaluationInterrupted();
+  b.busy[0] = 1e-9 * double(local_trial_ns_.load() - b.local_ns_before);
+  account(b.counts, b.busy, b.results);
+  return std::move(b.results);
 }
 
 void stop_workers(MPI_Comm comm, const std::vector<char>& skip) {

@@ -17,6 +17,7 @@
 #include <mpi.h>
 
 #include "evaluator.hpp"
+#include "mpi_session.hpp"
 #include "worker.hpp"
 
 namespace gaitevo {
@@ -65,6 +66,43 @@ class MpiEvaluator : public Evaluator {
     std::chrono::steady_clock::time_point sent;
   };
   using Clock = std::chrono::steady_clock;
+  // One run() call, as its stages share it (rank 0's thread; the local thread sees only
+  // `results`, through results_).
+  struct Batch {
+    Batch(const std::vector<Genes>& g, const std::vector<Task>& t) : genomes(g), tasks(t) {}
+    const std::vector<Genes>& genomes;
+    const std::vector<Task>& tasks;
+    int n = 0;                          // tasks in the batch
+    int id = 0;                         // batch_ when it started
+    std::vector<TrialResult> results;   // by task index
+    std::vector<long> counts;           // per rank: tasks it ran
+    std::vector<double> busy;           // per rank: their wall seconds
+    long long local_ns_before = 0;      // local_trial_ns_ at the start
+    std::list<PendingSend> sends;       // buffers stay put until their send completes
+    bool stopping = false;              // a stop was asked for: dispatch nothing more
+    int remote_done = 0;                // results accepted from workers
+    int live_workers = 0;               // workers not found hung
+  };
+  // run()'s stages, in order: start_batch; then, until every task is back (batch_complete)
+  // or a stop has drained, poll_stop, accept_result, reap_sends, check_deadlines; then
+  // settle_sends and finish_batch.
+  void start_batch(Batch& b);
+  bool dispatch(Batch& b, int w);
+  // Two in flight keep a worker busy while its next genome travels; near the end of the
+  // batch one is enough, so that no worker sits on a queued genome while others idle.
+  void top_up(Batch& b, int w);
+  void poll_stop(Batch& b);
+  bool accept_result(Batch& b);      // one waiting result, if any; true when one came
+  void reap_sends(Batch& b);
+  bool check_deadlines(Batch& b);    // true when a worker was found hung
+  bool batch_complete(const Batch& b);  // every task back: the local thread is told, joined
+  std::size_t held_by_live() const;
+  void settle_sends(Batch& b);
+  std::vector<TrialResult> finish_batch(Batch& b);
+  // The master's pause between polls, up to a twentieth of a local trial (0.2 to 5 ms).
+  void adapt_backoff(mpi::Backoff& backoff) const;
+  // Clears the batch pointers the local thread reads (under mutex_).
+  void detach_batch();
   void local_loop();
   // The next task for the claimer (rank w, or 0 for the local thread): a task given back by a
   // hung rank first, else the next new one; -1 when none is left now. Takes mutex_.
