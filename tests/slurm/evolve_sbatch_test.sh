@@ -15,6 +15,15 @@
 . "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 SBATCH_SCRIPT="$SRC/jobs/evolve.sbatch"
 
+# Submits the small run into $d/run (extra evolve flags after the log), sets JOB.
+submit_run() {
+  local log="$1"
+  shift
+  JOB="$(sbatch --parsable -n "$NTASKS" -o "$log" -D "$d" "$SBATCH_SCRIPT" \
+    "$CONFIG" "$d/run" "${RUN_FLAGS[@]}" "$@")"
+  say "submitted job $JOB"
+}
+
 case_baseline() {
   require_config
   local d
@@ -33,11 +42,9 @@ case_matches_mpirun() {
   d="$(case_dir)"
   log="$d/job.log"
   show_log_on_failure "$log"
-  job="$(sbatch --parsable -n "$NTASKS" -o "$log" -D "$d" "$SBATCH_SCRIPT" \
-    "$CONFIG" "$d/run" "${RUN_FLAGS[@]}")"
-  JOB="$job"
-  say "submitted job $job"
-  wait_state "$job" 'COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY' 120
+  submit_run "$log"
+  job="$JOB"
+  wait_end "$job" 120
   [ "$(job_field "$job" JobState)" = COMPLETED ] || fail "job $job ended $(job_field "$job" JobState)"
   [ "$(job_field "$job" ExitCode)" = 0:0 ] || fail "job $job exit code $(job_field "$job" ExitCode)"
   [ "$(job_field "$job" Restarts)" = 0 ] || fail "job $job restarted"
@@ -53,10 +60,8 @@ case_requeue_resume() {
   d="$(case_dir)"
   log="$d/job.log"
   show_log_on_failure "$log"
-  job="$(sbatch --parsable -n "$NTASKS" -o "$log" -D "$d" "$SBATCH_SCRIPT" \
-    "$CONFIG" "$d/run" "${RUN_FLAGS[@]}")"
-  JOB="$job"
-  say "submitted job $job"
+  submit_run "$log"
+  job="$JOB"
 
   # 1 - Let it get a few generations in, then send what Slurm sends before the time limit.
   wait_rows "$d/run" 2 "$job"
@@ -85,7 +90,7 @@ case_requeue_resume() {
     sleep 0.3
   done
   scontrol update JobId="$job" StartTime=now+3
-  wait_state "$job" 'COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY' 120
+  wait_end "$job" 120
   [ "$(job_field "$job" JobState)" = COMPLETED ] || fail "job $job ended $(job_field "$job" JobState)"
   restarts="$(job_field "$job" Restarts)"
   [ "$restarts" -ge 1 ] || fail "Restarts=$restarts after the requeue"
@@ -103,17 +108,6 @@ case_requeue_resume() {
   check_launcher "$log"
   same_files "$d/run" "$BASELINE"
 }
-
-# Submits the small run into $d/run (extra evolve flags after the log), sets JOB.
-submit_run() {
-  local log="$1"
-  shift
-  JOB="$(sbatch --parsable -n "$NTASKS" -o "$log" -D "$d" "$SBATCH_SCRIPT" \
-    "$CONFIG" "$d/run" "${RUN_FLAGS[@]}" "$@")"
-  say "submitted job $JOB"
-}
-
-wait_end() { wait_state "$1" 'COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY' "$2"; }
 
 case_worker_death() {
   use_cluster
@@ -203,7 +197,7 @@ case_bad_config() {
     "$d/bad.toml" "$d/run" "${RUN_FLAGS[@]}")"
   JOB="$job"
   say "submitted job $job"
-  wait_state "$job" 'COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY' 60
+  wait_end "$job" 60
   [ "$(job_field "$job" JobState)" = FAILED ] || fail "job $job ended $(job_field "$job" JobState), wanted FAILED"
   [ "$(job_field "$job" ExitCode)" = 2:0 ] || fail "exit code $(job_field "$job" ExitCode), wanted 2:0"
   grep -qF "$msg" "$log" || fail "the log lacks the run's message"

@@ -77,6 +77,9 @@ wait_state() {
   done
 }
 
+# Waits until the job has ended, whichever way (fails after the timeout, seconds).
+wait_end() { wait_state "$1" 'COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY' "$2"; }
+
 # On failure (exit neither 0 nor 77): the job's log and what slurmctld and slurmd said
 # about the job ($JOB, set by the test after submitting).
 JOB=""

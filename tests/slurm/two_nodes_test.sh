@@ -27,7 +27,7 @@ for LAUNCHER in srun mpirun; do
   JOB="$(sbatch --parsable -N 2 -n 2 -o "$log" -D "$d" "$SRC/jobs/evolve.sbatch" \
     "$CONFIG" "$d/run" "${RUN_FLAGS[@]}")"
   say "submitted job $JOB on two nodes"
-  wait_state "$JOB" 'COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY' 150
+  wait_end "$JOB" 150
   [ "$(job_field "$JOB" JobState)" = COMPLETED ] || fail "job $JOB ended $(job_field "$JOB" JobState)"
   [ "$(job_field "$JOB" NodeList)" = "n[1-2]" ] || fail "job $JOB ran on $(job_field "$JOB" NodeList), not n[1-2]"
   check_launcher "$log"
