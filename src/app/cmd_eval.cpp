@@ -78,12 +78,13 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
   const RobotSpec spec = make_robot_spec(cfg);
   const ControllerLayout layout = controller_layout(spec);
   if (from_file) {
-    check_genome_fits(genome, layout.gene_count, layout.topology, o.genome_path);
+    check_genome_fits(genome, layout, o.genome_path);
     for (const std::string& w : evaluation_warnings(genome, judged, o.genome_path))
       std::cerr << "gaitevo eval: warning: " << w << "\n";
   } else {
     genome.genes = random_genes(layout.gene_count, o.random_seed);
     genome.topology = layout.topology;
+    genome.inputs = layout.inputs;
     genome.model_fingerprint = model_fingerprint(cfg);
     genome.seed = o.random_seed;
     genome.config_toml = to_toml(cfg);

@@ -39,7 +39,7 @@ std::pair<GenomeFile, Config> genome_and_config(const RobustnessOptions& o) {
   for (const std::string& s : o.config.overrides) apply_override(cfg, s);
   validate(cfg);
   const ControllerLayout layout = controller_layout(make_robot_spec(cfg));
-  check_genome_fits(genome, layout.gene_count, layout.topology, o.genome_path);
+  check_genome_fits(genome, layout, o.genome_path);
   return {genome, cfg};
 }
 

@@ -9,6 +9,7 @@
 #include <boost/random/mersenne_twister.hpp>
 
 #include "battery.hpp"
+#include "course.hpp"
 #include "seeds.hpp"
 #include "trial.hpp"
 
@@ -46,6 +47,14 @@ RandomizeConfig scaled(RandomizeConfig rz, double scale) {
   return rz;
 }
 
+// A generated course's difficulty at a fraction of the curriculum: the largest turn and the
+// number of obstacles grow with the ranges (the leg lengths and the draw do not change).
+void scale_course(WorldConfig& w, double scale) {
+  if (w.course != "random" || scale >= 1.0) return;
+  w.course_turn_deg *= scale;
+  w.course_obstacles = int(std::lround(double(w.course_obstacles) * scale));
+}
+
 // Every field is drawn in a fixed order whatever the ranges, so a range set to zero changes
 // no other field's draw.
 void draw_condition(Config& c, const RandomizeConfig& rz, Draw& d, bool full_horizon) {
@@ -62,6 +71,8 @@ void draw_condition(Config& c, const RandomizeConfig& rz, Draw& d, bool full_hor
   const double start = d.uniform(0.0, rz.start_speed);
   const double start_dir = d.uniform(-180.0, 180.0);
   const std::uint64_t noise_seed = d.word() & kSeedMask;
+  // Drawn last, so that the fields above draw as they did before courses existed.
+  const std::uint64_t course_seed = d.word() % kHeldOutCourseSeed;
 
   // Horizons are whole control periods.
   const double h = full_horizon ? rz.duration_max : horizon;
@@ -79,6 +90,7 @@ void draw_condition(Config& c, const RandomizeConfig& rz, Draw& d, bool full_hor
   p.start_speed = start;
   p.start_dir_deg = start_dir;
   p.seed = noise_seed;
+  if (c.world.course == "random") c.world.course_seed = course_seed;
 }
 
 }  // namespace
@@ -98,7 +110,9 @@ Config task_config(const Config& cfg, const TaskSpec& task) {
   const RandomizeConfig& rz = cfg.randomize;
   if (task.kind == TrialKind::Training && !(rz.include_plain && task.trial == 0)) {
     Draw d(derive_seed({cfg.ga.seed, std::uint64_t(task.generation), std::uint64_t(task.trial), kTrainingStream}));
-    draw_condition(c, scaled(rz, range_scale(rz, task)), d, false);
+    const double scale = range_scale(rz, task);
+    draw_condition(c, scaled(rz, scale), d, false);
+    scale_course(c.world, scale);
   } else if (task.kind == TrialKind::Validation && task.trial > 0) {
     Draw d(derive_seed({rz.validation_seed, std::uint64_t(task.trial), kValidationStream}));
     draw_condition(c, rz, d, true);

@@ -28,6 +28,7 @@ struct ConfigKey {
   std::function<Ref(Config&)> ref;
   double lo = 0, hi = 0;                 // numeric range (inclusive)
   std::vector<std::string> choices;      // for strings
+  std::string (*resolve)(const std::string&, const std::string&) = nullptr;  // free texts
 };
 
 namespace {
@@ -100,6 +101,14 @@ void KeyTable<S>::joint(KeyRule rule, std::string name, double lo, double hi, st
        end(&JointRange::min_deg), lo, hi, {}});
   add({{key + "_max_deg", "float", "deg", "upper limit of " + what, "", rule},
        end(&JointRange::max_deg), lo, hi, {}});
+}
+
+template <class S>
+void KeyTable<S>::text(KeyRule rule, std::string key, std::string range, std::string help, Resolver resolve,
+                       std::string S::*field) {
+  ConfigKey k{{key, "string", "", help, std::move(range), rule}, field_ref(of_, field), 0, 0, {}};
+  k.resolve = resolve;
+  add(std::move(k));
 }
 
 template <class S>
@@ -207,6 +216,10 @@ void set_from_node(const ConfigKey& k, Config& cfg, const toml::node& node,
   } else if (auto* s = std::get_if<std::string*>(&ref)) {
     auto v = node.value_exact<std::string>();
     if (!v) bad_value(k, text, origin, "expected a string");
+    if (k.resolve) {
+      **s = k.resolve(*v, origin);
+      return;
+    }
     bool ok = false;
     for (auto& c : k.choices) ok |= c == *v;
     if (!ok) bad_value(k, "\"" + *v + "\"", origin);
@@ -386,6 +399,11 @@ void validate(const Config& c) {
                                       " cannot be combined with randomize.trials > 0 (randomize.push_impulse and start_speed replace the pushed trials); set one of them");
   if (rz.retreat_survival > rz.advance_survival)
     fail("randomize.retreat_survival", format_shortest(rz.retreat_survival) + " is above randomize.advance_survival = " + format_shortest(rz.advance_survival));
+  if (c.world.course_leg_min_m > c.world.course_leg_max_m)
+    fail("world.course_leg_min_m", format_shortest(c.world.course_leg_min_m) + " m is above world.course_leg_max_m = " +
+                                       format_shortest(c.world.course_leg_max_m) + " m");
+  if (c.fitness.measure == "course" && c.world.course == "none")
+    fail("fitness.measure", "\"course\" needs a course: set world.course to \"random\" or a course file");
   if (c.ga.selection == "tournament" && c.ga.tournament_size > c.ga.population)
     fail("ga.tournament_size", std::to_string(c.ga.tournament_size) + " is above ga.population = " + std::to_string(c.ga.population));
   if (rz.trials > 0 && rz.push_impulse > 0 && rz.duration_min < 2.0)

@@ -53,6 +53,11 @@ inline constexpr KeyRule kSearch{Fingerprint::Never, KeyRole::Search};
 struct Config;
 struct ConfigKey;  // a key bound to its field of Config (config.cpp)
 
+// world.course's resolver (course.cpp): "none" and "random" as they are, an embedded course
+// checked and made canonical, a path read (relative to the configuration file's folder
+// first) and replaced by the course's canonical text.
+std::string resolve_course(const std::string& value, const std::string& origin);
+
 // Joint range in degrees; the servo and the joint stops keep the angle inside it.
 struct JointRange {
   double min_deg;  // degrees
@@ -76,6 +81,12 @@ class KeyTable {
   // Two keys, section.NAME_min_deg and section.NAME_max_deg, in degrees in [lo, hi].
   void joint(KeyRule rule, std::string name, double lo, double hi, std::string what,
              JointRange S::*field);
+  // A free text whose valid values `range` describes; `resolve` checks a value and returns what
+  // is stored (a path may become the content it names), or throws ConfigError; `origin` is
+  // where the value came from (a file path, "--set").
+  using Resolver = std::string (*)(const std::string& value, const std::string& origin);
+  void text(KeyRule rule, std::string key, std::string range, std::string help, Resolver resolve,
+            std::string S::*field);
   // A seed: any integer in [0, 2^63).
   void seed(KeyRule rule, std::string key, std::string help, std::uint64_t S::*field);
 
@@ -233,6 +244,13 @@ struct ControllerConfig {
   double posture_kp = 0.0;          // rad of hip target per rad of torso tilt
   double posture_kd = 0.0;          // rad of hip target per rad/s of torso tilt rate (s)
   double step_kv = 0.0;             // rad of swing-hip target per m/s of CoM velocity (rad s/m)
+  // Course sensors (issue 12), off by default so that existing genomes keep their topology.
+  bool foot_angle_inputs = false;   // pitch and roll of each foot (the paper's two angles per foot),
+                                    // scaled by tilt_scale_deg
+  bool heading_inputs = false;      // sin and cos of the heading error to the next waypoint
+  int range_rays = 0;               // range sensors from the torso (0 = off), spread over range_fov_deg
+  double range_fov_deg = 120.0;     // deg: the rays' horizontal spread, centred on the heading
+  double range_m = 4.0;             // m: a ray reaches the ground this far ahead (input -1 = nothing)
 
   // The keys of [controller], in the order of the TOML files.
   static void keys(KeyTable<ControllerConfig>& t) {
@@ -269,6 +287,16 @@ struct ControllerConfig {
     t.real(kModelLater, "controller.step_kv", "rad s/m", 0, 10,
            "balance reflex: swing hips step along the CoM velocity (0: off)",
            &ControllerConfig::step_kv);
+    t.boolean(kModelLater, "controller.foot_angle_inputs", "pitch and roll of each foot as inputs",
+              &ControllerConfig::foot_angle_inputs);
+    t.boolean(kModelLater, "controller.heading_inputs",
+              "sin and cos of the heading error to the next waypoint as inputs", &ControllerConfig::heading_inputs);
+    t.integer(kModelLater, "controller.range_rays", "rays", 0, 32, "range sensors from the torso (0: off)",
+              &ControllerConfig::range_rays);
+    t.real(kModelLater, "controller.range_fov_deg", "deg", 0, 180, "horizontal spread of the range rays",
+           &ControllerConfig::range_fov_deg);
+    t.real(kModelLater, "controller.range_m", "m", 0.5, 50, "how far ahead a range ray meets the ground",
+           &ControllerConfig::range_m);
   }
 };
 
@@ -313,7 +341,8 @@ struct TrialConfig {
 
 struct FitnessConfig {
   // "euclidean": the paper's horizontal distance of the centre of mass from its start to
-  // the fall or the end; "forward": only the progress along +x counts (never below 0).
+  // the fall or the end; "forward": only the progress along +x counts (never below 0);
+  // "course": the progress along the course's path (world.course, course.hpp).
   std::string measure = "euclidean";
   double survival_weight = 0.0;     // m per s survived, added to the distance (0 = paper)
   double survival_power = 0.0;      // distance x (time survived / duration)^power (0 = paper)
@@ -330,7 +359,7 @@ struct FitnessConfig {
 
   // The keys of [fitness], in the order of the TOML files.
   static void keys(KeyTable<FitnessConfig>& t) {
-    t.choice(kModel, "fitness.measure", {"euclidean", "forward"}, "distance measure",
+    t.choice(kModel, "fitness.measure", {"euclidean", "forward", "course"}, "distance measure",
              &FitnessConfig::measure);
     t.real(kModel, "fitness.survival_weight", "m/s", 0, 100,
            "metres of fitness per second survived", &FitnessConfig::survival_weight);
@@ -360,11 +389,38 @@ struct FitnessConfig {
 struct WorldConfig {
   double slope_deg = 0.0;           // deg: the ground inclined about the lateral axis, + uphill
                                     // along +x (the walking direction); 0 = the flat plane
+  // A course of waypoints and obstacles (course.hpp, docs/MODEL.md "Courses"): "none", "random"
+  // (generated from the keys below) or a course file's path, which the configuration replaces
+  // by the course's canonical text ("course-1; ...") so that it travels with the run.
+  std::string course = "none";
+  std::uint64_t course_seed = 0;    // seed of a generated course (>= 1000000: held-out only)
+  int course_waypoints = 3;         // waypoints of a generated course
+  double course_turn_deg = 60.0;    // deg: largest turn between consecutive legs
+  int course_obstacles = 5;         // obstacles of a generated course, each across a leg's line
+  double course_leg_min_m = 4.0;    // m: shortest leg
+  double course_leg_max_m = 8.0;    // m: longest leg
+  double course_tall_share = 0.5;   // probability that an obstacle is tall (0.5-1.2 m; else 2-6 cm)
 
   // The keys of [world], in the order of the TOML files.
   static void keys(KeyTable<WorldConfig>& t) {
     t.real(kConditionLater, "world.slope_deg", "deg", -20, 20,
            "ground inclined about the lateral axis, + uphill along +x", &WorldConfig::slope_deg);
+    t.text(kConditionLater, "world.course", "\"none\", \"random\", a course file's path or an embedded course",
+           "waypoints and obstacles (docs/FORMATS.md, \"Course files\")", resolve_course, &WorldConfig::course);
+    t.seed(kConditionLater, "world.course_seed", "seed of a generated course (>= 1000000: held out)",
+           &WorldConfig::course_seed);
+    t.integer(kConditionLater, "world.course_waypoints", "", 1, 50, "waypoints of a generated course",
+              &WorldConfig::course_waypoints);
+    t.real(kConditionLater, "world.course_turn_deg", "deg", 0, 180,
+           "largest turn between legs of a generated course", &WorldConfig::course_turn_deg);
+    t.integer(kConditionLater, "world.course_obstacles", "", 0, 200,
+              "obstacles of a generated course (each across a leg)", &WorldConfig::course_obstacles);
+    t.real(kConditionLater, "world.course_leg_min_m", "m", 3.5, 100,
+           "shortest leg of a generated course", &WorldConfig::course_leg_min_m);
+    t.real(kConditionLater, "world.course_leg_max_m", "m", 3.5, 100,
+           "longest leg of a generated course", &WorldConfig::course_leg_max_m);
+    t.real(kConditionLater, "world.course_tall_share", "", 0, 1,
+           "share of tall obstacles (0.5-1.2 m high; the others 2-6 cm)", &WorldConfig::course_tall_share);
   }
 };
 

@@ -9,7 +9,7 @@ namespace gaitevo {
 
 ControllerLayout controller_layout(const RobotSpec& spec) {
   const ElmanTopology t = topology_for(spec);
-  return {t.gene_count(), t.fingerprint()};
+  return {t.gene_count(), t.fingerprint(), spec.input_names};
 }
 
 std::unique_ptr<Controller> make_controller(const RobotSpec& spec, const ControllerConfig& cc,

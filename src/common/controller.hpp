@@ -40,6 +40,7 @@ class Controller {
 struct ControllerLayout {
   int gene_count = 0;
   std::string topology;
+  std::vector<std::string> inputs;  // the network's input names, in order (the sensor table)
 };
 ControllerLayout controller_layout(const RobotSpec& spec);
 

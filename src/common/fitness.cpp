@@ -7,10 +7,13 @@ namespace gaitevo {
 
 double trial_fitness(const TrialResult& r, const FitnessConfig& fc, double duration) {
   if (r.diverged) return 0.0;
-  double f = fc.measure == "forward" ? std::max(0.0, r.forward_m) : r.distance_m;
-  // Survived: to the fall, else to where the simulation ended (a fall in the hold ends it).
+  double f = fc.measure == "forward" ? std::max(0.0, r.forward_m)
+             : fc.measure == "course"  ? r.course.progress_m
+                                       : r.distance_m;
+  // Survived: to the fall, else to where the simulation ended (a fall in the hold ends it);
+  // a completed course ends the trial early and counts as surviving all of it.
   const double span = duration + fc.hold_s;
-  const double alive = r.fell ? r.fall_time_s : r.time_s;
+  const double alive = r.fell ? r.fall_time_s : r.course.completed ? span : r.time_s;
   if (fc.survival_power > 0) f *= std::pow(std::clamp(alive / span, 0.0, 1.0), fc.survival_power);
   f += fc.survival_weight * alive;
   f *= 1.0 - fc.upright_weight + fc.upright_weight * r.upright;

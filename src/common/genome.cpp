@@ -1,5 +1,6 @@
 #include "genome.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <regex>
 
@@ -26,6 +27,7 @@ std::string genome_to_json(const GenomeFile& g) {
   j["format_version"] = kFormatVersion;
   j["gene_count"] = g.genes.size();
   j["topology"] = g.topology;
+  if (!g.inputs.empty()) j["inputs"] = g.inputs;
   j["model_fingerprint"] = g.model_fingerprint;
   j["gaitevo_version"] = g.gaitevo_version;
   if (g.fitness) j["fitness"] = *g.fitness;
@@ -89,6 +91,12 @@ GenomeFile genome_from_json_checked(const std::string& text, const std::string& 
                     std::to_string(g.genes.size()) + " genes listed");
   if (!need("topology").is_string()) throw DataError(origin + ": 'topology' is not a string");
   g.topology = j["topology"].get<std::string>();
+  if (j.contains("inputs")) {
+    const json& in = j["inputs"];
+    if (!in.is_array() || !std::all_of(in.begin(), in.end(), [](const json& x) { return x.is_string(); }))
+      throw DataError(origin + ": 'inputs' is not an array of input names");
+    for (const json& x : in) g.inputs.push_back(x.get<std::string>());
+  }
   if (j.contains("model_fingerprint") && j["model_fingerprint"].is_string())
     g.model_fingerprint = j["model_fingerprint"].get<std::string>();
   if (j.contains("gaitevo_version") && j["gaitevo_version"].is_string())
@@ -115,13 +123,20 @@ GenomeFile genome_from_json_checked(const std::string& text, const std::string& 
 
 GenomeFile read_genome_file(const std::string& path) { return genome_from_json(read_file(path), path); }
 
-void check_genome_fits(const GenomeFile& g, int gene_count, const std::string& topology, const std::string& origin) {
-  if (g.topology != topology)
+void check_genome_fits(const GenomeFile& g, const ControllerLayout& layout, const std::string& origin) {
+  if (g.topology != layout.topology)
     throw DataError(origin + ": genome topology " + g.topology + " does not match the configured controller " +
-                    topology);
-  if (int(g.genes.size()) != gene_count)
+                    layout.topology);
+  if (int(g.genes.size()) != layout.gene_count)
     throw DataError(origin + ": genome has " + std::to_string(g.genes.size()) + " genes, the controller needs " +
-                    std::to_string(gene_count));
+                    std::to_string(layout.gene_count));
+  if (g.inputs.empty() || g.inputs == layout.inputs) return;
+  std::size_t i = 0;
+  while (i < g.inputs.size() && i < layout.inputs.size() && g.inputs[i] == layout.inputs[i]) ++i;
+  const auto name = [i](const std::vector<std::string>& v) { return i < v.size() ? v[i] : std::string("(none)"); };
+  throw DataError(origin + ": the genome's input " + std::to_string(i + 1) + " is " + name(g.inputs) +
+                  ", the configured controller's is " + name(layout.inputs) +
+                  " (its inputs differ: see controller.foot_angle_inputs, heading_inputs, range_rays)");
 }
 
 std::vector<std::string> evaluation_warnings(const GenomeFile& g, const Config& cfg,

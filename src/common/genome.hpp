@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "config.hpp"
+#include "controller.hpp"
 
 namespace gaitevo {
 
@@ -13,6 +14,7 @@ using Genes = std::vector<double>;
 struct GenomeFile {
   Genes genes;
   std::string topology;                 // ElmanTopology::fingerprint()
+  std::vector<std::string> inputs;      // the network's input names in order (empty: not recorded)
   std::string model_fingerprint;        // model_fingerprint(config) when written
   std::optional<double> fitness;
   std::optional<int> generation;
@@ -27,9 +29,9 @@ std::string genome_to_json(const GenomeFile& g);
 // Reads and checks structure (genes finite and in [0,1]). Throws DataError naming the problem.
 GenomeFile read_genome_file(const std::string& path);
 GenomeFile genome_from_json(const std::string& text, const std::string& origin);
-// Checks gene count and topology against the expected ones; throws DataError.
-void check_genome_fits(const GenomeFile& g, int gene_count, const std::string& topology,
-                       const std::string& origin);
+// Checks topology, gene count and (when the file records them) the input names against the
+// configured controller's; throws DataError naming the first difference.
+void check_genome_fits(const GenomeFile& g, const ControllerLayout& layout, const std::string& origin);
 
 // What to tell the user before genome g (read from `origin`) is evaluated with cfg, one
 // message per problem, none when the evaluation is the genome's own:

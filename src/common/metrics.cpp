@@ -74,7 +74,7 @@ TrialResult TrialMetrics::result(int steps) const {
   r.fell = fell_;
   r.fall_time_s = fall_time_;
   r.diverged = diverged_;
-  const auto& end = (fell_ && tc_.stop_on_fall) ? com_fall_ : com_end_;
+  const auto& end = distance_end();
   const double dx = end[0] - com0_[0], dy = end[1] - com0_[1];
   r.distance_m = std::sqrt(dx * dx + dy * dy);
   r.forward_m = dx;

@@ -36,6 +36,8 @@ class TrialMetrics {
   bool mark_fall(const State& s);
   void mark_diverged() { diverged_ = true; }
 
+  // Where the trial's distance ends: the CoM at the fall (with trial.stop_on_fall) or the end.
+  const std::array<double, 3>& distance_end() const { return (fell_ && tc_.stop_on_fall) ? com_fall_ : com_end_; }
   // The result of a trial that ran `steps` physics steps (fitness not yet set).
   TrialResult result(int steps) const;
 

@@ -22,6 +22,7 @@ static_assert(slots_are_a_permutation(), "kResultFields: every slot 0 .. N-1 exa
 static_assert(kPackedResultSize >= kPackedResultSizeV1, "fields are never removed");
 
 constexpr std::string_view kGaitPrefix = "gait.";
+constexpr std::string_view kCoursePrefix = "course.";
 
 double encode(const ResultField& f, TrialResult& r) {
   const ResultRef ref = f.ref(r);
@@ -136,10 +137,13 @@ nlohmann::ordered_json result_json(const TrialResult& r_in) {
   for (const ResultField& f : kResultFields) {
     if (f.json_key.empty()) continue;
     const std::string key(f.json_key);
-    if (f.name.starts_with(kGaitPrefix))
+    if (f.name.starts_with(kGaitPrefix)) {
       j["gait"][key] = json_value(f, r);
-    else
+    } else if (f.name.starts_with(kCoursePrefix)) {
+      if (r.course.waypoints > 0) j["course"][key] = json_value(f, r);
+    } else {
       j[key] = json_value(f, r);
+    }
   }
   return j;
 }

@@ -22,6 +22,16 @@ struct GaitSummary {
   double max_tilt_deg = 0.0;        // largest torso tilt from upright, degrees
 };
 
+// How a trial went on a course (issue 12; all zero without one).
+struct CourseSummary {
+  int waypoints = 0;                // waypoints of the course (0: no course)
+  int reached = 0;                  // waypoints reached in order, within 1 m
+  bool completed = false;           // every waypoint reached
+  double progress_m = 0.0;          // arc length of the CoM's projection onto the path
+  double length_m = 0.0;            // length of the path, start to last waypoint
+  double heading_error_deg = 0.0;   // mean |angle| between the CoM velocity (1 s) and the leg
+};
+
 struct TrialResult {
   double distance_m = 0.0;    // horizontal distance of the centre of mass, start to end/fall
   double forward_m = 0.0;     // progress of the centre of mass along +x
@@ -37,6 +47,7 @@ struct TrialResult {
   GaitSummary gait;
   double energy_j = 0.0;            // mechanical work of the joints, |power| integrated, J
   double cost_of_transport = 0.0;   // energy_j / (weight x distance_m); 0 below 1 cm
+  CourseSummary course;
 
   std::string status() const { return diverged ? "diverged" : "ok"; }
 };
@@ -71,7 +82,7 @@ struct ResultField {
 
 #define GAITEVO_RESULT_REF(member) [](TrialResult& r) -> ResultRef { return &r.member; }
 // Every field, in JSON order. Adding a field: the member above, one row here with the next
-// slot. The eval JSON's keys and order, and the slots of the first 17 fields, are fixed
+// slot. The course.* fields form the JSON's "course" object, written only with a course. The eval JSON's keys and order, and the slots of the first 17 fields, are fixed
 // (docs/FORMATS.md, "Trial results").
 inline constexpr ResultField kResultFields[] = {
     {"fitness", "", "what the GA maximises (0 when diverged)", 8, "fitness", GAITEVO_RESULT_REF(fitness)},
@@ -103,6 +114,17 @@ inline constexpr ResultField kResultFields[] = {
      GAITEVO_RESULT_REF(energy_j)},
     {"cost_of_transport", "", "energy_j / (total weight x distance_m); 0 below 1 cm", 18, "cost_of_transport",
      GAITEVO_RESULT_REF(cost_of_transport)},
+    {"course.waypoints", "", "waypoints of the course (0: no course; JSON: no \"course\" object)", 19, "waypoints",
+     GAITEVO_RESULT_REF(course.waypoints)},
+    {"course.reached", "", "waypoints reached in order (within 1 m)", 20, "reached", GAITEVO_RESULT_REF(course.reached)},
+    {"course.completed", "", "every waypoint reached", 21, "completed", GAITEVO_RESULT_REF(course.completed)},
+    {"course.progress_m", "m", "arc length of the centre of mass's projection onto the course path", 22, "progress_m",
+     GAITEVO_RESULT_REF(course.progress_m)},
+    {"course.length_m", "m", "length of the course path, start to last waypoint", 23, "length_m",
+     GAITEVO_RESULT_REF(course.length_m)},
+    {"course.heading_error_deg", "deg",
+     "mean absolute angle between the CoM velocity (over 1 s) and the current leg, from 3 s after each waypoint",
+     24, "heading_error_deg", GAITEVO_RESULT_REF(course.heading_error_deg)},
 };
 #undef GAITEVO_RESULT_REF
 

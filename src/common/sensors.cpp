@@ -1,6 +1,8 @@
 #include "sensors.hpp"
 
+#include <cmath>
 #include <numbers>
+#include <utility>
 #include <stdexcept>
 
 #include "robot.hpp"
@@ -78,8 +80,90 @@ std::vector<SensorSpec> make_sensor_table(const RobotSpec& spec, const Controlle
     t.push_back(row("clock_sin", [two_pi_f](const State& s) { return std::sin(two_pi_f * s.time); }, -1.0));
     t.push_back(row("clock_cos", [two_pi_f](const State& s) { return std::cos(two_pi_f * s.time); }, -1.0));
   }
+  if (cc.foot_angle_inputs) {
+    // The paper's two angle sensors per foot: pitch (toes up +) and roll of the sole, scaled
+    // like the torso's; roll flips sign in the mirror.
+    for (const auto& [side, foot] : {std::pair{"l_", spec.left_foot}, std::pair{"r_", spec.right_foot}}) {
+      const std::size_t f = std::size_t(foot);
+      t.push_back(row(std::string(side) + "foot_pitch",
+                      [f, tilt_gain](const State& s) { return clamp1(-pitch_of(s.bodies[f].rot) * tilt_gain); }));
+      t.push_back(row(std::string(side) + "foot_roll",
+                      [f, tilt_gain](const State& s) { return clamp1(roll_of(s.bodies[f].rot) * tilt_gain); }, -1.0));
+    }
+  }
+  if (cc.heading_inputs) {
+    // The compass made relative: the bearing of the next waypoint (s.goal) from the torso's
+    // heading, + to the left; sin flips in the mirror.
+    auto error = [torso](const State& s) {
+      const BodyState& b = s.bodies[torso];
+      return std::atan2(s.goal[1] - b.pos[1], s.goal[0] - b.pos[0]) - yaw_of(b.rot);
+    };
+    t.push_back(row("goal_sin", [error](const State& s) { return std::sin(error(s)); }, -1.0));
+    t.push_back(row("goal_cos", [error](const State& s) { return std::cos(error(s)); }));
+  }
+  for (int k = 0; k < cc.range_rays; ++k) {
+    // Ray k's mirror is ray N-1-k (left and right swap).
+    const std::size_t i = std::size_t(k);
+    t.push_back({"ray_" + std::to_string(k), [i](const State& s) { return i < s.ranges.size() ? s.ranges[i] : -1.0; },
+                 "ray_" + std::to_string(cc.range_rays - 1 - k), 1.0, -1});
+  }
   link_mirrors(t);
   return t;
+}
+
+RangeFinder::RangeFinder(const RobotSpec& spec, const WorldSpec& scene, const ControllerConfig& cc)
+    : torso_(std::size_t(spec.torso)) {
+  const int n = cc.range_rays;
+  if (n <= 0) return;
+  const double fov = cc.range_fov_deg * std::numbers::pi / 180.0;
+  for (int k = 0; k < n; ++k) angles_.push_back(n == 1 ? 0.0 : fov * (double(k) / double(n - 1) - 0.5));
+  const double h = spec.bodies[torso_].pos[2];
+  pitch_ = std::atan2(h, cc.range_m);
+  length_ = std::hypot(h, cc.range_m);
+  for (const StaticGeom& g : scene.geoms) {
+    if (g.shape != StaticShape::Box || g.role != "obstacle") continue;
+    const double w = g.quat[0], x = g.quat[1], y = g.quat[2], z = g.quat[3];
+    boxes_.push_back({g.pos,
+                      {1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
+                       2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                       2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)},
+                      {g.size[0] / 2, g.size[1] / 2, g.size[2] / 2}});
+  }
+}
+
+// Distance along the unit ray origin + t dir to box b (slab method in the box's frame), or
+// length_ when it misses within the ray's length.
+double RangeFinder::hit(const Box& b, const std::array<double, 3>& origin, const std::array<double, 3>& dir) const {
+  double t0 = 0.0, t1 = length_;
+  for (int a = 0; a < 3; ++a) {
+    // Coordinate a of the box frame: column a of rot.
+    const double o = b.rot[std::size_t(a)] * (origin[0] - b.centre[0]) + b.rot[std::size_t(3 + a)] * (origin[1] - b.centre[1]) +
+                     b.rot[std::size_t(6 + a)] * (origin[2] - b.centre[2]);
+    const double d = b.rot[std::size_t(a)] * dir[0] + b.rot[std::size_t(3 + a)] * dir[1] + b.rot[std::size_t(6 + a)] * dir[2];
+    const double h = b.half[std::size_t(a)];
+    if (std::fabs(d) < 1e-12) {
+      if (std::fabs(o) > h) return length_;
+      continue;
+    }
+    double near = (-h - o) / d, far = (h - o) / d;
+    if (near > far) std::swap(near, far);
+    t0 = std::max(t0, near);
+    t1 = std::min(t1, far);
+    if (t0 > t1) return length_;
+  }
+  return t0;
+}
+
+void RangeFinder::scan(State& s) const {
+  s.ranges.assign(angles_.size(), -1.0);
+  const BodyState& torso = s.bodies[torso_];
+  const double yaw = yaw_of(torso.rot), c = std::cos(pitch_), z = -std::sin(pitch_);
+  for (std::size_t k = 0; k < angles_.size(); ++k) {
+    const std::array<double, 3> dir{c * std::cos(yaw + angles_[k]), c * std::sin(yaw + angles_[k]), z};
+    double t = length_;
+    for (const Box& b : boxes_) t = std::min(t, hit(b, torso.pos, dir));
+    if (t < length_) s.ranges[k] = 1.0 - 2.0 * t / length_;
+  }
 }
 
 }  // namespace gaitevo

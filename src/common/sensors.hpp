@@ -8,6 +8,7 @@
 
 #include "config.hpp"
 #include "state.hpp"
+#include "world_spec.hpp"
 
 namespace gaitevo {
 
@@ -30,6 +31,32 @@ struct SensorSpec {
 // The table for a robot (its bodies and axes) and controller configuration, in input order:
 // foot contacts, hinge angles, hip rates, heading, then the optional groups.
 std::vector<SensorSpec> make_sensor_table(const RobotSpec& spec, const ControllerConfig& cc);
+
+// The range sensors (controller.range_rays, docs/MODEL.md "Course sensors"): rays from the
+// torso's centre, turned with its heading only, spread evenly over range_fov_deg (ray 0 the
+// rightmost), each pitched down to meet flat ground range_m ahead of a torso at its start
+// height. They see the scene's obstacles, not the ground, and fill s.ranges: 1 - 2 t / L for
+// the nearest hit at t along a ray of length L, -1 for none. Engine-neutral: boxes of the
+// WorldSpec, intersected analytically.
+class RangeFinder {
+ public:
+  RangeFinder(const RobotSpec& spec, const WorldSpec& scene, const ControllerConfig& cc);
+  bool active() const { return !angles_.empty(); }
+  void scan(State& s) const;
+
+ private:
+  struct Box {
+    std::array<double, 3> centre;
+    std::array<double, 9> rot;   // box frame to world, row-major
+    std::array<double, 3> half;  // half extents, m
+  };
+  double hit(const Box& b, const std::array<double, 3>& origin, const std::array<double, 3>& dir) const;
+
+  std::vector<Box> boxes_;
+  std::vector<double> angles_;   // rad, about vertical from the torso's heading
+  double pitch_ = 0, length_ = 0;
+  std::size_t torso_ = 0;
+};
 
 // Reads every sensor into `out` (size = table size).
 template <class Vector>

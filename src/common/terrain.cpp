@@ -11,7 +11,9 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 }
 
-WorldSpec make_world_spec(const Config& cfg) {
+WorldSpec make_world_spec(const Config& cfg) { return make_world_spec(cfg, course_of(cfg.world)); }
+
+WorldSpec make_world_spec(const Config& cfg, const Course& course) {
   WorldSpec w;
   w.surfaces[0] = Surface{cfg.robot.friction, cfg.robot.contact_erp, cfg.robot.contact_cfm};
   StaticGeom ground;  // the plane z = 0, or the incline through the origin
@@ -20,7 +22,16 @@ WorldSpec make_world_spec(const Config& cfg) {
     ground.normal = {-std::sin(a), 0.0, std::cos(a)};
   }
   w.geoms.push_back(ground);
+  add_course(w, course);
   return w;
+}
+
+StartPose at_course_start(const Course& course, const WorldSpec& scene, StartPose pose) {
+  if (course.empty()) return pose;
+  pose.offset = {course.start[0], course.start[1]};
+  pose.yaw_rad += course.start[2] * kDeg;
+  pose.lift_m += ground_height(scene, course.start[0], course.start[1]) - ground_height(scene, 0, 0);
+  return pose;
 }
 
 StartPose stand_on_terrain(const RobotSpec& spec, const WorldConfig& wc, StartPose pose) {

@@ -5,11 +5,13 @@
 #include <optional>
 
 #include "controller.hpp"
+#include "course.hpp"
 #include "fitness.hpp"
 #include "hash.hpp"
 #include "metrics.hpp"
 #include "perturb.hpp"
 #include "recorder.hpp"
+#include "sensors.hpp"
 #include "terrain.hpp"
 #include "world.hpp"
 
@@ -59,15 +61,17 @@ constexpr std::uint64_t kFnvOffset = kFingerprintOffset;
 struct TrialRun {
   const RobotSpec& spec;
   const Config& cfg;
+  const Course course;
   const WorldSpec scene;
   const TrialClock clock;
   std::unique_ptr<World> world;
   State state;
 
   TrialRun(const RobotSpec& sp, const Config& c, const TrialOptions& options)
-      : spec(sp), cfg(c), scene(make_world_spec(c)), clock(c) {
+      : spec(sp), cfg(c), course(course_of(c.world)), scene(make_world_spec(c, course)), clock(c) {
     ode_prepare_trial();
     StartPose start = stand_on_terrain(spec, c.world, perturbed_start(c.perturb, options.push_velocity));
+    start = at_course_start(course, scene, start);
     start.joint_power = options.measure_energy;
     world = make_ode_world(spec, scene, cfg, start);
     world->observe(state);
@@ -100,9 +104,17 @@ TrialResult replay_trial(TrialRun& run, const std::vector<std::vector<double>>& 
   return r;
 }
 
-// The bookkeeping at the end of a control period; false when the trial ends here.
-bool end_of_period(TrialRun& run, long step, TrialMetrics& metrics, TrialRecorder* recorder,
-                   const Controller& controller) {
+// The stages that measure the trial: metrics, the course and, when asked, the recorder.
+struct Observers {
+  TrialMetrics& metrics;
+  CourseTracker& course;
+  TrialRecorder* recorder;
+};
+
+// The bookkeeping at the end of a control period; false when the trial ends here (a
+// divergence, a fall with trial.stop_on_fall, or the course completed).
+bool end_of_period(TrialRun& run, long step, const Observers& o, const Controller& controller) {
+  TrialMetrics& metrics = o.metrics;
   const double max_speed = run.cfg.trial.diverge_speed;
   const State& s = run.state;
   if (run.clock.in_hold(step)) return !(run.world->diverged(s, max_speed) || metrics.fallen(s));
@@ -111,8 +123,10 @@ bool end_of_period(TrialRun& run, long step, TrialMetrics& metrics, TrialRecorde
     return false;
   }
   metrics.sample(s);
-  if (recorder) recorder->record(s, controller.outputs());
-  return !(metrics.fallen(s) && metrics.mark_fall(s) && run.cfg.trial.stop_on_fall);
+  o.course.sample(run.state);
+  if (o.recorder) o.recorder->record(s, controller.outputs());
+  if (metrics.fallen(s) && metrics.mark_fall(s) && run.cfg.trial.stop_on_fall) return false;
+  return !o.course.completed();
 }
 
 }  // namespace
@@ -125,12 +139,16 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
   TrialMetrics metrics(spec, run.scene, cfg, s);
   std::optional<TrialRecorder> recorder;
   if (rec) recorder.emplace(*rec, spec, run.scene);
+  CourseTracker course(run.course, run.clock.control_period());
+  course.start(s);
+  const RangeFinder rays(spec, run.scene, cfg.controller);
   Perturber perturb(cfg, spec);
   const std::size_t n_axes = spec.axes.size();
   Eigen::VectorXd inputs(Eigen::Index(spec.sensors.size()));
   std::vector<double> target(n_axes), applied(n_axes), speed(n_axes, 0.0);
   for (std::size_t i = 0; i < n_axes; ++i) applied[i] = target[i] = spec.axes[i].rest_rad;
   controller.reset();
+  const Observers observers{metrics, course, recorder ? &*recorder : nullptr};
   std::uint64_t hash = kFnvOffset;
   long step = 0;
   for (; step < run.clock.total_steps; ++step) {
@@ -139,6 +157,7 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
     metrics.contact(s.touch);
     // 2 - Sensors and controller at the control rate, through the perturbations.
     if (run.clock.control(step)) {
+      if (rays.active()) rays.scan(s);
       read_sensors(spec.sensors, s, inputs);
       perturb.sense(inputs);
       controller.act({s, inputs}, target);
@@ -152,13 +171,14 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
     run.advance(step, pose_hash, hash);
     if (!run.clock.in_hold(step)) metrics.work(s, run.clock.dt);
     // 4 - Bookkeeping at the end of each control period: divergence, fall, gait, recording.
-    if (run.clock.period_end(step) && !end_of_period(run, step, metrics, recorder ? &*recorder : nullptr, controller)) {
+    if (run.clock.period_end(step) && !end_of_period(run, step, observers, controller)) {
       ++step;  // this step was taken
       break;
     }
   }
   if (pose_hash) *pose_hash = hash;
   TrialResult r = metrics.result(int(step));
+  course.fill(r, metrics.distance_end());
   r.fitness = trial_fitness(r, cfg.fitness, cfg.trial.duration);
   return r;
 }

@@ -20,6 +20,7 @@ struct StartPose {
   std::array<double, 3> velocity{0, 0, 0};  // m/s given to every body (a push at t = 0)
   double foot_pitch_rad = 0.0;             // each foot turned about its ankle (+ toes up)
   double lift_m = 0.0;                     // every body raised by this (feet on the terrain)
+  std::array<double, 2> offset{0, 0};      // m: every body moved by this horizontally (a course's start)
   bool joint_power = false;                // fill State::joint_power (costs a little per step)
 };
 

@@ -273,10 +273,10 @@ void OdeWorld::place(const StartPose& start) {
       dBodySetPosition(foot, anchor[0] + moved[0], anchor[1] + moved[1], anchor[2] + moved[2]);
     }
   }
-  if (start.lift_m != 0.0)
+  if (start.lift_m != 0.0 || start.offset[0] != 0.0 || start.offset[1] != 0.0)
     for (dBodyID b : bodies_) {
       const dReal* p = dBodyGetPosition(b);
-      dBodySetPosition(b, p[0], p[1], p[2] + start.lift_m);
+      dBodySetPosition(b, p[0] + start.offset[0], p[1] + start.offset[1], p[2] + start.lift_m);
     }
 }
 

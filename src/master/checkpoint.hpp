@@ -23,8 +23,9 @@ namespace gaitevo {
 
 // Format 2 appends the curriculum (GaState::randomize_level, each generation's level and
 // elite survival) and the champion's validation survival; format 1 is still read (those at
-// their defaults).
-inline constexpr std::uint32_t kCheckpointFormat = 2;
+// their defaults). Format 3: trial results carry the course fields (25 doubles, result.hpp);
+// the layout is that of format 2, whose shorter results read with the course fields at zero.
+inline constexpr std::uint32_t kCheckpointFormat = 3;
 inline constexpr std::uint32_t kOldestCheckpointFormat = 1;
 inline constexpr std::size_t kCheckpointHeaderSize = 32;
 

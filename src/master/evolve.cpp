@@ -146,6 +146,7 @@ EvolveRun::EvolveRun(const EvolveRequest& req) : dir_(req.out_dir) {
   const ControllerLayout layout = controller_layout(make_robot_spec(cfg_));
   gene_count_ = layout.gene_count;
   topology_ = layout.topology;
+  inputs_ = layout.inputs;
   model_fp_ = model_fingerprint(cfg_);
 }
 
@@ -155,6 +156,7 @@ GenomeFile EvolveRun::genome_file(const Genes& genes, const TrialResult& r, int 
   GenomeFile g;
   g.genes = genes;
   g.topology = topology_;
+  g.inputs = inputs_;
   g.model_fingerprint = model_fp_;
   g.fitness = r.fitness;
   g.generation = generation;

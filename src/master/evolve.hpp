@@ -50,6 +50,7 @@ class EvolveRun {
   std::string cfg_toml_;
   int gene_count_ = 0;
   std::string topology_;
+  std::vector<std::string> inputs_;  // the network's input names, recorded in genome files
   std::string model_fp_;
   std::optional<GaState> start_;
   bool nothing_to_do_ = false;

@@ -227,7 +227,7 @@ json trial_report_data(const Config& cfg, const GenomeFile& genome, const std::s
                        const std::string& origin) {
   const RobotSpec spec = make_robot_spec(cfg);
   const ControllerLayout layout = controller_layout(spec);
-  check_genome_fits(genome, layout.gene_count, layout.topology, origin);
+  check_genome_fits(genome, layout, origin);
 
   TrialRecording rec;
   rec.want_trace = true;

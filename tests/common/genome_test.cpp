@@ -69,9 +69,28 @@ TEST(Genome, RefusesMalformedFiles) {
 
 TEST(Genome, RefusesAGenomeThatDoesNotFitTheController) {
   GenomeFile g = genome_from_json(valid("[0.5, 0.5]", "2"), "g");
-  EXPECT_THROW(check_genome_fits(g, 2, "elman-i18-h20-o14", "g"), DataError);
-  EXPECT_THROW(check_genome_fits(g, 3, "elman-i1-h1-o1", "g"), DataError);
-  EXPECT_NO_THROW(check_genome_fits(g, 2, "elman-i1-h1-o1", "g"));
+  EXPECT_THROW(check_genome_fits(g, {2, "elman-i18-h20-o14", {}}, "g"), DataError);
+  EXPECT_THROW(check_genome_fits(g, {3, "elman-i1-h1-o1", {}}, "g"), DataError);
+  EXPECT_NO_THROW(check_genome_fits(g, {2, "elman-i1-h1-o1", {"goal_sin"}}, "g"));
+}
+
+// A genome that records its inputs fits only a controller with the same inputs in the same
+// order; the refusal names the first one that differs (exit 3 at the command line).
+TEST(Genome, RecordedInputsMustMatchTheConfiguredOnes) {
+  GenomeFile g = genome_from_json(valid("[0.5, 0.5]", "2"), "g");
+  g.inputs = {"l_contact", "goal_sin"};
+  const GenomeFile back = genome_from_json(genome_to_json(g), "back");
+  EXPECT_EQ(back.inputs, g.inputs);
+  EXPECT_NO_THROW(check_genome_fits(back, {2, "elman-i1-h1-o1", {"l_contact", "goal_sin"}}, "g"));
+  try {
+    check_genome_fits(back, {2, "elman-i1-h1-o1", {"l_contact", "ray_0"}}, "g");
+    FAIL() << "inputs differ";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("input 2 is goal_sin"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("ray_0"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(genome_from_json(R"({"format":"gaitevo-genome","format_version":1,"gene_count":1,"topology":"t",
+                                   "inputs":[1],"genes":[0.5]})", "g"), DataError);
 }
 
 TEST(Genome, MissingFileIsADataError) { EXPECT_THROW(read_genome_file("/nonexistent/x.genome"), DataError); }

@@ -1,0 +1,395 @@
+// Courses (issue 12): generated and read courses, their embedding in the configuration, the
+// course stage's progress and heading error, the course sensors, and obstacles in the trial.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <set>
+
+#include "conditions.hpp"
+#include "course.hpp"
+#include "errors.hpp"
+#include "genome.hpp"
+#include "sensors.hpp"
+#include "terrain.hpp"
+#include "test_util.hpp"
+#include "trial.hpp"
+
+using namespace gaitevo;
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+using Vec2 = std::array<double, 2>;
+
+WorldConfig random_world(std::uint64_t seed, int waypoints = 3, double turn = 60, int obstacles = 5) {
+  WorldConfig w;
+  w.course = "random";
+  w.course_seed = seed;
+  w.course_waypoints = waypoints;
+  w.course_turn_deg = turn;
+  w.course_obstacles = obstacles;
+  return w;
+}
+
+// Whether the straight segment a-b crosses the obstacle's footprint (a rectangle turned by
+// its yaw), tested at 1 cm steps.
+bool crosses(const CourseObstacle& o, const Vec2& a, const Vec2& b) {
+  const double len = std::hypot(b[0] - a[0], b[1] - a[1]), c = std::cos(o.yaw_deg * kDeg), s = std::sin(o.yaw_deg * kDeg);
+  for (double t = 0; t <= len; t += 0.01) {
+    const double x = a[0] + (b[0] - a[0]) * t / len - o.x, y = a[1] + (b[1] - a[1]) * t / len - o.y;
+    if (std::fabs(c * x + s * y) <= o.length / 2 && std::fabs(-s * x + c * y) <= o.width / 2) return true;
+  }
+  return false;
+}
+
+std::string temp_file(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("gaitevo-course-test-" + name);
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+// A state with the CoM (and torso) at (x, y), heading yaw.
+State at(double x, double y, double time, double yaw = 0) {
+  State s;
+  s.time = time;
+  s.com = {x, y, 1};
+  BodyState b;
+  b.pos = {x, y, 2};
+  b.rot = {std::cos(yaw), -std::sin(yaw), 0, std::sin(yaw), std::cos(yaw), 0, 0, 0, 1};
+  s.bodies.assign(12, b);
+  return s;
+}
+}  // namespace
+
+// The generated course is what the issue asks for, on many seeds: legs of 4-8 m, turns within
+// the bound, tall obstacles of at least 0.5 m and low ones of 2-6 cm, every obstacle across the
+// straight line of a leg (so at least 2 when there are 2 or more).
+TEST(Course, GeneratedCoursesKeepTheirBounds) {
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const Course c = generate_course(random_world(seed));
+    ASSERT_EQ(c.waypoints.size(), 3u);
+    ASSERT_EQ(c.obstacles.size(), 5u);
+    EXPECT_EQ(course_problem(c), "");
+    Vec2 from{0, 0};
+    double heading = 0;
+    for (std::size_t i = 0; i < c.waypoints.size(); ++i) {
+      const Vec2& w = c.waypoints[i];
+      const double len = std::hypot(w[0] - from[0], w[1] - from[1]), h = std::atan2(w[1] - from[1], w[0] - from[0]);
+      EXPECT_GE(len, 4.0);
+      EXPECT_LE(len, 8.0);
+      if (i == 0) EXPECT_NEAR(h, 0.0, 1e-12) << "the first leg runs along the start heading";
+      else EXPECT_LE(std::fabs(std::remainder(h - heading, 2 * std::numbers::pi)), 60 * kDeg + 1e-9);
+      heading = h;
+      from = w;
+    }
+    int tall = 0;
+    for (std::size_t k = 0; k < c.obstacles.size(); ++k) {
+      const CourseObstacle& o = c.obstacles[k];
+      const bool is_tall = o.height >= 0.5;
+      tall += is_tall;
+      if (!is_tall) {
+        EXPECT_GE(o.height, 0.02);
+        EXPECT_LE(o.height, 0.06);
+      }
+      const std::size_t leg = k % 3;
+      const Vec2 a = leg == 0 ? Vec2{0, 0} : c.waypoints[leg - 1];
+      EXPECT_TRUE(crosses(o, a, c.waypoints[leg])) << "seed " << seed << " obstacle " << k;
+    }
+    EXPECT_LE(tall, 5);
+  }
+}
+
+// A generated course is a pure function of the world.course_* keys.
+TEST(Course, AGeneratedCourseIsAPureFunctionOfItsKeys) {
+  EXPECT_EQ(course_text(generate_course(random_world(7))), course_text(generate_course(random_world(7))));
+  EXPECT_NE(course_text(generate_course(random_world(7))), course_text(generate_course(random_world(8))));
+  EXPECT_NE(course_text(generate_course(random_world(7))), course_text(generate_course(random_world(7, 4))));
+  EXPECT_EQ(generate_course(random_world(7, 3, 60, 0)).obstacles.size(), 0u);
+}
+
+// The canonical text reads back bit for bit; a malformed one is refused with the problem named.
+TEST(Course, TheCanonicalTextRoundTripsAndBadTextIsNamed) {
+  const Course c = generate_course(random_world(3));
+  const Course back = parse_course_text(course_text(c), "t");
+  EXPECT_EQ(course_text(back), course_text(c));
+  ASSERT_EQ(back.obstacles.size(), c.obstacles.size());
+  EXPECT_EQ(back.obstacles[2].height, c.obstacles[2].height);
+  EXPECT_EQ(back.waypoints[1][1], c.waypoints[1][1]);
+  auto refusal = [](const std::string& text) {
+    try {
+      parse_course_text(text, "t");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(refusal("course-1; start 0 0; waypoints 5 0; obstacles").find("start has 2 numbers"), std::string::npos);
+  EXPECT_NE(refusal("course-1; start 0 0 0; waypoints 5 x; obstacles").find("'x' is not a number"), std::string::npos);
+  EXPECT_NE(refusal("course-1; start 0 0 0; waypoints 1 0; obstacles").find("legs are at least"), std::string::npos);
+  EXPECT_NE(refusal("course-1; start 0 0 0; waypoints; obstacles").find("at least one waypoint"), std::string::npos);
+  EXPECT_NE(refusal("course-1; start 0 0 0; waypoints 5 0; obstacles 1 0 0 0 1 1").find("obstacle 1"), std::string::npos);
+}
+
+// A course file becomes the configuration's own text: run.toml and genome files carry the
+// course, never the path, and read back to the same configuration.
+TEST(Course, ACourseFileIsEmbeddedInTheConfiguration) {
+  const std::string path = temp_file("a.toml",
+                                     "start = [1.0, 0.5, 10]\nwaypoints = [[6.0, 1.0], [9, 4]]\n"
+                                     "[[obstacle]]\ncenter = [3.0, 0.7]\nsize = [0.4, 0.5, 0.9]\nyaw_deg = 10\n");
+  Config c;
+  apply_override(c, "world.course=" + path);
+  EXPECT_EQ(c.world.course.rfind(std::string(kCourseTextPrefix), 0), 0u) << c.world.course;
+  const std::string toml = to_toml(c);
+  EXPECT_EQ(toml.find(path), std::string::npos);
+  const Config back = parse_config(toml, "run.toml");
+  EXPECT_EQ(back.world.course, c.world.course);
+  const Course course = course_of(back.world);
+  EXPECT_EQ(course.start[0], 1.0);
+  ASSERT_EQ(course.obstacles.size(), 1u);
+  EXPECT_EQ(course.obstacles[0].height, 0.9);
+  std::filesystem::remove(path);
+}
+
+// A path is read relative to the configuration file's folder first.
+TEST(Course, ARelativePathIsReadBesideTheConfigurationFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "gaitevo-course-test-dir";
+  std::filesystem::create_directories(dir / "courses");
+  std::ofstream(dir / "courses" / "c.toml") << "waypoints = [[5.0, 0.0]]\n";
+  std::ofstream(dir / "job.toml") << "[world]\ncourse = \"courses/c.toml\"\n";
+  const Config c = load_config((dir / "job.toml").string());
+  EXPECT_EQ(course_of(c.world).waypoints.size(), 1u);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Course, BadCourseFilesAndKeysAreRefusedWithTheProblemNamed) {
+  auto refusal = [](const std::string& assignment) {
+    Config c;
+    try {
+      apply_override(c, assignment);
+      validate(c);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(refusal("world.course=/nonexistent/c.toml").find("world.course"), std::string::npos);
+  const std::string unknown = temp_file("b.toml", "waypoints = [[5.0, 0.0]]\nspeed = 3\n");
+  EXPECT_NE(refusal("world.course=" + unknown).find("unknown key 'speed'"), std::string::npos);
+  const std::string short_leg = temp_file("c.toml", "waypoints = [[0.5, 0.0]]\n");
+  EXPECT_NE(refusal("world.course=" + short_leg).find("legs are at least"), std::string::npos);
+  const std::string bad_size = temp_file("d.toml", "waypoints = [[5.0, 0.0]]\n[[obstacle]]\ncenter = [1, 1]\nsize = [1, 1]\n");
+  EXPECT_NE(refusal("world.course=" + bad_size).find("obstacle 1.size"), std::string::npos);
+  EXPECT_NE(refusal("fitness.measure=course").find("needs a course"), std::string::npos);
+  for (const std::string& p : {unknown, short_leg, bad_size}) std::filesystem::remove(p);
+}
+
+// The course stage: progress is the arc length of the CoM's projection on the path, a
+// waypoint counts within 1 m, and the heading error is the angle of the CoM's motion from the
+// leg, from 3 s after each waypoint.
+TEST(Course, TheTrackerMeasuresProgressWaypointsAndHeadingError) {
+  Course c;
+  c.waypoints = {{5, 0}, {5, 5}};
+  const double period = 0.01;
+  CourseTracker straight(c, period);
+  State s = at(0, 0, 0);
+  straight.start(s);
+  EXPECT_EQ(s.goal, (Vec2{5, 0}));
+  // 1 m/s along the first leg, then up the second.
+  int k = 0;
+  for (; k * period <= 4.5; ++k) {
+    s = at(k * period, 0, k * period);
+    straight.sample(s);
+  }
+  EXPECT_EQ(s.goal, (Vec2{5, 5})) << "the first waypoint is reached 1 m before it";
+  for (double y = 0.0; y <= 4.5; y += period, ++k) {
+    s = at(5, y, k * period);
+    straight.sample(s);
+  }
+  TrialResult r;
+  straight.fill(r, s.com);
+  EXPECT_EQ(r.course.waypoints, 2);
+  EXPECT_EQ(r.course.reached, 2);
+  EXPECT_TRUE(r.course.completed);
+  EXPECT_DOUBLE_EQ(r.course.length_m, 10.0);
+  EXPECT_DOUBLE_EQ(r.course.progress_m, 10.0);
+  EXPECT_LT(r.course.heading_error_deg, 1e-6);
+
+  // Walking 30 deg off the first leg: the error is 30 deg, progress the projection.
+  CourseTracker off(c, period);
+  for (k = 0; k * period <= 4.0; ++k) {
+    s = at(k * period * std::cos(30 * kDeg), k * period * std::sin(30 * kDeg), k * period);
+    off.sample(s);
+  }
+  TrialResult o;
+  off.fill(o, s.com);
+  EXPECT_EQ(o.course.reached, 0);
+  EXPECT_FALSE(o.course.completed);
+  EXPECT_NEAR(o.course.heading_error_deg, 30.0, 1e-6);
+  EXPECT_NEAR(o.course.progress_m, s.com[0], 1e-12);
+}
+
+// Without a course the heading inputs read a relative compass (the goal far ahead along +x);
+// the bearing is + to the left and flips sign in the mirror; foot roll flips, rays swap.
+TEST(Course, CourseSensorsReadTheBearingAndMirrorAsTheIssueSays) {
+  Config cfg;
+  cfg.controller.heading_inputs = cfg.controller.foot_angle_inputs = true;
+  cfg.controller.range_rays = 3;
+  const RobotSpec spec = make_robot_spec(cfg);
+  auto index = [&](const std::string& n) {
+    for (std::size_t i = 0; i < spec.sensors.size(); ++i)
+      if (spec.sensors[i].name == n) return i;
+    ADD_FAILURE() << "no sensor " << n;
+    return std::size_t(0);
+  };
+  State s = at(0, 0, 0);
+  s.goal = {3, 3};
+  EXPECT_NEAR(spec.sensors[index("goal_sin")].read(s), std::sin(45 * kDeg), 1e-12);
+  EXPECT_NEAR(spec.sensors[index("goal_cos")].read(s), std::cos(45 * kDeg), 1e-12);
+  EXPECT_EQ(spec.sensors[index("goal_sin")].mirror_sign, -1.0);
+  EXPECT_EQ(spec.sensors[index("goal_cos")].mirror_sign, 1.0);
+  EXPECT_EQ(spec.sensors[index("l_foot_roll")].mirror, int(index("r_foot_roll")));
+  EXPECT_EQ(spec.sensors[index("l_foot_roll")].mirror_sign, -1.0);
+  EXPECT_EQ(spec.sensors[index("l_foot_pitch")].mirror_sign, 1.0);
+  EXPECT_EQ(spec.sensors[index("ray_0")].mirror, int(index("ray_2")));
+  EXPECT_EQ(spec.sensors[index("ray_1")].mirror, int(index("ray_1")));
+  CourseTracker none(Course{}, 0.01);
+  none.start(s);
+  EXPECT_NEAR(spec.sensors[index("goal_sin")].read(s), 0.0, 1e-12);
+}
+
+// The rays see obstacles, not the ground: nothing reads -1, a box ahead shortens the middle
+// ray, a box on the left only the left ray.
+TEST(Course, RangeRaysSeeObstaclesAheadAndToTheSide) {
+  Config cfg;
+  cfg.controller.range_rays = 3;
+  cfg.controller.range_fov_deg = 90;
+  const RobotSpec spec = make_robot_spec(cfg);
+  State s;
+  s.bodies.resize(spec.bodies.size());
+  s.bodies[std::size_t(spec.torso)].pos = spec.bodies[std::size_t(spec.torso)].pos;
+  auto scan = [&](const Course& c) {
+    const RangeFinder rays(spec, make_world_spec(cfg, c), cfg.controller);
+    rays.scan(s);
+    return s.ranges;
+  };
+  Course empty;
+  empty.waypoints = {{10, 0}};
+  EXPECT_EQ(scan(empty), (std::vector<double>{-1, -1, -1}));
+  Course ahead = empty;
+  ahead.obstacles = {{3.0, 0.0, 0, 0.4, 0.6, 1.0}};
+  const std::vector<double> a = scan(ahead);
+  EXPECT_EQ(a[0], -1.0);
+  EXPECT_GT(a[1], -1.0);
+  EXPECT_EQ(a[2], -1.0);
+  Course left = empty;
+  left.obstacles = {{2.2, 2.2, 0, 0.6, 0.6, 1.0}};
+  const std::vector<double> l = scan(left);
+  EXPECT_EQ(l[0], -1.0);
+  EXPECT_EQ(l[1], -1.0);
+  EXPECT_GT(l[2], -1.0) << "ray 2 is the leftmost";
+}
+
+// Any body but the feet touching an obstacle is a fall, whatever trial.fall_on_body_contact
+// says; the same robot beside the obstacle stands.
+TEST(Course, TouchingAnObstacleWithTheBodyIsAFall) {
+  Config cfg;
+  cfg.controller.output_mapping = "rest";
+  cfg.trial.duration = 1.0;
+  cfg.trial.fall_on_body_contact = false;
+  const RobotSpec spec = make_robot_spec(cfg);
+  const Genes still(std::size_t(topology_for(spec).gene_count()), 0.5);
+  cfg.world.course = "course-1; start 0 0 0; waypoints 8 0; obstacles 0.2 0 0 0.2 2 3";
+  const TrialResult touching = run_trial(spec, still, cfg);
+  EXPECT_TRUE(touching.fell);
+  EXPECT_LE(touching.fall_time_s, 0.05);
+  cfg.world.course = "course-1; start 0 0 0; waypoints 8 0; obstacles 3 0 0 0.3 2 1.5";
+  EXPECT_FALSE(run_trial(spec, still, cfg).fell);
+}
+
+// Feet standing on a low obstacle's top count as foot contact, not as a fall.
+TEST(Course, FeetOnALowObstacleAreFootContact) {
+  Config cfg;
+  cfg.controller.output_mapping = "rest";
+  cfg.trial.duration = 1.0;
+  const RobotSpec spec = make_robot_spec(cfg);
+  const Genes still(std::size_t(topology_for(spec).gene_count()), 0.5);
+  // A 2 cm board under both feet: the robot starts 2 cm into it and is pushed up onto it.
+  cfg.world.course = "course-1; start 0 0 0; waypoints 8 0; obstacles 0.1 0 0 1 1.2 0.02";
+  TrialRecording rec;
+  rec.want_trace = true;
+  const TrialResult r = run_trial(spec, still, cfg, &rec);
+  EXPECT_FALSE(r.fell);
+  EXPECT_GT(r.time_s, 0.99);
+  ASSERT_FALSE(rec.trace.empty());
+  for (const char* foot : {"l_contact", "r_contact"}) {
+    const auto col = std::find(rec.trace_columns.begin(), rec.trace_columns.end(), foot);
+    ASSERT_NE(col, rec.trace_columns.end()) << foot;
+    EXPECT_EQ(rec.trace.back()[std::size_t(col - rec.trace_columns.begin())], 1.0) << foot;
+  }
+}
+
+// With a course the trial reports the "course" block; without one the JSON has none, and a
+// course trial of the same genome is reproducible bit for bit.
+TEST(Course, TheResultCarriesTheCourseOnlyWithACourse) {
+  Config cfg;
+  cfg.controller.output_mapping = "rest";
+  cfg.trial.duration = 2.0;
+  const RobotSpec spec = make_robot_spec(cfg);
+  const Genes g = random_genes(topology_for(spec).gene_count(), 4);
+  EXPECT_FALSE(result_json(run_trial(spec, g, cfg)).contains("course"));
+  cfg.world.course = "random";
+  cfg.world.course_seed = 12;
+  const TrialResult a = run_trial(spec, g, cfg), b = run_trial(spec, g, cfg);
+  EXPECT_EQ(pack(a), pack(b));
+  const auto j = result_json(a);
+  ASSERT_TRUE(j.contains("course"));
+  EXPECT_EQ(j["course"]["waypoints"], 3);
+  EXPECT_DOUBLE_EQ(j["course"]["length_m"].get<double>(), generate_course(cfg.world).length_m());
+}
+
+// Training and validation draw their courses below the held-out seeds, a different one per
+// trial; the plain trial keeps the configuration's own.
+TEST(Course, TrainingDrawsCoursesBelowTheHeldOutSeeds) {
+  Config cfg;
+  cfg.world.course = "random";
+  cfg.world.course_seed = 5;
+  cfg.randomize.trials = 4;
+  std::set<std::uint64_t> seen;
+  for (int gen = 1; gen <= 20; ++gen)
+    for (int t = 0; t < 4; ++t) {
+      const Config c = task_config(cfg, {TrialKind::Training, gen, t});
+      EXPECT_LT(c.world.course_seed, kHeldOutCourseSeed);
+      seen.insert(c.world.course_seed);
+    }
+  EXPECT_GT(seen.size(), 70u);
+  // Under a ramp the training courses grow: half way, half the turn and half the obstacles.
+  cfg.randomize.ramp_generations = 10;
+  const Config half = task_config(cfg, {TrialKind::Training, 5, 0});
+  EXPECT_EQ(half.world.course_turn_deg, 30.0);
+  EXPECT_EQ(half.world.course_obstacles, 3);
+  EXPECT_EQ(task_config(cfg, {TrialKind::Training, 10, 0}).world.course_obstacles, 5);
+  EXPECT_EQ(task_config(cfg, {TrialKind::Validation, 0, 2}).world.course_obstacles, 5);
+  EXPECT_LT(task_config(cfg, {TrialKind::Validation, 0, 3}).world.course_seed, kHeldOutCourseSeed);
+  EXPECT_EQ(task_config(cfg, {TrialKind::Validation, 0, 0}).world.course_seed, 5u);
+}
+
+// The recording carries the course's scene to the replay: obstacles, waypoints and the path.
+TEST(Course, TheScenesObstaclesAndWaypointsReachTheRecording) {
+  Config cfg;
+  cfg.trial.duration = 0.1;
+  cfg.world.course = "random";
+  cfg.world.course_seed = 2;
+  const RobotSpec spec = make_robot_spec(cfg);
+  TrialRecording rec;
+  rec.want_frames = true;
+  run_trial(spec, Genes(std::size_t(topology_for(spec).gene_count()), 0.5), cfg, &rec);
+  int boxes = 0;
+  for (const StaticGeom& g : rec.world.geoms) boxes += g.role == "obstacle";
+  EXPECT_EQ(boxes, 5);
+  EXPECT_EQ(rec.world.markers.size(), 3u);
+  ASSERT_EQ(rec.world.polylines.size(), 1u);
+  EXPECT_EQ(rec.world.polylines[0].points.size(), 4u);
+}
