@@ -1,5 +1,9 @@
 #include "cli_common.hpp"
 
+#include "controller.hpp"
+#include "errors.hpp"
+#include "robot.hpp"
+
 namespace gaitevo::cli {
 
 void add_config_options(CLI::App& cmd, ConfigOptions& opts) {
@@ -14,6 +18,24 @@ Config build_config(const ConfigOptions& opts) {
   for (auto& s : opts.overrides) apply_override(cfg, s);
   validate(cfg);
   return cfg;
+}
+
+std::pair<GenomeFile, Config> genome_and_config(const std::string& genome_path, const ConfigOptions& opts) {
+  GenomeFile genome = read_genome_file(genome_path);
+  Config cfg;
+  if (!opts.config_path.empty()) {
+    cfg = load_config(opts.config_path);
+  } else if (genome.config_toml) {
+    try {
+      cfg = parse_config(*genome.config_toml, genome_path + " (embedded config)");
+    } catch (const ConfigError& e) {
+      throw DataError(e.what());
+    }
+  }
+  for (const std::string& s : opts.overrides) apply_override(cfg, s);
+  validate(cfg);
+  check_genome_fits(genome, controller_layout(make_robot_spec(cfg)), genome_path);
+  return {genome, cfg};
 }
 
 }  // namespace gaitevo::cli

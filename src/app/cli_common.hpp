@@ -6,11 +6,16 @@
 
 #include "commands.hpp"
 #include "config.hpp"
+#include "genome.hpp"
 #include "trial.hpp"
 
 namespace gaitevo::cli {
 
 // Defaults, then the --config file, then every --set, checked.
 Config build_config(const ConfigOptions& opts);
+
+// A genome file and the configuration to judge it under: its embedded one (or --config), then
+// every --set, checked; the genome must fit the configured controller (DataError otherwise).
+std::pair<GenomeFile, Config> genome_and_config(const std::string& genome_path, const ConfigOptions& opts);
 
 }  // namespace gaitevo::cli

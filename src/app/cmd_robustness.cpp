@@ -23,26 +23,6 @@ struct RobustnessOptions {
   bool no_cache = false;
 };
 
-// The genome file and its configuration: the embedded one, or --config, then every --set.
-std::pair<GenomeFile, Config> genome_and_config(const RobustnessOptions& o) {
-  GenomeFile genome = read_genome_file(o.genome_path);
-  Config cfg;
-  if (!o.config.config_path.empty()) {
-    cfg = load_config(o.config.config_path);
-  } else if (genome.config_toml) {
-    try {
-      cfg = parse_config(*genome.config_toml, o.genome_path + " (embedded config)");
-    } catch (const ConfigError& e) {
-      throw DataError(e.what());
-    }
-  }
-  for (const std::string& s : o.config.overrides) apply_override(cfg, s);
-  validate(cfg);
-  const ControllerLayout layout = controller_layout(make_robot_spec(cfg));
-  check_genome_fits(genome, layout, o.genome_path);
-  return {genome, cfg};
-}
-
 int report(const RobustnessOptions& o, Evaluator& evaluator, const GenomeFile& genome, const Config& cfg) {
   bool from_cache = false;
   nlohmann::ordered_json b;
@@ -56,7 +36,7 @@ int report(const RobustnessOptions& o, Evaluator& evaluator, const GenomeFile& g
 
 int run_robustness(const RobustnessOptions& o) {
   if (!mpi::launched_by_mpi()) {
-    const auto [genome, cfg] = genome_and_config(o);
+    const auto [genome, cfg] = genome_and_config(o.genome_path, o.config);
     InProcessEvaluator evaluator(cfg);
     return report(o, evaluator, genome, cfg);
   }
@@ -72,7 +52,7 @@ int run_robustness(const RobustnessOptions& o) {
   try {
     int code = kExitOk;
     {
-      const auto [genome, cfg] = genome_and_config(o);
+      const auto [genome, cfg] = genome_and_config(o.genome_path, o.config);
       MpiEvaluator evaluator(session.comm(), cfg);
       code = report(o, evaluator, genome, cfg);
     }

@@ -183,7 +183,7 @@ TEST(Cli, TheTrialBenchRunsAndReportsBitIdenticalPhysics) {
 }
 
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"", "eval", "info", "config", "bench", "evolve", "report", "summary"}) {
+  for (const char* sub : {"", "eval", "info", "config", "bench", "evolve", "report", "summary", "courses"}) {
     auto r = run_gaitevo(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
@@ -204,4 +204,31 @@ TEST(Cli, ConfigDefaultsListsEveryKey) {
   EXPECT_NE(r.out.find("[robot]"), std::string::npos);
   EXPECT_NE(r.out.find("crossover_rate = 0.7 "), std::string::npos) << r.out.substr(0, 200);
   EXPECT_NE(r.out.find("torso_width = 0.9 "), std::string::npos) << r.out.substr(0, 200);
+}
+
+// `gaitevo courses` walks a genome over the held-out course seeds, each trial the same as
+// `gaitevo eval` on that course; a genome written with other inputs is refused with exit 3.
+TEST(Cli, CoursesRunsTheHeldOutSeedsLikeEval) {
+  Config cfg;
+  cfg.controller.output_mapping = "rest";
+  cfg.controller.heading_inputs = true;
+  cfg.trial.duration = 2;
+  GenomeFile g = test::genome_written_with(cfg, 9);
+  g.inputs = make_robot_spec(cfg).input_names;
+  const std::string dir = test::temp_dir();
+  write_genome_file(dir + "/g.genome", g);
+  auto r = run_gaitevo("courses --genome " + dir + "/g.genome --count 2 --duration 2 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["courses"].size(), 2u);
+  EXPECT_EQ(j["courses"][1]["course_seed"].get<std::uint64_t>(), 1000001u);
+  auto e = run_gaitevo("eval --genome " + dir + "/g.genome --set world.course=random --set world.course_seed=1000001");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const auto one = nlohmann::json::parse(e.out);
+  EXPECT_EQ(one["course"]["progress_m"].get<double>(), j["courses"][1]["progress_m"].get<double>());
+  EXPECT_EQ(one["course"]["waypoints"].get<int>(), 3);
+  auto refused = run_gaitevo("courses --genome " + dir + "/g.genome --count 1 --set controller.heading_inputs=false "
+                             "--set controller.range_rays=2");
+  EXPECT_EQ(refused.exit_code, 3) << refused.err;
+  EXPECT_NE(refused.err.find("input 19 is goal_sin"), std::string::npos) << refused.err;
 }

@@ -1,0 +1,126 @@
+// gaitevo courses: one genome on a set of generated courses (issue 12's held-out check): by
+// default the 20 courses of seeds 1000000-1000019, which training never draws, under the
+// genome's own course keys (world.course_*), one plain trial each of --duration seconds.
+// A table and a summary line, or one JSON object with --json.
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "course.hpp"
+#include "errors.hpp"
+#include "robot.hpp"
+#include "text.hpp"
+
+namespace gaitevo::cli {
+namespace {
+
+struct CoursesOptions {
+  ConfigOptions config;
+  std::string genome_path;
+  std::uint64_t first_seed = kHeldOutCourseSeed;
+  int count = 20;
+  double duration_s = 60.0;
+  bool json = false;
+};
+
+// The configuration of course `seed`: a generated course (unless the configuration names a
+// course file), one plain trial of the given length.
+Config course_config(Config c, std::uint64_t seed, double duration_s) {
+  if (c.world.course == "none" || c.world.course == "random") c.world.course = "random";
+  c.world.course_seed = seed;
+  c.trial.duration = duration_s;
+  c.randomize.trials = 0;
+  validate(c);
+  return c;
+}
+
+nlohmann::ordered_json row(std::uint64_t seed, const TrialResult& r) {
+  const double time = r.fell ? r.fall_time_s : r.time_s;
+  return {{"course_seed", seed},
+          {"waypoints", r.course.waypoints},
+          {"reached", r.course.reached},
+          {"completed", r.course.completed},
+          {"progress_m", r.course.progress_m},
+          {"length_m", r.course.length_m},
+          {"heading_error_deg", r.course.heading_error_deg},
+          {"time_s", time},
+          {"speed_mps", time > 0 ? r.course.progress_m / time : 0.0},
+          {"fell", r.fell},
+          {"gait", r.gait.gait_class}};
+}
+
+std::string table(const nlohmann::ordered_json& j) {
+  std::string out = "course_seed  reached  completed  progress_m  length_m  heading_err  speed  fell_at\n";
+  char line[160];
+  for (const auto& c : j["courses"]) {
+    std::snprintf(line, sizeof line, "%-11s  %3d/%-3d  %-9s  %10.2f  %8.2f  %11.1f  %5.2f  %s\n",
+                  std::to_string(c["course_seed"].get<std::uint64_t>()).c_str(), c["reached"].get<int>(),
+                  c["waypoints"].get<int>(), c["completed"].get<bool>() ? "yes" : "no", c["progress_m"].get<double>(),
+                  c["length_m"].get<double>(), c["heading_error_deg"].get<double>(), c["speed_mps"].get<double>(),
+                  c["fell"].get<bool>() ? format_g(c["time_s"].get<double>(), 4).c_str() : "-");
+    out += line;
+  }
+  std::snprintf(line, sizeof line, "completed %d/%d (%.1f%%) within %s s; heading error %.1f deg, speed %.2f m/s (medians)\n",
+                j["completed"].get<int>(), j["count"].get<int>(), 100.0 * j["completed_share"].get<double>(),
+                format_shortest(j["duration_s"].get<double>()).c_str(), j["median_heading_error_deg"].get<double>(),
+                j["median_speed_mps"].get<double>());
+  return out + line;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+int run_courses(const CoursesOptions& o) {
+  const auto [genome, cfg] = genome_and_config(o.genome_path, o.config);
+  nlohmann::ordered_json j;
+  j["genome"] = o.genome_path;
+  j["first_seed"] = o.first_seed;
+  j["count"] = o.count;
+  j["duration_s"] = o.duration_s;
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  int completed = 0;
+  std::vector<double> heading, speed;
+  for (int k = 0; k < o.count; ++k) {
+    const std::uint64_t seed = o.first_seed + std::uint64_t(k);
+    const Config c = course_config(cfg, seed, o.duration_s);
+    const TrialResult r = run_trial(make_robot_spec(c), genome.genes, c);
+    rows.push_back(row(seed, r));
+    completed += r.course.completed ? 1 : 0;
+    heading.push_back(r.course.heading_error_deg);
+    speed.push_back(rows.back()["speed_mps"].get<double>());
+  }
+  j["courses"] = std::move(rows);
+  j["completed"] = completed;
+  j["completed_share"] = o.count > 0 ? double(completed) / double(o.count) : 0.0;
+  j["median_heading_error_deg"] = median(heading);
+  j["median_speed_mps"] = median(speed);
+  if (o.json) std::cout << j.dump() << std::endl;
+  else std::cout << table(j);
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_courses(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<CoursesOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "courses", "Walk one genome over generated courses (default: the 20 held-out seeds from 1000000); a table or --json");
+  cmd->add_option("--genome", o->genome_path, "genome file (its embedded configuration unless --config)")->required();
+  add_config_options(*cmd, o->config);
+  cmd->add_option("--first-seed", o->first_seed, "first course seed (world.course_seed)")->capture_default_str();
+  cmd->add_option("--count", o->count, "courses, seeds first-seed .. first-seed + count - 1")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--duration", o->duration_s, "s of each trial (trial.duration)")
+      ->check(CLI::Range(0.01, 3600.0))
+      ->capture_default_str();
+  cmd->add_flag("--json", o->json, "print one JSON object instead of the table");
+  cmd->callback([o, &exit_code] { exit_code = run_courses(*o); });
+}
+
+}  // namespace gaitevo::cli
