@@ -31,6 +31,7 @@ struct EvolveOptions {
   bool resume = false;
   int expect_ranks = 0;  // 0: any world size
   std::string status_file;  // rank 0 writes its exit code here as it ends ("" = none)
+  std::string init_genome;  // --init-genome FILE
 };
 
 // Rank 0's exit code, written to --status-file as the run ends: srun reports the highest
@@ -48,6 +49,7 @@ EvolveRequest make_request(const EvolveOptions& o) {
   req.out_dir = o.out;
   req.resume = o.resume;
   req.generations = o.generations;
+  req.init_genome = o.init_genome;
   req.config_given = !o.config.config_path.empty() || !o.config.overrides.empty() ||
                      o.population.has_value() || o.seed.has_value();
   Config cfg = o.config.config_path.empty() ? Config{} : load_config(o.config.config_path);
@@ -173,6 +175,8 @@ void register_evolve(CLI::App& app, int& exit_code) {
                   "refuse to start (exit 2) unless the MPI world has exactly this many ranks (jobs/evolve.sbatch "
                   "passes the job's task count)")
       ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--init-genome", o->init_genome,
+                  "start from this genome: generation 1 is it and mutated copies (inputs mapped by name; docs/EVOLVE.md)");
   cmd->add_option("--status-file", o->status_file,
                   "rank 0 writes its exit code to this file as it ends (the job script reads it: srun "
                   "reports the highest code over all ranks)");

@@ -37,6 +37,30 @@ ElmanNet::ElmanNet(const ElmanTopology& t, std::span<const double> genes, double
   reset();
 }
 
+std::vector<double> transfer_inputs(std::span<const double> genes, const ElmanTopology& from,
+                                    const std::vector<std::string>& from_names, const ElmanTopology& to,
+                                    const std::vector<std::string>& to_names) {
+  if (from.hidden != to.hidden || from.outputs != to.outputs || from.mirrored != to.mirrored)
+    throw std::invalid_argument("the networks differ beyond their inputs (" + from.fingerprint() + " vs " +
+                                to.fingerprint() + "): only inputs may be added or removed");
+  if (int(genes.size()) != from.gene_count() || int(from_names.size()) != from.inputs || int(to_names.size()) != to.inputs)
+    throw std::invalid_argument("genes or input names do not fit " + from.fingerprint());
+  std::vector<int> source(std::size_t(to.inputs), -1);  // the old input column of each new one
+  for (int c = 0; c < to.inputs; ++c)
+    for (int k = 0; k < from.inputs; ++k)
+      if (from_names[std::size_t(k)] == to_names[std::size_t(c)]) source[std::size_t(c)] = k;
+  std::vector<double> out;
+  out.reserve(std::size_t(to.gene_count()));
+  for (int r = 0; r < to.hidden; ++r)
+    for (int c = 0; c < to.inputs; ++c) {
+      const int k = source[std::size_t(c)];
+      out.push_back(k < 0 ? 0.5 : genes[std::size_t(r * from.inputs + k)]);
+    }
+  const std::size_t rest = std::size_t(from.hidden) * std::size_t(from.inputs);
+  out.insert(out.end(), genes.begin() + std::ptrdiff_t(rest), genes.end());
+  return out;
+}
+
 void ElmanNet::reset() {
   context_ = Eigen::VectorXd::Zero(topology_.hidden);
   hidden_ = Eigen::VectorXd::Zero(topology_.hidden);

@@ -3,6 +3,7 @@
 // and output layers; the bipolar sigmoid of equation 2 on hidden, context and outputs.
 #include <span>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -48,6 +49,15 @@ class ElmanNet {
   Eigen::VectorXd b_o_;    // outputs
   Eigen::VectorXd context_, hidden_, output_;
 };
+
+// The genes of a network with the inputs `to_names` from those of one with `from_names`, the
+// same hidden and output layers (`gaitevo evolve --init-genome`): input weights of inputs both
+// have are copied, an input only the new network has gets gene 0.5 (weight 0: it starts
+// ignored), one only the old has is dropped; every other gene is copied. Throws
+// std::invalid_argument naming what differs.
+std::vector<double> transfer_inputs(std::span<const double> genes, const ElmanTopology& from,
+                                    const std::vector<std::string>& from_names, const ElmanTopology& to,
+                                    const std::vector<std::string>& to_names);
 
 // The topology that the robot spec and controller config imply.
 struct RobotSpec;

@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
 
 #include "controller.hpp"
+#include "elman.hpp"
 #include "errors.hpp"
 #include "fsutil.hpp"
 #include "report_hook.hpp"
@@ -143,6 +145,7 @@ EvolveRun::EvolveRun(const EvolveRequest& req) : dir_(req.out_dir) {
     }
   }
   cfg_toml_ = to_toml(cfg_);
+  find_ancestor(req);
   const ControllerLayout layout = controller_layout(make_robot_spec(cfg_));
   gene_count_ = layout.gene_count;
   topology_ = layout.topology;
@@ -163,6 +166,38 @@ GenomeFile EvolveRun::genome_file(const Genes& genes, const TrialResult& r, int 
   g.seed = cfg_.ga.seed;
   g.config_toml = cfg_toml_;
   return g;
+}
+
+void EvolveRun::find_ancestor(const EvolveRequest& req) {
+  const std::string kept = (fs::path(dir_) / "init.genome").string();
+  std::error_code ec;
+  if (start_) {
+    if (!req.init_genome.empty())
+      throw ConfigError("--init-genome starts a run, but " + dir_ + " resumes after generation " +
+                        std::to_string(start_->generation) + "; omit --init-genome");
+    return;
+  }
+  const std::string path = !req.init_genome.empty() ? req.init_genome : fs::exists(kept, ec) ? kept : "";
+  if (path.empty()) return;
+  const GenomeFile g = read_genome_file(path);
+  const RobotSpec to = make_robot_spec(cfg_);
+  std::vector<std::string> names = g.inputs;
+  ElmanTopology from_topology;
+  try {
+    if (!g.config_toml) throw DataError(path + ": no embedded configuration, so its inputs are unknown");
+    const RobotSpec from = make_robot_spec(parse_config(*g.config_toml, path + " (embedded config)"));
+    if (names.empty()) names = from.input_names;
+    from_topology = topology_for(from);
+    if (from_topology.fingerprint() != g.topology)
+      throw DataError(path + ": topology " + g.topology + " is not what its configuration gives (" +
+                      from_topology.fingerprint() + ")");
+    ancestor_ = transfer_inputs(g.genes, from_topology, names, topology_for(to), to.input_names);
+  } catch (const ConfigError& e) {
+    throw DataError(e.what());
+  } catch (const std::invalid_argument& e) {
+    throw DataError(path + ": cannot start from it: " + e.what());
+  }
+  std::cerr << "gaitevo: generation 1 descends from " << path << "\n";
 }
 
 void EvolveRun::prepare_files() {
@@ -186,6 +221,9 @@ void EvolveRun::prepare_files() {
   } catch (const std::exception&) {
   }
   write_file_atomic(run_toml, cfg_toml_);
+  // The ancestor, mapped to this run's controller: a fresh start of this folder (a run killed
+  // before its first checkpoint, resumed) descends from it again.
+  if (ancestor_ && !start_) write_genome_file((fs::path(dir_) / "init.genome").string(), genome_file(*ancestor_, {}, 0));
   if (start_ && old_toml != cfg_toml_) {
     // An extended run (larger ga.generations): the hall of fame carries the new
     // configuration too, as in a run started with that limit.
@@ -253,6 +291,7 @@ int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
   prepare_files();
   GeneticAlgorithm ga = start_ ? GeneticAlgorithm(cfg_.ga, gene_count_, *start_, cfg_.randomize)
                                : GeneticAlgorithm(cfg_.ga, gene_count_, cfg_.randomize);
+  if (ancestor_ && !start_) ga.set_ancestor(*ancestor_);
   start_.reset();
   const int limit = cfg_.ga.generations;
   const int first = ga.generation();

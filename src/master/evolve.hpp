@@ -18,6 +18,7 @@ struct EvolveRequest {
   Config config;                    // defaults, --config, --set, then the flags below; validated
   bool config_given = false;        // any of --config, --set, --population, --seed was given
   std::optional<int> generations;   // --generations N (already applied to `config`)
+  std::string init_genome;          // --init-genome FILE: the first generation descends from it
 };
 
 class EvolveRun {
@@ -42,6 +43,8 @@ class EvolveRun {
 
  private:
   void prepare_files();
+  // --init-genome FILE (fresh runs only), or the init.genome a fresh run left in DIR.
+  void find_ancestor(const EvolveRequest& req);
   void write_generation(const GaState& st, double wall_s, const Evaluator::Usage& usage);
   GenomeFile genome_file(const Genes& genes, const TrialResult& r, int generation) const;
 
@@ -53,6 +56,7 @@ class EvolveRun {
   std::vector<std::string> inputs_;  // the network's input names, recorded in genome files
   std::string model_fp_;
   std::optional<GaState> start_;
+  std::optional<Genes> ancestor_;   // a fresh run's first generation descends from it (init.genome)
   bool nothing_to_do_ = false;
   std::string timing_;  // timing.csv text
   std::unique_ptr<RunLock> lock_;

@@ -224,6 +224,13 @@ std::vector<Genes> initial_population(int population, int gene_count, Engine& en
   return pop;
 }
 
+std::vector<Genes> initial_population_from(const Genes& ancestor, const GaConfig& ga, Engine& engine) {
+  const Bounds bounds = parse_bounds(ga.mutation_bounds);
+  std::vector<Genes> pop(static_cast<std::size_t>(ga.population), ancestor);
+  for (std::size_t i = 1; i < pop.size(); ++i) mutate(pop[i], ga.mutation_rate, ga.mutation_sigma, bounds, engine);
+  return pop;
+}
+
 GenerationStats population_stats(const std::vector<TrialResult>& results) {
   GenerationStats s;
   const std::size_t n = results.size();
@@ -337,7 +344,8 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
   std::vector<double> expected_s;  // each genome's parent's trial time: a guess of its own
   int first_new = 0;
   if (state_.generation == 0) {
-    pop = initial_population(ga_.population, gene_count_, engine);
+    pop = ancestor_ ? initial_population_from(*ancestor_, ga_, engine)
+                    : initial_population(ga_.population, gene_count_, engine);
   } else {
     std::vector<double> fitness(state_.results.size());
     for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = state_.results[i].fitness;

@@ -75,6 +75,10 @@ Offspring breed(const GaConfig& ga, const std::vector<Genes>& parents,
 
 // Uniform random genes in [0,1] for a whole population, drawn from the engine.
 std::vector<Genes> initial_population(int population, int gene_count, Engine& engine);
+// A population descended from one genome (`evolve --init-genome`): the ancestor itself, then
+// ga.population - 1 copies mutated as offspring are (ga.mutation_rate, mutation_sigma,
+// mutation_bounds), drawn from the engine.
+std::vector<Genes> initial_population_from(const Genes& ancestor, const GaConfig& ga, Engine& engine);
 
 // One row of stats.csv: statistics of one evaluated generation, in genome-index order.
 struct GenerationStats {
@@ -141,6 +145,10 @@ class GeneticAlgorithm {
   // (EvaluationInterrupted included) the state is left as it was.
   const GenerationStats& step(Evaluator& evaluator);
 
+  // A fresh run's first generation descends from this genome instead of random genes
+  // (initial_population_from); ignored once a generation is evaluated.
+  void set_ancestor(Genes ancestor) { ancestor_ = std::move(ancestor); }
+
   const GaState& state() const { return state_; }
   int generation() const { return state_.generation; }
 
@@ -166,6 +174,7 @@ class GeneticAlgorithm {
   RandomizeConfig rz_;
   int gene_count_;
   GaState state_;
+  std::optional<Genes> ancestor_;
 };
 
 // Statistics of an evaluated population (generation number and totals filled by the caller).

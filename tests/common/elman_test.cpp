@@ -85,3 +85,27 @@ TEST(Elman, RefusesTheWrongGeneCount) {
   std::vector<double> g(5, 0.5);
   EXPECT_THROW(ElmanNet(t, g, 1.0, 1.0), std::invalid_argument);
 }
+
+// Adding inputs to a network keeps its behaviour: the old inputs' weights and every other
+// gene are copied, a new input starts with weight 0 (gene 0.5), a dropped one disappears; the
+// outputs of the new network on the old inputs (new ones at any value) equal the old outputs.
+TEST(Elman, TransferredGenesKeepTheOutputsAndIgnoreNewInputs) {
+  const ElmanTopology from{2, 3, 2}, to{3, 3, 2};
+  std::vector<double> g(std::size_t(from.gene_count()));
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = 0.1 + 0.8 * double((i * 7) % 11) / 10.0;
+  const std::vector<double> t = transfer_inputs(g, from, {"a", "b"}, to, {"b", "new", "a"});
+  ASSERT_EQ(int(t.size()), to.gene_count());
+  EXPECT_EQ(t[0], g[1]);    // hidden 0, input "b"
+  EXPECT_EQ(t[1], 0.5);     // hidden 0, input "new"
+  EXPECT_EQ(t[2], g[0]);    // hidden 0, input "a"
+  EXPECT_EQ(t.back(), g.back());
+  ElmanNet old_net(from, g, 2.0, 1.0), new_net(to, t, 2.0, 1.0);
+  for (int k = 0; k < 5; ++k) {
+    Eigen::VectorXd x_old(2), x_new(3);
+    x_old << 0.3 * k - 0.5, 0.9 - 0.2 * k;
+    x_new << x_old(1), 0.77 * k - 1, x_old(0);
+    EXPECT_EQ(old_net.step(x_old), new_net.step(x_new));
+  }
+  EXPECT_THROW(transfer_inputs(g, from, {"a", "b"}, ElmanTopology{3, 4, 2}, {"a", "b", "c"}), std::invalid_argument);
+  EXPECT_THROW(transfer_inputs(g, from, {"a"}, to, {"a", "b", "c"}), std::invalid_argument);
+}

@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include "elman.hpp"
 #include "errors.hpp"
+#include "genome.hpp"
+#include "robot.hpp"
 #include "test_support.hpp"
 #include "fsutil.hpp"
 #include "report_hook.hpp"
@@ -113,6 +116,39 @@ TEST(Evolve, Refusals) {
   // The lock: a second run on a folder in use.
   EvolveRun holder(request(d.path / "busy", 3));
   EXPECT_THROW(EvolveRun(request(d.path / "busy", 3, true)), ConfigError);
+}
+
+// --init-genome: generation 1 descends from a genome of another controller (here without the
+// heading inputs, whose weights start at 0); the mapped ancestor is kept as init.genome, two
+// runs from it are identical, and it cannot be given to a run that resumes.
+TEST(Evolve, AnInitGenomeSeedsTheFirstGenerationAndIsKept) {
+  TempDir d;
+  Fake ev;
+  const Config plain;
+  const RobotSpec from = make_robot_spec(plain);
+  GenomeFile g;
+  g.genes = random_genes(topology_for(from).gene_count(), 3);
+  g.topology = topology_for(from).fingerprint();
+  g.config_toml = to_toml(plain);
+  write_genome_file((d.path / "a.genome").string(), g);
+  auto req = [&](const fs::path& out, bool resume) {
+    EvolveRequest r = request(out, 2, resume);
+    r.config.controller.heading_inputs = true;
+    r.init_genome = (d.path / "a.genome").string();
+    return r;
+  };
+  EvolveRun(req(d.path / "one", false)).run(ev, {});
+  EvolveRun(req(d.path / "two", false)).run(ev, {});
+  EXPECT_EQ(read_file((d.path / "one" / "stats.csv").string()), read_file((d.path / "two" / "stats.csv").string()));
+  const GenomeFile kept = read_genome_file((d.path / "one" / "init.genome").string());
+  const RobotSpec to = make_robot_spec(req(d.path, false).config);
+  EXPECT_EQ(kept.inputs, to.input_names);
+  EXPECT_EQ(kept.genes, transfer_inputs(g.genes, topology_for(from), from.input_names, topology_for(to), to.input_names));
+  EXPECT_THROW(EvolveRun(req(d.path / "one", true)), ConfigError);
+  GenomeFile bare = g;
+  bare.config_toml.reset();
+  write_genome_file((d.path / "a.genome").string(), bare);
+  EXPECT_THROW(EvolveRun(req(d.path / "three", false)), DataError);
 }
 
 TEST(Evolve, ResumeWithoutCheckpointStartsAfresh) {

@@ -85,6 +85,27 @@ TEST(Ga, ElitesPassUnchangedAndAreNotReevaluated) {
   }
 }
 
+// A run started from one genome: generation 1 is that genome and mutated copies of it, drawn
+// from the run's engine (the same seed, the same population).
+TEST(Ga, AnAncestorSeedsTheFirstGeneration) {
+  GaConfig ga;
+  ga.population = 12;
+  ga.mutation_rate = 0.2;
+  const Genes ancestor(30, 0.5);
+  Engine a(ga.seed), b(ga.seed);
+  const std::vector<Genes> pop = initial_population_from(ancestor, ga, a);
+  ASSERT_EQ(pop.size(), 12u);
+  EXPECT_EQ(pop[0], ancestor);
+  std::set<Genes> distinct(pop.begin(), pop.end());
+  EXPECT_GT(distinct.size(), 10u);
+  for (const Genes& g : pop) {
+    int changed = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) changed += g[i] != ancestor[i];
+    EXPECT_LE(changed, 20);
+  }
+  EXPECT_EQ(initial_population_from(ancestor, ga, b), pop);
+}
+
 TEST(Ga, EliteCount) {
   GaConfig ga;
   EXPECT_EQ(elite_count(ga), 20);
