@@ -40,6 +40,8 @@ Config standing() {
 TEST(Pipeline, SensorTableRowsAreNamedAndMirrorsPairUp) {
   Config c;
   c.controller.tilt_inputs = c.controller.gyro_inputs = c.controller.clock_inputs = true;
+  c.controller.foot_angle_inputs = c.controller.heading_inputs = true;
+  c.controller.range_rays = 4;
   const RobotSpec s = make_robot_spec(c);
   ASSERT_EQ(s.sensors.size(), s.input_names.size());
   ASSERT_EQ(int(s.sensors.size()), topology_for(s).inputs);
@@ -50,7 +52,9 @@ TEST(Pipeline, SensorTableRowsAreNamedAndMirrorsPairUp) {
     const SensorSpec& m = s.sensors[std::size_t(x.mirror)];
     EXPECT_EQ(s.sensors[std::size_t(m.mirror)].name, x.name);
     EXPECT_EQ(x.mirror_sign, m.mirror_sign) << x.name;
-    if (x.name.rfind("l_", 0) == 0) EXPECT_EQ(m.name, "r_" + x.name.substr(2));
+    if (x.name.rfind("l_", 0) == 0) {
+      EXPECT_EQ(m.name, "r_" + x.name.substr(2));
+    }
   }
 }
 

@@ -61,9 +61,10 @@ TEST(Champions, ReproduceTheirFitnessAndTheClaimedOnesWalk) {
     const TrialResult r = evaluate(make_robot_spec(cfg), g.genes, cfg);
     EXPECT_EQ(r.fitness, *g.fitness) << f;
     const bool walking = walks(r);
-    if (claimed.erase(f.filename().string()))
+    if (claimed.erase(f.filename().string())) {
       EXPECT_TRUE(walking) << f << " is listed in results/WALKING but no longer walks ("
                            << describe(WalkCriterion{}) << "): " << result_json(r).dump();
+    }
   }
   EXPECT_TRUE(claimed.empty()) << "results/WALKING lists files that do not exist: " << *claimed.begin();
 }
