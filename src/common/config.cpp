@@ -402,6 +402,8 @@ void validate(const Config& c) {
   if (c.world.course_leg_min_m > c.world.course_leg_max_m)
     fail("world.course_leg_min_m", format_shortest(c.world.course_leg_min_m) + " m is above world.course_leg_max_m = " +
                                        format_shortest(c.world.course_leg_max_m) + " m");
+  if (c.world.course != "none" && (c.world.slope_deg != 0 || (c.randomize.trials > 0 && c.randomize.slope_deg > 0)))
+    fail("world.course", "courses stand on flat ground: set world.slope_deg = 0 and randomize.slope_deg = 0 with a course");
   if (c.fitness.measure == "course" && c.world.course == "none")
     fail("fitness.measure", "\"course\" needs a course: set world.course to \"random\" or a course file");
   if (c.ga.selection == "tournament" && c.ga.tournament_size > c.ga.population)

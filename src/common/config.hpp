@@ -251,6 +251,8 @@ struct ControllerConfig {
   int range_rays = 0;               // range sensors from the torso (0 = off), spread over range_fov_deg
   double range_fov_deg = 120.0;     // deg: the rays' horizontal spread, centred on the heading
   double range_m = 4.0;             // m: a ray reaches the ground this far ahead (input -1 = nothing)
+  bool heading_frame = false;       // tilt inputs and the balance reflex measure lean and CoM velocity
+                                    // along and across the torso's heading (false: the world's x, y)
 
   // The keys of [controller], in the order of the TOML files.
   static void keys(KeyTable<ControllerConfig>& t) {
@@ -297,6 +299,9 @@ struct ControllerConfig {
            &ControllerConfig::range_fov_deg);
     t.real(kModelLater, "controller.range_m", "m", 0.5, 50, "how far ahead a range ray meets the ground",
            &ControllerConfig::range_m);
+    t.boolean(kModelLater, "controller.heading_frame",
+              "tilt inputs and reflex in the torso's heading frame, not the world's (for courses)",
+              &ControllerConfig::heading_frame);
   }
 };
 

@@ -12,7 +12,7 @@ namespace {
 class BalanceReflex final : public Controller {
  public:
   BalanceReflex(std::unique_ptr<Controller> inner, const RobotSpec& spec, const ControllerConfig& cc)
-      : inner_(std::move(inner)), spec_(spec), kp_(cc.posture_kp), kd_(cc.posture_kd), kv_(cc.step_kv) {
+      : inner_(std::move(inner)), spec_(spec), kp_(cc.posture_kp), kd_(cc.posture_kd), kv_(cc.step_kv), heading_frame_(cc.heading_frame) {
     for (int side = 0; side < 2; ++side) {
       flex_[std::size_t(side)] = find_axis(spec, AxisRole::HipFlexion, side);
       abd_[std::size_t(side)] = find_axis(spec, AxisRole::HipAbduction, side);
@@ -32,7 +32,13 @@ class BalanceReflex final : public Controller {
     // world frame.
     const State& s = obs.state;
     const BodyState& torso = s.bodies[std::size_t(spec_.torso)];
-    const double pitch = pitch_of(torso.rot), roll = roll_of(torso.rot);
+    const double pitch = heading_frame_ ? heading_pitch_of(torso.rot) : pitch_of(torso.rot);
+    const double roll = heading_frame_ ? heading_roll_of(torso.rot) : roll_of(torso.rot);
+    // The CoM velocity along and across the torso's heading (controller.heading_frame), or
+    // along the world's x and y.
+    const double yaw = heading_frame_ ? yaw_of(torso.rot) : 0.0;
+    const double v_fwd = heading_frame_ ? std::cos(yaw) * s.com_vel[0] + std::sin(yaw) * s.com_vel[1] : s.com_vel[0];
+    const double v_left = heading_frame_ ? -std::sin(yaw) * s.com_vel[0] + std::cos(yaw) * s.com_vel[1] : s.com_vel[1];
     const double pitch_rate = pitch_rate_of(torso.rot, torso.omega), roll_rate = roll_rate_of(torso.rot, torso.omega);
     const bool on_ground[2] = {s.touch.left, s.touch.right};
     for (std::size_t side = 0; side < 2; ++side) {
@@ -46,8 +52,8 @@ class BalanceReflex final : public Controller {
       } else {
         // The swing foot lands further along the CoM's motion: forward with v_x, outward
         // (left: +y, right: -y) with v_y.
-        df = kv_ * s.com_vel[0];
-        da = away * kv_ * s.com_vel[1];
+        df = kv_ * v_fwd;
+        da = away * kv_ * v_left;
       }
       nudge(targets, flex_[side], df);
       nudge(targets, abd_[side], da);
@@ -64,6 +70,7 @@ class BalanceReflex final : public Controller {
   std::unique_ptr<Controller> inner_;
   const RobotSpec& spec_;
   double kp_, kd_, kv_;
+  bool heading_frame_ = false;
   std::array<int, 2> flex_{-1, -1}, abd_{-1, -1};  // hip axes per side
 };
 

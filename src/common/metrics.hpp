@@ -35,6 +35,9 @@ class TrialMetrics {
   // Records the first fall (time and CoM); returns whether this call was the first.
   bool mark_fall(const State& s);
   void mark_diverged() { diverged_ = true; }
+  bool has_fallen() const { return fell_; }
+  // The CoM at the first fall, else at the last sample (where a course's progress ends).
+  const std::array<double, 3>& fall_or_end() const { return fell_ ? com_fall_ : com_end_; }
 
   // Where the trial's distance ends: the CoM at the fall (with trial.stop_on_fall) or the end.
   const std::array<double, 3>& distance_end() const { return (fell_ && tc_.stop_on_fall) ? com_fall_ : com_end_; }

@@ -61,9 +61,15 @@ std::vector<SensorSpec> make_sensor_table(const RobotSpec& spec, const Controlle
   t.push_back(row("heading_sin", [torso](const State& s) { return std::sin(yaw_of(s.bodies[torso].rot)); }, -1.0));
   t.push_back(row("heading_cos", [torso](const State& s) { return std::cos(yaw_of(s.bodies[torso].rot)); }));
   // 5 - Optional groups.
-  if (cc.tilt_inputs) {
+  if (cc.tilt_inputs && !cc.heading_frame) {
     t.push_back(row("torso_pitch", [torso, tilt_gain](const State& s) { return clamp1(pitch_of(s.bodies[torso].rot) * tilt_gain); }));
     t.push_back(row("torso_roll", [torso, tilt_gain](const State& s) { return clamp1(roll_of(s.bodies[torso].rot) * tilt_gain); }, -1.0));
+  } else if (cc.tilt_inputs) {
+    t.push_back(row("torso_pitch",
+                    [torso, tilt_gain](const State& s) { return clamp1(heading_pitch_of(s.bodies[torso].rot) * tilt_gain); }));
+    t.push_back(row("torso_roll",
+                    [torso, tilt_gain](const State& s) { return clamp1(heading_roll_of(s.bodies[torso].rot) * tilt_gain); },
+                    -1.0));
   }
   if (cc.gyro_inputs) {
     t.push_back(row("torso_pitch_rate", [torso, vel_scale](const State& s) {
@@ -81,14 +87,15 @@ std::vector<SensorSpec> make_sensor_table(const RobotSpec& spec, const Controlle
     t.push_back(row("clock_cos", [two_pi_f](const State& s) { return std::cos(two_pi_f * s.time); }, -1.0));
   }
   if (cc.foot_angle_inputs) {
-    // The paper's two angle sensors per foot: pitch (toes up +) and roll of the sole, scaled
-    // like the torso's; roll flips sign in the mirror.
+    // The paper's two angle sensors per foot: pitch (toes up +) and roll of the sole in the
+    // foot's own heading frame, scaled like the torso's; roll flips sign in the mirror.
     for (const auto& [side, foot] : {std::pair{"l_", spec.left_foot}, std::pair{"r_", spec.right_foot}}) {
       const std::size_t f = std::size_t(foot);
       t.push_back(row(std::string(side) + "foot_pitch",
-                      [f, tilt_gain](const State& s) { return clamp1(-pitch_of(s.bodies[f].rot) * tilt_gain); }));
+                      [f, tilt_gain](const State& s) { return clamp1(-heading_pitch_of(s.bodies[f].rot) * tilt_gain); }));
       t.push_back(row(std::string(side) + "foot_roll",
-                      [f, tilt_gain](const State& s) { return clamp1(roll_of(s.bodies[f].rot) * tilt_gain); }, -1.0));
+                      [f, tilt_gain](const State& s) { return clamp1(heading_roll_of(s.bodies[f].rot) * tilt_gain); },
+                      -1.0));
     }
   }
   if (cc.heading_inputs) {

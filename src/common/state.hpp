@@ -48,6 +48,17 @@ inline double pitch_of(const std::array<double, 9>& R) { return std::atan2(R[2],
 inline double roll_of(const std::array<double, 9>& R) { return std::atan2(-R[5], R[8]); }
 // Heading: the angle of its forward axis about vertical.
 inline double yaw_of(const std::array<double, 9>& R) { return std::atan2(R[3], R[0]); }
+// Pitch (+ leaning forward) and roll (+ leaning right) in the body's own heading frame: the
+// lean along and across the direction it faces, whatever that direction is (pitch_of and
+// roll_of measure along the world's x and y).
+inline double heading_pitch_of(const std::array<double, 9>& R) {
+  const double yaw = yaw_of(R);
+  return std::atan2(std::cos(yaw) * R[2] + std::sin(yaw) * R[5], R[8]);
+}
+inline double heading_roll_of(const std::array<double, 9>& R) {
+  const double yaw = yaw_of(R);
+  return std::atan2(std::sin(yaw) * R[2] - std::cos(yaw) * R[5], R[8]);
+}
 // Angular velocity w (world frame) about the body's own lateral (pitch) and forward (roll)
 // axes, rad/s.
 inline double pitch_rate_of(const std::array<double, 9>& R, const std::array<double, 3>& w) {

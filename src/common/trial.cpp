@@ -123,7 +123,7 @@ bool end_of_period(TrialRun& run, long step, const Observers& o, const Controlle
     return false;
   }
   metrics.sample(s);
-  o.course.sample(run.state);
+  if (!metrics.has_fallen()) o.course.sample(run.state);  // the course ends at the fall
   if (o.recorder) o.recorder->record(s, controller.outputs());
   if (metrics.fallen(s) && metrics.mark_fall(s) && run.cfg.trial.stop_on_fall) return false;
   return !o.course.completed();
@@ -178,7 +178,7 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
   }
   if (pose_hash) *pose_hash = hash;
   TrialResult r = metrics.result(int(step));
-  course.fill(r, metrics.distance_end());
+  course.fill(r, metrics.fall_or_end());
   r.fitness = trial_fitness(r, cfg.fitness, cfg.trial.duration);
   return r;
 }

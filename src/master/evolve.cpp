@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "controller.hpp"
+#include "course.hpp"
 #include "elman.hpp"
 #include "errors.hpp"
 #include "fsutil.hpp"
@@ -144,6 +145,9 @@ EvolveRun::EvolveRun(const EvolveRequest& req) : dir_(req.out_dir) {
       std::cerr << "gaitevo: no checkpoint in " << dir_ << " yet: starting the run from generation 1\n";
     }
   }
+  if (cfg_.world.course == "random" && cfg_.world.course_seed >= kHeldOutCourseSeed)
+    throw ConfigError("world.course_seed = " + std::to_string(cfg_.world.course_seed) +
+                      " is a held-out course (1000000 and above are never trained on); valid for evolve: [0, 999999]");
   cfg_toml_ = to_toml(cfg_);
   find_ancestor(req);
   const ControllerLayout layout = controller_layout(make_robot_spec(cfg_));

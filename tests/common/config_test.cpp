@@ -108,7 +108,8 @@ TEST(Config, EveryKeyChangedTogetherRoundTrips) {
   Config c;
   std::size_t changed = 0;
   for (const KeyInfo& k : config_keys()) changed += change_key(c, k);
-  EXPECT_GE(changed + 1, config_keys().size());
+  // All but two: randomize.trials (above) and world.course (refused on world.slope_deg's slope).
+  EXPECT_GE(changed + 2, config_keys().size());
   const Config d = parse_config(to_toml(c), "test");
   EXPECT_EQ(to_toml(d), to_toml(c));
   EXPECT_EQ(model_toml(d), model_toml(c));

@@ -393,3 +393,49 @@ TEST(Course, TheScenesObstaclesAndWaypointsReachTheRecording) {
   ASSERT_EQ(rec.world.polylines.size(), 1u);
   EXPECT_EQ(rec.world.polylines[0].points.size(), 4u);
 }
+
+// Lean in a body's own heading frame: a torso facing +y (yaw 90 deg) that leans forward reads
+// pitch, not roll (the world-frame pitch_of reads it as roll); at yaw 0 both agree.
+TEST(Course, HeadingFrameLeanFollowsTheBodysHeading) {
+  auto leaning = [](double yaw, double lean) {
+    // R = Rz(yaw) * Ry(lean): forward lean about the body's lateral axis.
+    const double cy = std::cos(yaw), sy = std::sin(yaw), cl = std::cos(lean), sl = std::sin(lean);
+    return std::array<double, 9>{cy * cl, -sy, cy * sl, sy * cl, cy, sy * sl, -sl, 0, cl};
+  };
+  const auto R = leaning(90 * kDeg, 10 * kDeg);
+  EXPECT_NEAR(heading_pitch_of(R), 10 * kDeg, 1e-12);
+  EXPECT_NEAR(heading_roll_of(R), 0.0, 1e-12);
+  EXPECT_NEAR(std::fabs(roll_of(R)), 10 * kDeg, 1e-12) << "the world frame reads the lean as roll";
+  const auto R0 = leaning(0, 10 * kDeg);
+  EXPECT_EQ(heading_pitch_of(R0), pitch_of(R0));
+  EXPECT_EQ(heading_roll_of(R0), roll_of(R0));
+}
+
+// A robot standing still has no heading to compare: no heading error is counted.
+TEST(Course, StandingStillCountsNoHeadingError) {
+  Course c;
+  c.waypoints = {{5, 5}};
+  CourseTracker t(c, 0.01);
+  State s = at(0, 0, 0);
+  for (int k = 0; k < 600; ++k) {
+    s = at(0, 0, k * 0.01);
+    t.sample(s);
+  }
+  TrialResult r;
+  t.fill(r, s.com);
+  EXPECT_EQ(r.course.heading_error_deg, 0.0);
+  EXPECT_EQ(r.course.progress_m, 0.0);
+}
+
+// Courses stand on flat ground; a slope with a course is refused naming the key.
+TEST(Course, ACourseOnASlopeIsRefused) {
+  Config c;
+  c.world.course = "random";
+  c.world.slope_deg = 3;
+  try {
+    validate(c);
+    FAIL() << "a course on a slope";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("world.course"), std::string::npos) << e.what();
+  }
+}

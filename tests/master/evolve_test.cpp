@@ -151,6 +151,17 @@ TEST(Evolve, AnInitGenomeSeedsTheFirstGenerationAndIsKept) {
   EXPECT_THROW(EvolveRun(req(d.path / "three", false)), DataError);
 }
 
+// Training never runs a held-out course: evolve refuses world.course_seed >= 1000000.
+TEST(Evolve, AHeldOutCourseSeedIsRefusedForTraining) {
+  TempDir d;
+  EvolveRequest r = request(d.path / "held", 1);
+  r.config.world.course = "random";
+  r.config.world.course_seed = 1000000;
+  EXPECT_THROW(EvolveRun{r}, ConfigError);
+  r.config.world.course_seed = 999999;
+  EXPECT_NO_THROW(EvolveRun{r});
+}
+
 TEST(Evolve, ResumeWithoutCheckpointStartsAfresh) {
   TempDir d;
   Fake ev;
