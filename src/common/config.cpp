@@ -17,6 +17,7 @@
 #include "errors.hpp"
 #include "hash.hpp"
 #include "text.hpp"
+#include "toml_text.hpp"
 
 namespace gaitevo {
 
@@ -300,15 +301,18 @@ std::string config_value_text(const Config& cfg_in, const std::string& key) {
   return value_text(*find_key(key), cfg);
 }
 
-Config parse_config(const std::string& text, const std::string& origin, const Config& base) {
-  toml::table tbl;
+toml::table parse_toml(const std::string& text, const std::string& origin) {
   try {
-    tbl = toml::parse(std::string_view(text), std::string_view(origin));
+    return toml::parse(std::string_view(text), std::string_view(origin));
   } catch (const toml::parse_error& e) {
     std::ostringstream o;
     o << origin << ": TOML syntax error at line " << e.source().begin.line << ": " << e.description();
     throw ConfigError(o.str());
   }
+}
+
+Config parse_config(const std::string& text, const std::string& origin, const Config& base) {
+  const toml::table tbl = parse_toml(text, origin);
   Config cfg = base;
   for (auto&& [sec, node] : tbl) {
     auto* t = node.as_table();

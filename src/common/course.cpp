@@ -4,16 +4,16 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <sstream>
 
 #include <boost/random/mersenne_twister.hpp>
-#include <toml++/toml.h>
 
 #include "errors.hpp"
+#include "fsutil.hpp"
 #include "seeds.hpp"
 #include "text.hpp"
+#include "toml_text.hpp"
 
 namespace gaitevo {
 namespace {
@@ -189,14 +189,7 @@ std::vector<double> toml_numbers(const toml::node* node, std::size_t n, const st
 }  // namespace
 
 Course parse_course_toml(const std::string& toml_text, const std::string& origin) {
-  toml::table t;
-  try {
-    t = toml::parse(std::string_view(toml_text), std::string_view(origin));
-  } catch (const toml::parse_error& e) {
-    std::ostringstream o;
-    o << origin << ": TOML syntax error at line " << e.source().begin.line << ": " << e.description();
-    throw ConfigError(o.str());
-  }
+  const toml::table t = parse_toml(toml_text, origin);
   for (auto&& [key, node] : t) {
     const std::string k(key.str());
     if (k != "start" && k != "waypoints" && k != "obstacle")
@@ -255,11 +248,13 @@ std::string resolve_course(const std::string& value, const std::string& origin) 
                       "\" is invalid; valid: \"none\", \"random\", a course file's path or an embedded course (no such file)");
   if (fs::file_size(path, ec) > kMaxCourseFileBytes)
     throw ConfigError(origin + ": world.course = \"" + value + "\": the course file is larger than 1 MiB");
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (!in) throw ConfigError(origin + ": world.course = \"" + value + "\": cannot read the course file");
-  return course_text(parse_course_toml(ss.str(), path.string()));
+  std::string text;
+  try {
+    text = read_file(path.string());
+  } catch (const DataError& e) {
+    throw ConfigError(origin + ": world.course = \"" + value + "\": " + e.what());
+  }
+  return course_text(parse_course_toml(text, path.string()));
 }
 
 // ---- generated courses -----------------------------------------------------------------

@@ -61,14 +61,12 @@ std::vector<SensorSpec> make_sensor_table(const RobotSpec& spec, const Controlle
   t.push_back(row("heading_sin", [torso](const State& s) { return std::sin(yaw_of(s.bodies[torso].rot)); }, -1.0));
   t.push_back(row("heading_cos", [torso](const State& s) { return std::cos(yaw_of(s.bodies[torso].rot)); }));
   // 5 - Optional groups.
-  if (cc.tilt_inputs && !cc.heading_frame) {
-    t.push_back(row("torso_pitch", [torso, tilt_gain](const State& s) { return clamp1(pitch_of(s.bodies[torso].rot) * tilt_gain); }));
-    t.push_back(row("torso_roll", [torso, tilt_gain](const State& s) { return clamp1(roll_of(s.bodies[torso].rot) * tilt_gain); }, -1.0));
-  } else if (cc.tilt_inputs) {
-    t.push_back(row("torso_pitch",
-                    [torso, tilt_gain](const State& s) { return clamp1(heading_pitch_of(s.bodies[torso].rot) * tilt_gain); }));
-    t.push_back(row("torso_roll",
-                    [torso, tilt_gain](const State& s) { return clamp1(heading_roll_of(s.bodies[torso].rot) * tilt_gain); },
+  if (cc.tilt_inputs) {
+    // In the world's x and y, or along and across the torso's heading (controller.heading_frame).
+    double (*const pitch)(const std::array<double, 9>&) = cc.heading_frame ? heading_pitch_of : pitch_of;
+    double (*const roll)(const std::array<double, 9>&) = cc.heading_frame ? heading_roll_of : roll_of;
+    t.push_back(row("torso_pitch", [torso, tilt_gain, pitch](const State& s) { return clamp1(pitch(s.bodies[torso].rot) * tilt_gain); }));
+    t.push_back(row("torso_roll", [torso, tilt_gain, roll](const State& s) { return clamp1(roll(s.bodies[torso].rot) * tilt_gain); },
                     -1.0));
   }
   if (cc.gyro_inputs) {
