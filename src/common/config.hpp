@@ -51,7 +51,10 @@ inline constexpr KeyRule kConditionLater{Fingerprint::OmitAtDefault, KeyRole::Co
 inline constexpr KeyRule kSearch{Fingerprint::Never, KeyRole::Search};
 
 struct Config;
-struct ConfigKey;  // a key bound to its field of Config (config.cpp)
+struct ConfigKey;
+
+// Whether this build has the MuJoCo engine (world_select.cpp).
+bool mujoco_built();  // a key bound to its field of Config (config.cpp)
 
 // world.course's resolver (course.cpp): "none" and "random" as they are, an embedded course
 // checked and made canonical, a path read (relative to the configuration file's folder
@@ -317,6 +320,19 @@ struct TrialConfig {
   bool fall_on_body_contact = true;   // fallen when any body but the feet touches the ground
   double fall_tilt_deg = 60.0;      // degrees: fallen when the torso tilts further
   double diverge_speed = 100.0;     // m/s: any body faster than this has diverged
+  // The physics engine (issue 15): the same robot, scene, servo law and stages in ODE 0.16 or
+  // in MuJoCo 2.2 (docs/MODEL.md, "MuJoCo"). The mujoco_* keys matter only to MuJoCo.
+  std::string engine = "ode";
+  std::string mujoco_integrator = "euler";  // MuJoCo's integrator: implicit in velocity, or Euler
+  int mujoco_substeps = 1;              // MuJoCo steps per trial.dt
+  int mujoco_iterations = 50;           // MuJoCo's constraint solver iterations
+  int mujoco_servo_passes = 2;          // servo solves with the last contact forces, per MuJoCo step
+  int mujoco_noslip_iterations = 0;     // MuJoCo's no-slip solver iterations (0: off; ODE's friction does not creep)
+  double mujoco_servo_gain = 1.0;       // fraction of the torque that would reach the commanded
+                                        // speed in one step (1: dead-beat, as ODE's motor constraint)
+  double mujoco_contact_timeconst = 0.02;  // s: solref[0] of every contact (>= 2 MuJoCo steps)
+  double mujoco_contact_dampratio = 1.0;   // solref[1]: damping ratio of every contact
+  double mujoco_contact_width = 0.001;     // m: solimp width, the penetration over which impedance grows
 
   // The keys of [trial], in the order of the TOML files.
   static void keys(KeyTable<TrialConfig>& t) {
@@ -341,6 +357,25 @@ struct TrialConfig {
            &TrialConfig::fall_tilt_deg);
     t.real(kModel, "trial.diverge_speed", "m/s", 1, 1e6, "diverged: a body moves faster than this",
            &TrialConfig::diverge_speed);
+    t.choice(kConditionLater, "trial.engine", {"ode", "mujoco"}, "physics engine", &TrialConfig::engine);
+    t.choice(kConditionLater, "trial.mujoco_integrator", {"euler", "implicit"}, "MuJoCo's integrator",
+             &TrialConfig::mujoco_integrator);
+    t.integer(kConditionLater, "trial.mujoco_substeps", "", 1, 100, "MuJoCo steps per trial.dt",
+              &TrialConfig::mujoco_substeps);
+    t.integer(kConditionLater, "trial.mujoco_iterations", "", 1, 1000, "MuJoCo's solver iterations",
+              &TrialConfig::mujoco_iterations);
+    t.integer(kConditionLater, "trial.mujoco_servo_passes", "", 0, 20,
+              "MuJoCo servo: passes with the last contact forces per step", &TrialConfig::mujoco_servo_passes);
+    t.integer(kConditionLater, "trial.mujoco_noslip_iterations", "", 0, 1000, "MuJoCo's no-slip solver iterations",
+              &TrialConfig::mujoco_noslip_iterations);
+    t.real(kConditionLater, "trial.mujoco_servo_gain", "", 0.01, 1.5,
+           "MuJoCo servo: fraction of the one-step (dead-beat) torque", &TrialConfig::mujoco_servo_gain);
+    t.real(kConditionLater, "trial.mujoco_contact_timeconst", "s", 1e-4, 1, "MuJoCo contact solref time constant",
+           &TrialConfig::mujoco_contact_timeconst);
+    t.real(kConditionLater, "trial.mujoco_contact_dampratio", "", 0.01, 100, "MuJoCo contact solref damping ratio",
+           &TrialConfig::mujoco_contact_dampratio);
+    t.real(kConditionLater, "trial.mujoco_contact_width", "m", 1e-6, 1, "MuJoCo contact solimp width",
+           &TrialConfig::mujoco_contact_width);
   }
 };
 

@@ -50,6 +50,11 @@ struct AxisSpec {
   int mirror;              // index of the same axis on the other side
 };
 
+// An axis's range in the engine's sign (engine angle = sign x anatomical angle): {lo, hi}, rad.
+inline std::array<double, 2> engine_range(const AxisSpec& a) {
+  return a.sign > 0 ? std::array<double, 2>{a.min_rad, a.max_rad} : std::array<double, 2>{-a.max_rad, -a.min_rad};
+}
+
 struct RobotSpec {
   std::vector<BodySpec> bodies;
   std::vector<JointSpec> joints;

@@ -69,11 +69,10 @@ struct TrialRun {
 
   TrialRun(const RobotSpec& sp, const Config& c, const TrialOptions& options)
       : spec(sp), cfg(c), course(course_of(c.world)), scene(make_world_spec(c, course)), clock(c) {
-    ode_prepare_trial();
     StartPose start = stand_on_terrain(spec, c.world, perturbed_start(c.perturb, options.push_velocity));
     start = at_course_start(course, scene, start);
     start.joint_power = options.measure_energy;
-    world = make_ode_world(spec, scene, cfg, start);
+    world = make_world(spec, scene, cfg, start);
     world->observe(state);
   }
 

@@ -41,10 +41,24 @@ class World {
   virtual bool diverged(const State& s, double max_speed) const = 0;
 };
 
+// The world of cfg.trial.engine ("ode" or "mujoco"; ConfigError for an engine this build
+// lacks).
+std::unique_ptr<World> make_world(const RobotSpec& spec, const WorldSpec& scene, const Config& cfg,
+                                  const StartPose& start);
+
+// Principal moments of inertia of a body about its centre (kg m^2, body axes), as ODE's dMass
+// computes them from its shape and mass: what every engine and export uses.
+std::array<double, 3> body_inertia(const BodySpec& b);
+
 // The ODE world for a robot in a scene, with the trial's integrator settings (trial.dt is
 // passed to step; trial.solver_iterations, trial.gravity, robot.joint_damping here).
 std::unique_ptr<World> make_ode_world(const RobotSpec& spec, const WorldSpec& scene, const Config& cfg,
                                       const StartPose& start);
+
+// Builds the ODE robot at its reference pose, moves every body to s.bodies (poses and
+// velocities) and sets s.angle and s.rate to what ODE's joints read there: the reference
+// another engine's joint readers are checked against.
+void ode_read_joints(const RobotSpec& spec, const Config& cfg, State& s);
 
 // Sets ODE's process-wide state for a trial: initialises ODE once per process and this
 // thread's collision data, and reseeds ODE's random generator (QuickStep reorders

@@ -100,6 +100,21 @@ class OdeWorld final : public World {
   void observe(State& s) const override;
   bool diverged(const State& s, double max_speed) const override;
 
+  void free_motors() {
+    for (const AxisSpec& a : spec_.axes) set_param(a, dParamFMax, 0.0);
+  }
+
+  void set_bodies(const std::vector<BodyState>& bodies) {
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      const BodyState& b = bodies[i];
+      const dQuaternion q = {b.quat[0], b.quat[1], b.quat[2], b.quat[3]};
+      dBodySetPosition(bodies_[i], b.pos[0], b.pos[1], b.pos[2]);
+      dBodySetQuaternion(bodies_[i], q);
+      dBodySetLinearVel(bodies_[i], b.vel[0], b.vel[1], b.vel[2]);
+      dBodySetAngularVel(bodies_[i], b.omega[0], b.omega[1], b.omega[2]);
+    }
+  }
+
  private:
   static void near(void* data, dGeomID o1, dGeomID o2) {
     auto* self = static_cast<OdeWorld*>(data);
@@ -283,8 +298,7 @@ void OdeWorld::place(const StartPose& start) {
 // Stops and force limits, in ODE's sign: ode angle = sign x anatomical angle.
 void OdeWorld::set_limits() {
   for (const AxisSpec& a : spec_.axes) {
-    const double lo = a.sign > 0 ? a.min_rad : -a.max_rad;
-    const double hi = a.sign > 0 ? a.max_rad : -a.min_rad;
+    const auto [lo, hi] = engine_range(a);
     set_param(a, dParamLoStop, lo);
     set_param(a, dParamHiStop, hi);
     set_param(a, dParamFMax, a.max_torque);
@@ -416,9 +430,35 @@ bool OdeWorld::diverged(const State& s, double max_speed) const {
 
 }  // namespace
 
+std::array<double, 3> body_inertia(const BodySpec& b) {
+  dMass m;
+  switch (b.shape) {
+    case Shape::Box: dMassSetBoxTotal(&m, b.mass, b.size[0], b.size[1], b.size[2]); break;
+    case Shape::Capsule: dMassSetCapsuleTotal(&m, b.mass, 3, b.size[0], b.size[1]); break;
+    case Shape::Sphere: dMassSetSphereTotal(&m, b.mass, b.size[0]); break;
+  }
+  return {m.I[0], m.I[5], m.I[10]};  // the diagonal of ODE's padded 3x4 matrix
+}
+
 std::unique_ptr<World> make_ode_world(const RobotSpec& spec, const WorldSpec& scene, const Config& cfg,
                                       const StartPose& start) {
   return std::make_unique<OdeWorld>(spec, scene, cfg, start);
+}
+
+void ode_read_joints(const RobotSpec& spec, const Config& cfg, State& s) {
+  ode_prepare_trial();
+  const WorldSpec empty;
+  OdeWorld world(spec, empty, cfg, StartPose{});
+  world.set_bodies(s.bodies);
+  State read;
+  world.observe(read);
+  s.rate = read.rate;
+  // ODE computes an AMotor's Euler angles while it steps (and keeps them): a step of 1e-12 s
+  // with the motors off computes them at this pose and moves nothing measurably.
+  world.free_motors();
+  world.step(1e-12);
+  world.observe(read);
+  s.angle = read.angle;
 }
 
 void ode_prepare_trial() {

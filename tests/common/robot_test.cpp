@@ -61,8 +61,10 @@ struct AxisProbe {
   double angle_end;                    // the axis' measured angle at the end, rad
 };
 
-AxisProbe probe(const std::string& axis_name, double bias_gene, const std::string& measured = "") {
+AxisProbe probe(const std::string& engine, const std::string& axis_name, double bias_gene,
+                const std::string& measured = "") {
   Config cfg;
+  cfg.trial.engine = engine;
   cfg.trial.gravity = 0;
   cfg.trial.duration = 1.0;
   cfg.trial.stop_on_fall = false;
@@ -108,54 +110,59 @@ AxisProbe probe(const std::string& axis_name, double bias_gene, const std::strin
   return p;
 }
 
-TEST(Robot, PositiveHipFlexionSwingsTheLegForward) {
+// The signed joint directions, in every engine this build has.
+class RobotAxes : public ::testing::TestWithParam<std::string> {};
+INSTANTIATE_TEST_SUITE_P(Engines, RobotAxes, ::testing::ValuesIn(test::engines()),
+                         [](const auto& info) { return info.param; });
+
+TEST_P(RobotAxes, PositiveHipFlexionSwingsTheLegForward) {
   for (const char* side : {"l_", "r_"}) {
-    auto p = probe(std::string(side) + "hip_flexion", 1.0);
+    auto p = probe(GetParam(), std::string(side) + "hip_flexion", 1.0);
     EXPECT_GT(p.child_offset[0] - p.child_offset0[0], 0.1) << side;
     EXPECT_GT(p.angle_end, 0.3) << side;
   }
 }
 
-TEST(Robot, PositiveHipAbductionMovesTheLegOutward) {
-  auto l = probe("l_hip_abduction", 1.0);
-  auto r = probe("r_hip_abduction", 1.0);
+TEST_P(RobotAxes, PositiveHipAbductionMovesTheLegOutward) {
+  auto l = probe(GetParam(), "l_hip_abduction", 1.0);
+  auto r = probe(GetParam(), "r_hip_abduction", 1.0);
   EXPECT_GT(l.child_offset[1] - l.child_offset0[1], 0.05);
   EXPECT_LT(r.child_offset[1] - r.child_offset0[1], -0.05);
   EXPECT_GT(l.angle_end, 0.2);
   EXPECT_GT(r.angle_end, 0.2);
 }
 
-TEST(Robot, PositiveKneeFlexionMovesTheShankBack) {
+TEST_P(RobotAxes, PositiveKneeFlexionMovesTheShankBack) {
   for (const char* side : {"l_", "r_"}) {
-    auto p = probe(std::string(side) + "knee", 1.0);
+    auto p = probe(GetParam(), std::string(side) + "knee", 1.0);
     EXPECT_LT(p.child_offset[0] - p.child_offset0[0], -0.1) << side;
     EXPECT_GT(p.angle_end, 0.5) << side;
   }
 }
 
-TEST(Robot, PositiveAnkleLiftsTheToes) {
+TEST_P(RobotAxes, PositiveAnkleLiftsTheToes) {
   for (const char* side : {"l_", "r_"}) {
-    auto p = probe(std::string(side) + "ankle", 1.0);
+    auto p = probe(GetParam(), std::string(side) + "ankle", 1.0);
     EXPECT_GT(p.child_offset[2] - p.child_offset0[2], 0.01) << side;  // foot centre (ahead of ankle) rises
     EXPECT_GT(p.angle_end, 0.2) << side;
   }
 }
 
-TEST(Robot, PositiveShoulderAndElbowSwingTheArmForward) {
+TEST_P(RobotAxes, PositiveShoulderAndElbowSwingTheArmForward) {
   for (const char* side : {"l_", "r_"}) {
-    auto p = probe(std::string(side) + "shoulder", 1.0);
+    auto p = probe(GetParam(), std::string(side) + "shoulder", 1.0);
     EXPECT_GT(p.child_offset[0] - p.child_offset0[0], 0.05) << side;
-    auto e = probe(std::string(side) + "elbow", 1.0);
+    auto e = probe(GetParam(), std::string(side) + "elbow", 1.0);
     EXPECT_GT(e.child_offset[0] - e.child_offset0[0], 0.05) << side;
   }
 }
 
-TEST(Robot, HipRotationTurnsTheToesOutward) {
+TEST_P(RobotAxes, HipRotationTurnsTheToesOutward) {
   // the foot's centre lies ahead of the ankle, so turning the toes out moves it outward
-  auto l = probe("l_hip_rotation", 1.0, "l_foot");
+  auto l = probe(GetParam(), "l_hip_rotation", 1.0, "l_foot");
   EXPECT_GT(l.angle_end, 0.1);
   EXPECT_GT(l.child_offset[1] - l.child_offset0[1], 0.02);
-  auto r = probe("r_hip_rotation", 1.0, "r_foot");
+  auto r = probe(GetParam(), "r_hip_rotation", 1.0, "r_foot");
   EXPECT_GT(r.angle_end, 0.1);
   EXPECT_LT(r.child_offset[1] - r.child_offset0[1], -0.02);
 }

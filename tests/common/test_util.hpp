@@ -15,6 +15,13 @@
 
 namespace gaitevo::test {
 
+// The physics engines this build has (trial.engine values): "ode", and "mujoco" when built in.
+inline std::vector<std::string> engines() {
+  std::vector<std::string> e{"ode"};
+  if (mujoco_built()) e.push_back("mujoco");
+  return e;
+}
+
 // Genes that give zero weights (gene 0.5) and output biases chosen per axis, so the
 // network's outputs are constant: s(bias).
 inline Genes constant_output_genes(const RobotSpec& spec, const std::vector<double>& bias_genes) {

@@ -1,0 +1,388 @@
+// The world stage in MuJoCo 2.2 (issue 15): the robot and scene of mjcf.cpp compiled once per
+// thread and document, one mjData per trial reset to the reference pose, and the same
+// engine-neutral State as ODE's, read the way ODE's joints read (docs/MODEL.md, "MuJoCo").
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <mujoco/mujoco.h>
+
+#include "errors.hpp"
+#include "mjcf.hpp"
+#include "world.hpp"
+#include "world_mujoco.hpp"
+
+namespace gaitevo {
+namespace {
+
+constexpr double kMaxAngularSpeed = 100.0;  // rad/s: a body spinning faster has diverged (as ODE's)
+
+// MuJoCo reports errors through a handler that must not return into the engine.
+struct MujocoError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+void on_mujoco_error(const char* msg) { throw MujocoError(std::string("MuJoCo: ") + msg); }
+void on_mujoco_warning(const char*) {}  // warnings are counted in mjData::warning and checked per step
+
+void install_handlers() {
+  static const bool done = [] {
+    mju_user_error = on_mujoco_error;
+    mju_user_warning = on_mujoco_warning;
+    return true;
+  }();
+  (void)done;
+}
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+using ModelHandle = std::unique_ptr<mjModel, ModelDeleter>;
+using DataHandle = std::unique_ptr<mjData, DataDeleter>;
+struct VfsDeleter {
+  void operator()(mjVFS* v) const {
+    mj_deleteVFS(v);
+    delete v;
+  }
+};
+
+ModelHandle compile(const std::string& xml) {
+  std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
+  mj_defaultVFS(vfs.get());
+  const char* name = "gaitevo.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), name, int(xml.size())) != 0) throw std::runtime_error("MuJoCo: VFS is full");
+  const int i = mj_findFileVFS(vfs.get(), name);
+  std::memcpy(vfs->filedata[i], xml.data(), xml.size());
+  char error[1000] = "";
+  ModelHandle m(mj_loadXML(name, vfs.get(), error, sizeof error));
+  if (!m) throw std::runtime_error(std::string("MuJoCo refused the generated MJCF: ") + error);
+  return m;
+}
+
+// A compiled model and a data block per thread, kept while trials use the same document (a
+// run's trials differ only in what the data holds, unless a condition changes the scene).
+struct Compiled {
+  std::string xml;
+  ModelHandle model;
+  DataHandle data;
+};
+Compiled& compiled(const std::string& xml) {
+  thread_local Compiled c;
+  if (!c.model || c.xml != xml) {
+    c.data.reset();
+    c.model = compile(xml);
+    c.data.reset(mj_makeData(c.model.get()));
+    c.xml = xml;
+  }
+  mj_resetData(c.model.get(), c.data.get());
+  return c;
+}
+
+using Vec3 = std::array<double, 3>;
+
+class MujocoWorld final : public World {
+ public:
+  MujocoWorld(const RobotSpec& spec, const WorldSpec& scene, const Config& cfg, const StartPose& start)
+      : spec_(spec), substeps_(cfg.trial.mujoco_substeps), joint_power_(start.joint_power),
+        target_(spec.axes.size(), 0.0), gain_(cfg.trial.mujoco_servo_gain),
+        servo_passes_(cfg.trial.mujoco_servo_passes) {
+    install_handlers();
+    Compiled& c = compiled(mjcf_text(spec, scene, cfg));
+    m_ = c.model.get();
+    d_ = c.data.get();
+    map_names(scene);
+    place(start);
+    mj_forward(m_, d_);
+  }
+
+  void collide(Contacts& touch) override {
+    touch = Contacts{};
+    guarded([&] { mj_step1(m_, d_); });
+    for (int i = 0; i < d_->ncon; ++i) {
+      const mjContact& c = d_->contact[i];
+      const int b = std::max(robot_body_[std::size_t(c.geom1)], robot_body_[std::size_t(c.geom2)]);
+      const int g = std::max(static_geom_[std::size_t(c.geom1)], static_geom_[std::size_t(c.geom2)]);
+      if (b < 0 || g < 0) continue;
+      if (b == spec_.left_foot) touch.left = true;
+      else if (b == spec_.right_foot) touch.right = true;
+      else if (static_role_[std::size_t(g)] == "ground") touch.other = true;
+      else touch.obstacle = true;
+    }
+  }
+
+  void actuate(std::span<const double> speed) override {
+    for (std::size_t i = 0; i < spec_.axes.size(); ++i) target_[i] = spec_.axes[i].sign * speed[i];
+    // ODE's hip motors drive what its readers read (observe): cos(rotation) x the flexion and
+    // abduction Euler rates, the rotation rate itself; MuJoCo's hinges get the Euler rates.
+    for (const Hip& h : hips_) {
+      const double c = hip_rotation_cos(h);
+      for (std::size_t k : {h.axis[0], h.axis[2]}) target_[k] /= c;
+    }
+  }
+
+  void add_force(int body, const std::array<double, 3>& f) override {
+    double* x = d_->xfrc_applied + 6 * body_id_[std::size_t(body)];
+    for (int k = 0; k < 3; ++k) x[k] += f[std::size_t(k)];
+  }
+
+  void step(double) override {
+    guarded([&] {
+      for (int k = 0; k < substeps_; ++k) {
+        if (k > 0) mj_step1(m_, d_);
+        servo(false);
+        // ODE solves its motors together with the contacts: here the contact and limit forces
+        // of the last solve enter the servo's problem, a fixed point over a few passes.
+        for (int pass = 0; pass < servo_passes_; ++pass) {
+          mj_fwdActuation(m_, d_);
+          mj_fwdAcceleration(m_, d_);
+          mj_fwdConstraint(m_, d_);
+          servo(true);
+        }
+        mj_step2(m_, d_);
+      }
+      // Poses and velocities of the new state, for observe (the next step1 redoes them).
+      mj_kinematics(m_, d_);
+      mj_comPos(m_, d_);
+      mj_comVel(m_, d_);
+    });
+    std::fill(d_->xfrc_applied, d_->xfrc_applied + 6 * m_->nbody, 0.0);
+    for (int w : {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC, mjWARN_CONTACTFULL, mjWARN_CNSTRFULL})
+      if (d_->warning[w].number > 0) failed_ = true;
+  }
+
+  void observe(State& s) const override;
+  bool diverged(const State& s, double max_speed) const override;
+
+  void set_joints(std::span<const double> qpos_axes, std::span<const double> qvel_axes) {
+    for (std::size_t i = 0; i < spec_.axes.size(); ++i) {
+      d_->qpos[m_->jnt_qposadr[axis_joint_[i]]] = qpos_axes[i];
+      d_->qvel[m_->jnt_dofadr[axis_joint_[i]]] = qvel_axes[i];
+    }
+    mj_forward(m_, d_);
+  }
+
+ private:
+  struct Hip {
+    std::array<std::size_t, 3> axis;  // RobotSpec axes of dof 0, 1, 2
+  };
+
+  // ODE's motors are constraints solved together: every axis reaches its commanded speed in
+  // one step within its torque limit. Here the same problem over the MuJoCo step h, without
+  // the contacts: torques tau (|tau_i| <= limit_i) with qvel_a + h M^-1 (smooth + tau) =
+  // target on the actuated hinges, solved by projected Gauss-Seidel as ODE's QuickStep does;
+  // trial.mujoco_servo_gain scales the solution (1: dead-beat).
+  void servo(bool with_constraints) {
+    const std::size_t nv = std::size_t(m_->nv), na = spec_.axes.size();
+    if (!with_constraints) {  // M changes only with the pose: once per MuJoCo step
+      unit_.assign(nv * nv, 0.0);
+      for (std::size_t i = 0; i < nv; ++i) unit_[i * (nv + 1)] = 1.0;
+      inverse_.resize(nv * nv);
+      mj_solveM(m_, d_, inverse_.data(), unit_.data(), int(nv));
+    }
+    const double h = m_->opt.timestep;
+    // The speed each hinge would have after the step under gravity, Coriolis and passive forces.
+    free_.assign(nv, 0.0);
+    for (std::size_t c = 0; c < nv; ++c) {
+      const double f = d_->qfrc_passive[c] - d_->qfrc_bias[c] + d_->qfrc_applied[c] +
+                       (with_constraints ? d_->qfrc_constraint[c] : 0.0);
+      for (std::size_t r = 0; r < nv; ++r) free_[r] += inverse_[c * nv + r] * f;
+    }
+    residual_.resize(na);
+    tau_.assign(na, 0.0);
+    for (std::size_t i = 0; i < na; ++i) {
+      const std::size_t di = dof_[i];
+      residual_[i] = d_->qvel[di] + h * free_[di] - target_[i];
+    }
+    for (int it = 0; it < servo_iterations_; ++it)
+      for (std::size_t i = 0; i < na; ++i) {
+        const std::size_t di = dof_[i];
+        const double limit = spec_.axes[i].max_torque;
+        const double next = std::clamp(tau_[i] - residual_[i] / (h * inverse_[di * nv + di]), -limit, limit);
+        const double change = next - tau_[i];
+        if (change == 0.0) continue;
+        tau_[i] = next;
+        for (std::size_t k = 0; k < na; ++k) residual_[k] += h * inverse_[di * nv + dof_[k]] * change;
+      }
+    for (std::size_t i = 0; i < na; ++i) d_->ctrl[i] = gain_ * tau_[i];
+  }
+
+  double hip_rotation_cos(const Hip& h) const { return std::cos(d_->qpos[m_->jnt_qposadr[axis_joint_[h.axis[1]]]]); }
+
+  template <class F>
+  void guarded(F&& f) {
+    if (failed_) return;
+    try {
+      f();
+    } catch (const MujocoError&) {
+      failed_ = true;
+    }
+  }
+
+  void map_names(const WorldSpec& scene) {
+    robot_body_.assign(std::size_t(m_->ngeom), -1);
+    static_geom_.assign(std::size_t(m_->ngeom), -1);
+    for (std::size_t i = 0; i < spec_.bodies.size(); ++i) {
+      const int id = mj_name2id(m_, mjOBJ_BODY, spec_.bodies[i].name.c_str());
+      const int g = mj_name2id(m_, mjOBJ_GEOM, spec_.bodies[i].name.c_str());
+      if (id < 0 || g < 0) throw std::logic_error("MJCF lacks body " + spec_.bodies[i].name);
+      body_id_.push_back(id);
+      robot_body_[std::size_t(g)] = int(i);
+    }
+    for (std::size_t i = 0; i < scene.geoms.size(); ++i) {
+      const int g = mj_name2id(m_, mjOBJ_GEOM, mjcf_static_name(i).c_str());
+      static_geom_[std::size_t(g)] = int(i);
+      static_role_.push_back(scene.geoms[i].role);
+    }
+    for (std::size_t i = 0; i < spec_.axes.size(); ++i) {
+      const int j = mj_name2id(m_, mjOBJ_JOINT, spec_.axes[i].name.c_str());
+      if (j < 0) throw std::logic_error("MJCF lacks joint " + spec_.axes[i].name);
+      axis_joint_.push_back(j);
+      dof_.push_back(std::size_t(m_->jnt_dofadr[j]));
+    }
+    for (std::size_t j = 0; j < spec_.joints.size(); ++j) {
+      if (spec_.joints[j].type != JointType::Ball) continue;
+      Hip h{};
+      for (std::size_t i = 0; i < spec_.axes.size(); ++i)
+        if (std::size_t(spec_.axes[i].joint) == j) h.axis[std::size_t(spec_.axes[i].dof)] = i;
+      hips_.push_back(h);
+    }
+    root_qpos_ = m_->jnt_qposadr[mj_name2id(m_, mjOBJ_JOINT, "root")];
+    root_dof_ = m_->jnt_dofadr[mj_name2id(m_, mjOBJ_JOINT, "root")];
+  }
+
+  // The start pose: the root turned by yaw about the origin, moved and raised; feet turned
+  // about their ankles; every body given the start velocity.
+  void place(const StartPose& start) {
+    const Vec3 p = spec_.bodies[std::size_t(spec_.torso)].pos;
+    const double c = std::cos(start.yaw_rad), s = std::sin(start.yaw_rad);
+    double* q = d_->qpos + root_qpos_;
+    q[0] = c * p[0] - s * p[1] + start.offset[0];
+    q[1] = s * p[0] + c * p[1] + start.offset[1];
+    q[2] = p[2] + start.lift_m;
+    q[3] = std::cos(start.yaw_rad / 2);
+    q[4] = q[5] = 0.0;
+    q[6] = std::sin(start.yaw_rad / 2);
+    for (std::size_t i = 0; i < spec_.axes.size(); ++i) {
+      const AxisSpec& a = spec_.axes[i];
+      const int child = spec_.joints[std::size_t(a.joint)].child;
+      // Toes up by foot_pitch is +foot_pitch on the ankle's anatomical axis.
+      if (a.role == AxisRole::Ankle && (child == spec_.left_foot || child == spec_.right_foot))
+        d_->qpos[m_->jnt_qposadr[axis_joint_[i]]] = a.sign * start.foot_pitch_rad;
+    }
+    for (int k = 0; k < 3; ++k) d_->qvel[root_dof_ + k] = start.velocity[std::size_t(k)];
+  }
+
+  const RobotSpec& spec_;
+  const int substeps_;
+  const bool joint_power_;
+  mjModel* m_ = nullptr;  // owned by the thread's cache
+  mjData* d_ = nullptr;
+  std::vector<int> body_id_;        // per RobotSpec body
+  std::vector<int> robot_body_;     // per MuJoCo geom: RobotSpec body or -1
+  std::vector<int> static_geom_;    // per MuJoCo geom: WorldSpec geom or -1
+  std::vector<std::string> static_role_;
+  std::vector<int> axis_joint_;     // per RobotSpec axis: MuJoCo joint
+  std::vector<Hip> hips_;
+  std::vector<double> target_;      // per axis: the commanded MuJoCo joint speed, rad/s
+  std::vector<double> unit_, inverse_;  // nv x nv: the identity and M^-1 (servo)
+  std::vector<double> free_, residual_, tau_;  // the servo's problem and solution
+  std::vector<std::size_t> dof_;    // per axis: its MuJoCo dof
+  int servo_iterations_ = 30;
+  const int servo_passes_;
+  const double gain_;
+  int root_qpos_ = 0, root_dof_ = 0;
+  bool failed_ = false;             // an error or a bad-number warning: the trial has diverged
+};
+
+void MujocoWorld::observe(State& s) const {
+  const std::size_t nb = spec_.bodies.size();
+  s.bodies.resize(nb);
+  s.com = {0, 0, 0};
+  s.com_vel = {0, 0, 0};
+  double mass = 0;
+  for (std::size_t i = 0; i < nb; ++i) {
+    BodyState& b = s.bodies[i];
+    const int id = body_id_[i];
+    double v[6];
+    mj_objectVelocity(m_, d_, mjOBJ_BODY, id, v, 0);
+    for (std::size_t k = 0; k < 3; ++k) {
+      b.pos[k] = d_->xipos[3 * id + int(k)];
+      b.omega[k] = v[k];
+      b.vel[k] = v[3 + k];
+    }
+    for (std::size_t k = 0; k < 4; ++k) b.quat[k] = d_->xquat[4 * id + int(k)];
+    for (std::size_t k = 0; k < 9; ++k) b.rot[k] = d_->xmat[9 * id + int(k)];
+    const double mi = spec_.bodies[i].mass;
+    mass += mi;
+    for (std::size_t k = 0; k < 3; ++k) {
+      s.com[k] += mi * b.pos[k];
+      s.com_vel[k] += mi * b.vel[k];
+    }
+  }
+  for (std::size_t k = 0; k < 3; ++k) {
+    s.com[k] /= mass;
+    s.com_vel[k] /= mass;
+  }
+  const std::size_t na = spec_.axes.size();
+  s.angle.resize(na);
+  s.rate.resize(na);
+  for (std::size_t i = 0; i < na; ++i) {
+    s.angle[i] = spec_.axes[i].sign * d_->qpos[m_->jnt_qposadr[axis_joint_[i]]];
+    s.rate[i] = spec_.axes[i].sign * d_->qvel[m_->jnt_dofadr[axis_joint_[i]]];
+  }
+  // ODE reads a hip's flexion and abduction rates as the Euler rates times cos(rotation)
+  // (the relative angular velocity on ax1 x ax2 and ax0 x ax1), its rotation rate as the
+  // Euler rate: docs/MODEL.md, "MuJoCo"; tests/mujoco checks it against ODE at a bent pose.
+  for (const Hip& h : hips_) {
+    const double c = hip_rotation_cos(h);
+    for (std::size_t k : {h.axis[0], h.axis[2]}) s.rate[k] *= c;
+  }
+  s.joint_power = 0.0;
+  if (joint_power_) {
+    // Per joint: |sum over its hinges of actuator force x hinge rate| (ODE: per joint too).
+    for (const JointSpec& js : spec_.joints) {
+      if (js.type == JointType::Fixed) continue;
+      double p = 0;
+      for (std::size_t i = 0; i < na; ++i)
+        if (&spec_.joints[std::size_t(spec_.axes[i].joint)] == &js) {
+          const int dof = m_->jnt_dofadr[axis_joint_[i]];
+          p += d_->qfrc_actuator[dof] * d_->qvel[dof];
+        }
+      s.joint_power += std::fabs(p);
+    }
+  }
+}
+
+bool MujocoWorld::diverged(const State& s, double max_speed) const {
+  if (failed_) return true;
+  for (const BodyState& b : s.bodies) {
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(b.pos[k]) || !std::isfinite(b.vel[k]) || !std::isfinite(b.omega[k]) || std::fabs(b.pos[k]) > 1e4)
+        return true;
+    const auto& v = b.vel;
+    const auto& w = b.omega;
+    if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] > max_speed * max_speed) return true;
+    if (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] > kMaxAngularSpeed * kMaxAngularSpeed) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::unique_ptr<World> make_mujoco_world(const RobotSpec& spec, const WorldSpec& scene, const Config& cfg,
+                                         const StartPose& start) {
+  return std::make_unique<MujocoWorld>(spec, scene, cfg, start);
+}
+
+void mujoco_set_joints(World& world, std::span<const double> qpos_axes, std::span<const double> qvel_axes) {
+  dynamic_cast<MujocoWorld&>(world).set_joints(qpos_axes, qvel_axes);
+}
+
+std::string mujoco_version() { return mj_versionString(); }
+
+}  // namespace gaitevo

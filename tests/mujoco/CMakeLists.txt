@@ -1,0 +1,4 @@
+# The MuJoCo engine (issue 15): only in a build with MuJoCo.
+if(GAITEVO_HAVE_MUJOCO)
+  gaitevo_add_test(mujoco_test mujoco_test.cpp)
+endif()

@@ -1,0 +1,136 @@
+// The MuJoCo world is the ODE model in another engine: the compiled MJCF has ODE's masses,
+// inertias, joint axes and ranges; its joint readers give what ODE's joints read at the same
+// pose (ODE's AMotor reads a hip's flexion and abduction rates as cos(rotation) x the Euler
+// rates that MuJoCo's hinges give).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#include <mujoco/mujoco.h>
+
+#include "course.hpp"
+#include "mjcf.hpp"
+#include "robot.hpp"
+#include "terrain.hpp"
+#include "world.hpp"
+#include "world_mujoco.hpp"
+
+using namespace gaitevo;
+
+namespace {
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+
+std::unique_ptr<mjModel, ModelDeleter> compile_file(const std::string& xml) {
+  const std::string path = ::testing::TempDir() + "gaitevo_mujoco_test.xml";
+  std::ofstream(path) << xml;
+  char error[1000] = "";
+  std::unique_ptr<mjModel, ModelDeleter> m(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
+  EXPECT_TRUE(m) << error;
+  std::remove(path.c_str());
+  return m;
+}
+
+Config mujoco_config() {
+  Config cfg;
+  cfg.trial.engine = "mujoco";
+  return cfg;
+}
+
+}  // namespace
+
+TEST(MujocoModel, HasOdesMassesInertiasAxesAndRanges) {
+  const Config cfg = mujoco_config();
+  const RobotSpec spec = make_robot_spec(cfg);
+  const WorldSpec scene = make_world_spec(cfg, course_of(cfg.world));
+  auto m = compile_file(mjcf_text(spec, scene, cfg));
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->nbody, int(spec.bodies.size()) + 1);  // + MuJoCo's world body
+  for (const BodySpec& b : spec.bodies) {
+    const int id = mj_name2id(m.get(), mjOBJ_BODY, b.name.c_str());
+    ASSERT_GE(id, 0) << b.name;
+    EXPECT_NEAR(m->body_mass[id], b.mass, 1e-9) << b.name;
+    const auto I = body_inertia(b);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(m->body_inertia[3 * id + k], I[std::size_t(k)], 1e-9) << b.name << " " << k;
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(m->body_ipos[3 * id + k], 0.0, 1e-12) << b.name;
+  }
+  ASSERT_EQ(m->nu, int(spec.axes.size()));
+  for (std::size_t i = 0; i < spec.axes.size(); ++i) {
+    const AxisSpec& a = spec.axes[i];
+    const int j = mj_name2id(m.get(), mjOBJ_JOINT, a.name.c_str());
+    ASSERT_GE(j, 0) << a.name;
+    EXPECT_EQ(mj_id2name(m.get(), mjOBJ_ACTUATOR, int(i)), a.name) << "actuators in network-output order";
+    const JointSpec& js = spec.joints[std::size_t(a.joint)];
+    const std::array<double, 3> axis =
+        js.type == JointType::Ball ? kHipHingeAxes[std::size_t(a.dof)] : std::array<double, 3>{-js.axis[0], -js.axis[1], -js.axis[2]};
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(m->jnt_axis[3 * j + k], axis[std::size_t(k)], 1e-9) << a.name;
+    const auto range = engine_range(a);
+    EXPECT_TRUE(m->jnt_limited[j]) << a.name;
+    EXPECT_NEAR(m->jnt_range[2 * j], range[0], 1e-9) << a.name;
+    EXPECT_NEAR(m->jnt_range[2 * j + 1], range[1], 1e-9) << a.name;
+    EXPECT_NEAR(m->actuator_forcerange[2 * i + 1], a.max_torque, 1e-9) << a.name;
+  }
+  EXPECT_EQ(m->nkey, 1);
+}
+
+TEST(MujocoModel, ReadsJointsAsOdeDoesAtABentPose) {
+  Config cfg = mujoco_config();
+  cfg.trial.gravity = 0;
+  const RobotSpec spec = make_robot_spec(cfg);
+  const WorldSpec scene = make_world_spec(cfg, course_of(cfg.world));
+  auto world = make_world(spec, scene, cfg, StartPose{});
+  // Engine-sign angles and rates: hips bent on all three axes (20 deg of rotation), knees,
+  // ankles, arms.
+  std::vector<double> q(spec.axes.size()), qd(spec.axes.size());
+  for (std::size_t i = 0; i < spec.axes.size(); ++i) {
+    const auto [lo, hi] = engine_range(spec.axes[i]);
+    q[i] = lo + (hi - lo) * (0.2 + 0.6 * double((i * 7) % 11) / 10.0);
+    qd[i] = 0.7 - 0.3 * double(i % 5);
+  }
+  for (std::size_t i = 0; i < spec.axes.size(); ++i)
+    if (spec.axes[i].role == AxisRole::HipRotation) q[i] = (i % 2 ? -1 : 1) * 20.0 * M_PI / 180.0;
+  mujoco_set_joints(*world, q, qd);
+  State mj;
+  world->observe(mj);
+  State ode = mj;
+  ode_read_joints(spec, cfg, ode);
+  double largest_euler_gap = 0;
+  for (std::size_t i = 0; i < spec.axes.size(); ++i) {
+    EXPECT_NEAR(mj.angle[i], ode.angle[i], 1e-9) << spec.axes[i].name;
+    EXPECT_NEAR(mj.rate[i], ode.rate[i], 1e-9) << spec.axes[i].name;
+    largest_euler_gap = std::max(largest_euler_gap, std::fabs(spec.axes[i].sign * qd[i] - ode.rate[i]));
+  }
+  // The pose is bent enough that reading qvel as ODE's rate would be wrong (by 1 - cos 20 deg
+  // of the hips' flexion and abduction rates).
+  EXPECT_GT(largest_euler_gap, 0.04);
+}
+
+TEST(MujocoDebug, Step) {
+  for (std::string engine : {"ode", "mujoco"}) {
+    Config cfg;
+    cfg.trial.engine = engine;
+    cfg.trial.gravity = 0;
+    const RobotSpec spec = make_robot_spec(cfg);
+    const WorldSpec scene;
+    auto world = make_world(spec, scene, cfg, StartPose{});
+    State s;
+    world->observe(s);
+    std::vector<double> speed(spec.axes.size(), 0.0);
+    const int knee = find_axis(spec, AxisRole::Knee, 1);
+    speed[std::size_t(knee)] = 2.0;
+    printf("%s:", engine.c_str());
+    for (int k = 0; k < 10; ++k) {
+      world->collide(s.touch);
+      world->actuate(speed);
+      world->step(cfg.trial.dt);
+      world->observe(s);
+      printf(" %.4f", s.rate[std::size_t(knee)]);
+    }
+    printf("\n");
+  }
+}
