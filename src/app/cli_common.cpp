@@ -11,11 +11,17 @@ void add_config_options(CLI::App& cmd, ConfigOptions& opts) {
   cmd.add_option("--set", opts.overrides, "override one key: --set section.key=value (repeatable)")
       ->take_all()
       ->allow_extra_args(false);
+  cmd.add_option("--engine", opts.engine, "physics engine: ode or mujoco (--set trial.engine=E)");
+}
+
+void apply_overrides(Config& cfg, const ConfigOptions& opts) {
+  for (const std::string& s : opts.overrides) apply_override(cfg, s);
+  if (!opts.engine.empty()) apply_override(cfg, "trial.engine=" + opts.engine);
 }
 
 Config build_config(const ConfigOptions& opts) {
   Config cfg = opts.config_path.empty() ? Config{} : load_config(opts.config_path);
-  for (auto& s : opts.overrides) apply_override(cfg, s);
+  apply_overrides(cfg, opts);
   validate(cfg);
   return cfg;
 }
@@ -32,7 +38,7 @@ std::pair<GenomeFile, Config> genome_and_config(const std::string& genome_path, 
       throw DataError(e.what());
     }
   }
-  for (const std::string& s : opts.overrides) apply_override(cfg, s);
+  apply_overrides(cfg, opts);
   validate(cfg);
   check_genome_fits(genome, controller_layout(make_robot_spec(cfg)), genome_path);
   return {genome, cfg};

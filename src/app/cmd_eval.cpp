@@ -58,7 +58,7 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
         throw DataError(e.what());
       }
       if (!o.config.config_path.empty()) cfg = load_config(o.config.config_path);
-      for (auto& s : o.config.overrides) apply_override(cfg, s);
+      apply_overrides(cfg, o.config);
     } else {
       cfg = build_config(o.config);
     }
@@ -99,7 +99,9 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
   if (!o.trace_path.empty()) write_file_atomic(o.trace_path, trace_csv(rec));
   if (!o.trajectory_path.empty()) write_file_atomic(o.trajectory_path, trajectory_json(spec, rec, r).dump() + "\n");
   if (!o.replay_path.empty()) write_genome_report(cfg, genome, o.replay_path, from_file && o.condition.empty() ? o.genome_path : "");
-  std::cout << result_json(r).dump() << std::endl;
+  nlohmann::ordered_json j = result_json(r);
+  j["engine"] = cfg.trial.engine;  // a trial condition, named in the output (issue 15)
+  std::cout << j.dump() << std::endl;
   return kExitOk;
 }
 

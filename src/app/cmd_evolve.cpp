@@ -50,10 +50,10 @@ EvolveRequest make_request(const EvolveOptions& o) {
   req.resume = o.resume;
   req.generations = o.generations;
   req.init_genome = o.init_genome;
-  req.config_given = !o.config.config_path.empty() || !o.config.overrides.empty() ||
+  req.config_given = !o.config.config_path.empty() || !o.config.overrides.empty() || !o.config.engine.empty() ||
                      o.population.has_value() || o.seed.has_value();
   Config cfg = o.config.config_path.empty() ? Config{} : load_config(o.config.config_path);
-  for (const std::string& s : o.config.overrides) apply_override(cfg, s);
+  apply_overrides(cfg, o.config);
   if (o.generations) cfg.ga.generations = *o.generations;
   if (o.population) cfg.ga.population = *o.population;
   if (o.seed) cfg.ga.seed = *o.seed;

@@ -3,14 +3,19 @@
 // code through the reference; errors are thrown (errors.hpp) and mapped in main.
 #include <CLI/CLI.hpp>
 
+namespace gaitevo { struct Config; }
+
 namespace gaitevo::cli {
 
 // Common options every subcommand that builds a configuration takes.
 struct ConfigOptions {
   std::string config_path;                 // --config FILE
   std::vector<std::string> overrides;      // --set section.key=value (repeatable)
+  std::string engine;                      // --engine E: trial.engine after the --set overrides
 };
 void add_config_options(CLI::App& cmd, ConfigOptions& opts);
+// The --set overrides, then --engine, applied to cfg.
+void apply_overrides(Config& cfg, const ConfigOptions& opts);
 
 void register_eval(CLI::App& app, int& exit_code);     // cmd_eval.cpp
 void register_info(CLI::App& app, int& exit_code);     // cmd_info.cpp

@@ -56,6 +56,17 @@ std::vector<BatteryCondition> robustness_battery(const Config& cfg) {
   for (int dir : {0, 90, 180, 270})
     add(b, "start-push-" + num(dir), "start", 30.0, {"perturb.start_speed=0.2", "perturb.start_dir_deg=" + num(dir)});
   add(b, "dt-2.5ms", "integrator", 30.0, {"trial.dt=" + num(cfg.trial.dt / 2)});
+  // The integrator conditions are each engine's own settings.
+  if (cfg.trial.engine == "mujoco") {
+    const TrialConfig& t = cfg.trial;
+    add(b, "solver-iterations-x2", "integrator", 30.0,
+        {"trial.mujoco_iterations=" + std::to_string(2 * t.mujoco_iterations)});
+    add(b, "contact-timeconst-x2", "integrator", 30.0,
+        {"trial.mujoco_contact_timeconst=" + num(2 * t.mujoco_contact_timeconst)});
+    add(b, "contact-dampratio-x0.5", "integrator", 30.0,
+        {"trial.mujoco_contact_dampratio=" + num(t.mujoco_contact_dampratio / 2)});
+    return b;
+  }
   add(b, "solver-iterations-x2", "integrator", 30.0,
       {"trial.solver_iterations=" + std::to_string(2 * cfg.trial.solver_iterations)});
   add(b, "contact-erp-x0.5", "integrator", 30.0, {"robot.contact_erp=" + num(cfg.robot.contact_erp / 2)});

@@ -428,6 +428,10 @@ void validate(const Config& c) {
     fail("trial.mujoco_contact_timeconst", format_shortest(c.trial.mujoco_contact_timeconst) +
                                                " s is below two MuJoCo steps (2 x trial.dt / trial.mujoco_substeps = " +
                                                format_shortest(2 * mujoco_dt) + " s)");
+  if (c.trial.engine == "mujoco" && c.trial.mujoco_servo_timeconst < 2 * mujoco_dt)
+    fail("trial.mujoco_servo_timeconst", format_shortest(c.trial.mujoco_servo_timeconst) +
+                                             " s is below two MuJoCo steps (2 x trial.dt / trial.mujoco_substeps = " +
+                                             format_shortest(2 * mujoco_dt) + " s)");
   int elite = int(std::floor(c.ga.elitism * c.ga.population + 1e-9));
   if (elite >= c.ga.population)
     fail("ga.elitism", format_shortest(c.ga.elitism) + " keeps the whole population; valid: below 1 - 1/population");

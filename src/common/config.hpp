@@ -326,10 +326,8 @@ struct TrialConfig {
   std::string mujoco_integrator = "euler";  // MuJoCo's integrator: implicit in velocity, or Euler
   int mujoco_substeps = 1;              // MuJoCo steps per trial.dt
   int mujoco_iterations = 50;           // MuJoCo's constraint solver iterations
-  int mujoco_servo_passes = 2;          // servo solves with the last contact forces, per MuJoCo step
   int mujoco_noslip_iterations = 0;     // MuJoCo's no-slip solver iterations (0: off; ODE's friction does not creep)
-  double mujoco_servo_gain = 1.0;       // fraction of the torque that would reach the commanded
-                                        // speed in one step (1: dead-beat, as ODE's motor constraint)
+  double mujoco_servo_timeconst = 0.01;  // s: solreffriction of the servo rows (2 x dt: about dead-beat)
   double mujoco_contact_timeconst = 0.02;  // s: solref[0] of every contact (>= 2 MuJoCo steps)
   double mujoco_contact_dampratio = 1.0;   // solref[1]: damping ratio of every contact
   double mujoco_contact_width = 0.001;     // m: solimp width, the penetration over which impedance grows
@@ -364,12 +362,10 @@ struct TrialConfig {
               &TrialConfig::mujoco_substeps);
     t.integer(kConditionLater, "trial.mujoco_iterations", "", 1, 1000, "MuJoCo's solver iterations",
               &TrialConfig::mujoco_iterations);
-    t.integer(kConditionLater, "trial.mujoco_servo_passes", "", 0, 20,
-              "MuJoCo servo: passes with the last contact forces per step", &TrialConfig::mujoco_servo_passes);
     t.integer(kConditionLater, "trial.mujoco_noslip_iterations", "", 0, 1000, "MuJoCo's no-slip solver iterations",
               &TrialConfig::mujoco_noslip_iterations);
-    t.real(kConditionLater, "trial.mujoco_servo_gain", "", 0.01, 1.5,
-           "MuJoCo servo: fraction of the one-step (dead-beat) torque", &TrialConfig::mujoco_servo_gain);
+    t.real(kConditionLater, "trial.mujoco_servo_timeconst", "s", 1e-4, 1,
+           "MuJoCo servo: time constant of the servo rows (>= 2 MuJoCo steps)", &TrialConfig::mujoco_servo_timeconst);
     t.real(kConditionLater, "trial.mujoco_contact_timeconst", "s", 1e-4, 1, "MuJoCo contact solref time constant",
            &TrialConfig::mujoco_contact_timeconst);
     t.real(kConditionLater, "trial.mujoco_contact_dampratio", "", 0.01, 100, "MuJoCo contact solref damping ratio",

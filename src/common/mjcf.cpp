@@ -37,7 +37,8 @@ std::string contact_attrs(const TrialConfig& t) {
 
 class Writer {
  public:
-  Writer(const RobotSpec& spec, const WorldSpec& scene, const Config& cfg) : spec_(spec), scene_(scene), cfg_(cfg) {
+  Writer(const RobotSpec& spec, const WorldSpec& scene, const Config& cfg, bool with_servos)
+      : spec_(spec), scene_(scene), cfg_(cfg), with_servos_(with_servos) {
     children_.resize(spec.bodies.size());
     parent_joint_.assign(spec.bodies.size(), -1);
     for (std::size_t j = 0; j < spec.joints.size(); ++j) {
@@ -127,6 +128,10 @@ class Writer {
       if (a) {
         const auto [lo, hi] = engine_range(*a);
         line += " range=\"" + num(lo) + " " + num(hi) + "\"";
+        if (with_servos_)
+          line += " frictionloss=\"" + num(a->max_torque) + "\" solreffriction=\"" +
+                  num(cfg_.trial.mujoco_servo_timeconst) + " 1\" solimpfriction=\"" + num(kServoImpedance) + " " +
+                  num(kServoImpedance) + " 0.001\"";
       }
       if (cfg_.robot.joint_damping > 0) line += " damping=\"" + num(cfg_.robot.joint_damping) + "\"";
       out_ += line + "/>\n";
@@ -159,6 +164,7 @@ class Writer {
   const RobotSpec& spec_;
   const WorldSpec& scene_;
   const Config& cfg_;
+  const bool with_servos_;
   std::vector<std::vector<int>> children_;
   std::vector<int> parent_joint_;
   std::string out_;
@@ -168,8 +174,8 @@ class Writer {
 
 std::string mjcf_static_name(std::size_t i) { return "static_" + std::to_string(i); }
 
-std::string mjcf_text(const RobotSpec& spec, const WorldSpec& scene, const Config& cfg) {
-  return Writer(spec, scene, cfg).document();
+std::string mjcf_text(const RobotSpec& spec, const WorldSpec& scene, const Config& cfg, bool with_servos) {
+  return Writer(spec, scene, cfg, with_servos).document();
 }
 
 }  // namespace gaitevo

@@ -8,9 +8,11 @@
 //     in ODE's Euler order: flexion, rotation, abduction;
 //   - each hinge's axis is minus ODE's, so that qpos is ODE's angle (ODE measures the parent's
 //     rotation relative to the child); ranges in ODE's sign (engine_range), in radians;
-//   - one torque motor per RobotSpec axis, in network-output order, ctrl and force limited to
-//     the axis's torque (the servo law that sets it is gaitevo's: world_mujoco.cpp, the
-//     controller JSON);
+//   - the servos (with_servos): each actuated hinge has frictionloss = its torque limit, a
+//     dof-friction constraint that the MuJoCo world drives to the commanded speed
+//     (world_mujoco.cpp, drive_servos), solreffriction = trial.mujoco_servo_timeconst;
+//   - one torque motor per RobotSpec axis, in network-output order, limited to the axis's
+//     torque: the actuators a user of the export drives (gaitevo leaves them at 0);
 //   - robot geoms collide only with the scene (contype 1, conaffinity 0; scene 0 and 1), the
 //     robot's friction is 0 and the scene's its surface's (MuJoCo takes the larger);
 //   - a keyframe "stand": the reference pose.
@@ -23,7 +25,12 @@
 namespace gaitevo {
 
 // The MJCF document of `spec` standing in `scene` under cfg.trial's MuJoCo settings.
-std::string mjcf_text(const RobotSpec& spec, const WorldSpec& scene, const Config& cfg);
+// with_servos: the dof-friction servo rows the MuJoCo world uses (off in an export for others,
+// where they would be 150-250 N m of joint friction).
+std::string mjcf_text(const RobotSpec& spec, const WorldSpec& scene, const Config& cfg, bool with_servos = true);
+
+// dmax of the servo rows' solimpfriction: the MuJoCo world's servo damping depends on it.
+inline constexpr double kServoImpedance = 0.99;
 
 // Names in the document: the geom of static geom i, and the MuJoCo joint of axis a.
 std::string mjcf_static_name(std::size_t i);

@@ -89,13 +89,13 @@ class MujocoWorld final : public World {
  public:
   MujocoWorld(const RobotSpec& spec, const WorldSpec& scene, const Config& cfg, const StartPose& start)
       : spec_(spec), substeps_(cfg.trial.mujoco_substeps), joint_power_(start.joint_power),
-        target_(spec.axes.size(), 0.0), gain_(cfg.trial.mujoco_servo_gain),
-        servo_passes_(cfg.trial.mujoco_servo_passes) {
+        target_(spec.axes.size(), 0.0) {
     install_handlers();
     Compiled& c = compiled(mjcf_text(spec, scene, cfg));
     m_ = c.model.get();
     d_ = c.data.get();
     map_names(scene);
+    servo_b_ = 2.0 / (kServoImpedance * cfg.trial.mujoco_servo_timeconst);
     place(start);
     mj_forward(m_, d_);
   }
@@ -134,15 +134,7 @@ class MujocoWorld final : public World {
     guarded([&] {
       for (int k = 0; k < substeps_; ++k) {
         if (k > 0) mj_step1(m_, d_);
-        servo(false);
-        // ODE solves its motors together with the contacts: here the contact and limit forces
-        // of the last solve enter the servo's problem, a fixed point over a few passes.
-        for (int pass = 0; pass < servo_passes_; ++pass) {
-          mj_fwdActuation(m_, d_);
-          mj_fwdAcceleration(m_, d_);
-          mj_fwdConstraint(m_, d_);
-          servo(true);
-        }
+        drive_servos();
         mj_step2(m_, d_);
       }
       // Poses and velocities of the new state, for observe (the next step1 redoes them).
@@ -171,44 +163,19 @@ class MujocoWorld final : public World {
     std::array<std::size_t, 3> axis;  // RobotSpec axes of dof 0, 1, 2
   };
 
-  // ODE's motors are constraints solved together: every axis reaches its commanded speed in
-  // one step within its torque limit. Here the same problem over the MuJoCo step h, without
-  // the contacts: torques tau (|tau_i| <= limit_i) with qvel_a + h M^-1 (smooth + tau) =
-  // target on the actuated hinges, solved by projected Gauss-Seidel as ODE's QuickStep does;
-  // trial.mujoco_servo_gain scales the solution (1: dead-beat).
-  void servo(bool with_constraints) {
-    const std::size_t nv = std::size_t(m_->nv), na = spec_.axes.size();
-    if (!with_constraints) {  // M changes only with the pose: once per MuJoCo step
-      unit_.assign(nv * nv, 0.0);
-      for (std::size_t i = 0; i < nv; ++i) unit_[i * (nv + 1)] = 1.0;
-      inverse_.resize(nv * nv);
-      mj_solveM(m_, d_, inverse_.data(), unit_.data(), int(nv));
+  // ODE's motors are constraints, solved with the contacts: each axis reaches its commanded
+  // speed within its torque limit. MuJoCo's dof-friction rows are such constraints towards
+  // speed 0 (|force| <= frictionloss = the torque limit, mjcf.cpp); after mj_step1 each row's
+  // reference acceleration, aref = -B x efc_vel, is moved to -B x (efc_vel - target), so that
+  // MuJoCo's solver drives the hinge to the commanded speed together with the contacts. B is
+  // MuJoCo's damping of a friction row, 2 / (dmax x timeconst) (solreffriction,
+  // solimpfriction of mjcf.cpp).
+  void drive_servos() {
+    for (int r = 0; r < d_->nefc; ++r) {
+      if (d_->efc_type[r] != mjCNSTR_FRICTION_DOF) continue;
+      const int axis = dof_axis_[std::size_t(d_->efc_id[r])];
+      if (axis >= 0) d_->efc_aref[r] += servo_b_ * target_[std::size_t(axis)];
     }
-    const double h = m_->opt.timestep;
-    // The speed each hinge would have after the step under gravity, Coriolis and passive forces.
-    free_.assign(nv, 0.0);
-    for (std::size_t c = 0; c < nv; ++c) {
-      const double f = d_->qfrc_passive[c] - d_->qfrc_bias[c] + d_->qfrc_applied[c] +
-                       (with_constraints ? d_->qfrc_constraint[c] : 0.0);
-      for (std::size_t r = 0; r < nv; ++r) free_[r] += inverse_[c * nv + r] * f;
-    }
-    residual_.resize(na);
-    tau_.assign(na, 0.0);
-    for (std::size_t i = 0; i < na; ++i) {
-      const std::size_t di = dof_[i];
-      residual_[i] = d_->qvel[di] + h * free_[di] - target_[i];
-    }
-    for (int it = 0; it < servo_iterations_; ++it)
-      for (std::size_t i = 0; i < na; ++i) {
-        const std::size_t di = dof_[i];
-        const double limit = spec_.axes[i].max_torque;
-        const double next = std::clamp(tau_[i] - residual_[i] / (h * inverse_[di * nv + di]), -limit, limit);
-        const double change = next - tau_[i];
-        if (change == 0.0) continue;
-        tau_[i] = next;
-        for (std::size_t k = 0; k < na; ++k) residual_[k] += h * inverse_[di * nv + dof_[k]] * change;
-      }
-    for (std::size_t i = 0; i < na; ++i) d_->ctrl[i] = gain_ * tau_[i];
   }
 
   double hip_rotation_cos(const Hip& h) const { return std::cos(d_->qpos[m_->jnt_qposadr[axis_joint_[h.axis[1]]]]); }
@@ -242,8 +209,9 @@ class MujocoWorld final : public World {
       const int j = mj_name2id(m_, mjOBJ_JOINT, spec_.axes[i].name.c_str());
       if (j < 0) throw std::logic_error("MJCF lacks joint " + spec_.axes[i].name);
       axis_joint_.push_back(j);
-      dof_.push_back(std::size_t(m_->jnt_dofadr[j]));
     }
+    dof_axis_.assign(std::size_t(m_->nv), -1);
+    for (std::size_t i = 0; i < axis_joint_.size(); ++i) dof_axis_[std::size_t(m_->jnt_dofadr[axis_joint_[i]])] = int(i);
     for (std::size_t j = 0; j < spec_.joints.size(); ++j) {
       if (spec_.joints[j].type != JointType::Ball) continue;
       Hip h{};
@@ -289,12 +257,8 @@ class MujocoWorld final : public World {
   std::vector<int> axis_joint_;     // per RobotSpec axis: MuJoCo joint
   std::vector<Hip> hips_;
   std::vector<double> target_;      // per axis: the commanded MuJoCo joint speed, rad/s
-  std::vector<double> unit_, inverse_;  // nv x nv: the identity and M^-1 (servo)
-  std::vector<double> free_, residual_, tau_;  // the servo's problem and solution
-  std::vector<std::size_t> dof_;    // per axis: its MuJoCo dof
-  int servo_iterations_ = 30;
-  const int servo_passes_;
-  const double gain_;
+  std::vector<int> dof_axis_;       // per MuJoCo dof: the RobotSpec axis, or -1
+  double servo_b_ = 0.0;            // 1/s: MuJoCo's damping of a friction row
   int root_qpos_ = 0, root_dof_ = 0;
   bool failed_ = false;             // an error or a bad-number warning: the trial has diverged
 };
@@ -344,17 +308,16 @@ void MujocoWorld::observe(State& s) const {
   }
   s.joint_power = 0.0;
   if (joint_power_) {
-    // Per joint: |sum over its hinges of actuator force x hinge rate| (ODE: per joint too).
-    for (const JointSpec& js : spec_.joints) {
-      if (js.type == JointType::Fixed) continue;
-      double p = 0;
-      for (std::size_t i = 0; i < na; ++i)
-        if (&spec_.joints[std::size_t(spec_.axes[i].joint)] == &js) {
-          const int dof = m_->jnt_dofadr[axis_joint_[i]];
-          p += d_->qfrc_actuator[dof] * d_->qvel[dof];
-        }
-      s.joint_power += std::fabs(p);
+    // Per joint: |sum over its hinges of servo force x hinge rate| (ODE: per joint too). The
+    // servo forces are the dof-friction rows' (drive_servos).
+    std::vector<double> p(spec_.joints.size(), 0.0);
+    for (int r = 0; r < d_->nefc; ++r) {
+      if (d_->efc_type[r] != mjCNSTR_FRICTION_DOF) continue;
+      const int dof = d_->efc_id[r];
+      const int axis = dof_axis_[std::size_t(dof)];
+      if (axis >= 0) p[std::size_t(spec_.axes[std::size_t(axis)].joint)] += d_->efc_force[r] * d_->qvel[dof];
     }
+    for (double x : p) s.joint_power += std::fabs(x);
   }
 }
 

@@ -12,7 +12,7 @@ nlohmann::ordered_json run_battery(Evaluator& evaluator, const Config& cfg, cons
   for (int k = 0; k < int(battery.size()); ++k) tasks.push_back({0, {TrialKind::Battery, 0, k}});
   const std::vector<TrialResult> results = evaluator.run({genes}, tasks);
   nlohmann::ordered_json j;
-  j["key"] = battery_key(cfg, genes, "ode");
+  j["key"] = battery_key(cfg, genes, cfg.trial.engine);
   const nlohmann::ordered_json b = battery_json(cfg, battery, results);
   for (auto& [k, v] : b.items()) j[k] = v;
   return j;
@@ -21,7 +21,7 @@ nlohmann::ordered_json run_battery(Evaluator& evaluator, const Config& cfg, cons
 nlohmann::ordered_json cached_battery(Evaluator& evaluator, const Config& cfg, const Genes& genes,
                                       const std::string& genome_path, bool* from_cache) {
   const std::string path = battery_cache_path(genome_path);
-  if (auto cached = load_battery_cache(path, battery_key(cfg, genes, "ode"))) {
+  if (auto cached = load_battery_cache(path, battery_key(cfg, genes, cfg.trial.engine))) {
     if (from_cache) *from_cache = true;
     return *cached;
   }
