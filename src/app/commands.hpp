@@ -27,6 +27,7 @@ void register_summary(CLI::App& app, int& exit_code);  // cmd_summary.cpp
 void register_robustness(CLI::App& app, int& exit_code);  // cmd_robustness.cpp
 void register_preflight(CLI::App& app, int& exit_code);   // cmd_preflight.cpp
 void register_courses(CLI::App& app, int& exit_code);     // cmd_courses.cpp
+void register_export(CLI::App& app, int& exit_code);      // cmd_export.cpp
 
 // `gaitevo bench --scheduler`: the master/worker loop over the configured population with
 // full-length trials; prints one line of JSON. Defined with the master (cmd_evolve.cpp).

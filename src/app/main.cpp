@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   cli::register_summary(app, exit_code);
   cli::register_robustness(app, exit_code);
   cli::register_courses(app, exit_code);
+  cli::register_export(app, exit_code);
   cli::register_preflight(app, exit_code);
   try {
     app.parse(argc, argv);

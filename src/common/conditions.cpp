@@ -73,6 +73,7 @@ void draw_condition(Config& c, const RandomizeConfig& rz, Draw& d, bool full_hor
   const std::uint64_t noise_seed = d.word() & kSeedMask;
   // Drawn last, so that the fields above draw as they did before courses existed.
   const std::uint64_t course_seed = d.word() % kHeldOutCourseSeed;
+  const double engine = d.uniform(0.0, 1.0);  // after the course: earlier draws unchanged
 
   // Horizons are whole control periods.
   const double h = full_horizon ? rz.duration_max : horizon;
@@ -91,6 +92,7 @@ void draw_condition(Config& c, const RandomizeConfig& rz, Draw& d, bool full_hor
   p.start_dir_deg = start_dir;
   p.seed = noise_seed;
   if (c.world.course == "random") c.world.course_seed = course_seed;
+  if (engine < rz.mujoco_share) c.trial.engine = "mujoco";
 }
 
 }  // namespace

@@ -420,18 +420,12 @@ void validate(const Config& c) {
     fail("robot.leg_radius", format_shortest(c.robot.leg_radius) + " m must be below half the thigh and shank length");
   if (c.robot.arm_radius * 2 >= c.robot.arm_length)
     fail("robot.arm_radius", format_shortest(c.robot.arm_radius) + " m must be below half robot.arm_length");
+  if (c.randomize.mujoco_share > 0 && !mujoco_built())
+    fail("randomize.mujoco_share", format_shortest(c.randomize.mujoco_share) +
+                                       " needs MuJoCo: this gaitevo was built without it; valid here: 0");
   if (c.trial.engine == "mujoco" && !mujoco_built())
     fail("trial.engine", "\"mujoco\": this gaitevo was built without MuJoCo (apt-get install libmujoco-dev libgl-dev "
                          "libqhull-dev, then build with -DGAITEVO_MUJOCO=ON); valid here: \"ode\"");
-  const double mujoco_dt = c.trial.dt / c.trial.mujoco_substeps;
-  if (c.trial.engine == "mujoco" && c.trial.mujoco_contact_timeconst < 2 * mujoco_dt)
-    fail("trial.mujoco_contact_timeconst", format_shortest(c.trial.mujoco_contact_timeconst) +
-                                               " s is below two MuJoCo steps (2 x trial.dt / trial.mujoco_substeps = " +
-                                               format_shortest(2 * mujoco_dt) + " s)");
-  if (c.trial.engine == "mujoco" && c.trial.mujoco_servo_timeconst < 2 * mujoco_dt)
-    fail("trial.mujoco_servo_timeconst", format_shortest(c.trial.mujoco_servo_timeconst) +
-                                             " s is below two MuJoCo steps (2 x trial.dt / trial.mujoco_substeps = " +
-                                             format_shortest(2 * mujoco_dt) + " s)");
   int elite = int(std::floor(c.ga.elitism * c.ga.population + 1e-9));
   if (elite >= c.ga.population)
     fail("ga.elitism", format_shortest(c.ga.elitism) + " keeps the whole population; valid: below 1 - 1/population");

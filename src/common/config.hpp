@@ -328,7 +328,7 @@ struct TrialConfig {
   int mujoco_iterations = 50;           // MuJoCo's constraint solver iterations
   int mujoco_noslip_iterations = 0;     // MuJoCo's no-slip solver iterations (0: off; ODE's friction does not creep)
   double mujoco_servo_timeconst = 0.01;  // s: solreffriction of the servo rows (2 x dt: about dead-beat)
-  double mujoco_contact_timeconst = 0.02;  // s: solref[0] of every contact (>= 2 MuJoCo steps)
+  double mujoco_contact_timeconst = 0.02;  // s: solref[0] of every contact (MuJoCo raises it to 2 of its steps)
   double mujoco_contact_dampratio = 1.0;   // solref[1]: damping ratio of every contact
   double mujoco_contact_width = 0.001;     // m: solimp width, the penetration over which impedance grows
 
@@ -365,8 +365,8 @@ struct TrialConfig {
     t.integer(kConditionLater, "trial.mujoco_noslip_iterations", "", 0, 1000, "MuJoCo's no-slip solver iterations",
               &TrialConfig::mujoco_noslip_iterations);
     t.real(kConditionLater, "trial.mujoco_servo_timeconst", "s", 1e-4, 1,
-           "MuJoCo servo: time constant of the servo rows (>= 2 MuJoCo steps)", &TrialConfig::mujoco_servo_timeconst);
-    t.real(kConditionLater, "trial.mujoco_contact_timeconst", "s", 1e-4, 1, "MuJoCo contact solref time constant",
+           "MuJoCo servo: time constant of the servo rows (MuJoCo raises it to 2 of its steps)", &TrialConfig::mujoco_servo_timeconst);
+    t.real(kConditionLater, "trial.mujoco_contact_timeconst", "s", 1e-4, 1, "MuJoCo contact solref time constant (raised to 2 MuJoCo steps)",
            &TrialConfig::mujoco_contact_timeconst);
     t.real(kConditionLater, "trial.mujoco_contact_dampratio", "", 0.01, 100, "MuJoCo contact solref damping ratio",
            &TrialConfig::mujoco_contact_dampratio);
@@ -551,6 +551,8 @@ struct RandomizeConfig {
   double advance_survival = 0.75;   // adaptive: the elite survived at least this share of its
                                     // trials: one step wider
   double retreat_survival = 0.25;   // adaptive: below this share: one step narrower
+  double mujoco_share = 0.0;        // chance that a drawn trial runs in MuJoCo (issue 15: the
+                                    // engine as a randomised condition; 0: all in trial.engine)
 
   // The keys of [randomize], in the order of the TOML files.
   static void keys(KeyTable<RandomizeConfig>& t) {
@@ -612,6 +614,8 @@ struct RandomizeConfig {
     t.real(kConditionLater, "randomize.retreat_survival", "", 0, 1,
            "adaptive: elite survival share below which the ranges narrow one step",
            &RandomizeConfig::retreat_survival);
+    t.real(kConditionLater, "randomize.mujoco_share", "", 0, 1,
+           "chance that a drawn trial runs in MuJoCo (trial.engine = mujoco)", &RandomizeConfig::mujoco_share);
   }
 };
 

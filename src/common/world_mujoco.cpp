@@ -95,7 +95,8 @@ class MujocoWorld final : public World {
     m_ = c.model.get();
     d_ = c.data.get();
     map_names(scene);
-    servo_b_ = 2.0 / (kServoImpedance * cfg.trial.mujoco_servo_timeconst);
+    // MuJoCo raises a time constant below two of its steps to that (mjDSBL_REFSAFE off).
+    servo_b_ = 2.0 / (kServoImpedance * std::max(cfg.trial.mujoco_servo_timeconst, 2.0 * m_->opt.timestep));
     place(start);
     mj_forward(m_, d_);
   }

@@ -17,6 +17,9 @@
 #include "terrain.hpp"
 #include "world.hpp"
 #include "world_mujoco.hpp"
+#include "test_util.hpp"
+
+#include <nlohmann/json.hpp>
 
 using namespace gaitevo;
 
@@ -110,7 +113,10 @@ TEST(MujocoModel, ReadsJointsAsOdeDoesAtABentPose) {
   EXPECT_GT(largest_euler_gap, 0.04);
 }
 
-TEST(MujocoDebug, Step) {
+// ODE's motor reaches the commanded speed within its torque limit, step by step: the MuJoCo
+// servo (dof-friction rows driven to the target) follows the same response, within 5%.
+TEST(MujocoServo, KneeStepResponseFollowsOdes) {
+  std::vector<std::vector<double>> response;
   for (std::string engine : {"ode", "mujoco"}) {
     Config cfg;
     cfg.trial.engine = engine;
@@ -121,16 +127,51 @@ TEST(MujocoDebug, Step) {
     State s;
     world->observe(s);
     std::vector<double> speed(spec.axes.size(), 0.0);
-    const int knee = find_axis(spec, AxisRole::Knee, 1);
-    speed[std::size_t(knee)] = 2.0;
-    printf("%s:", engine.c_str());
+    const std::size_t knee = std::size_t(find_axis(spec, AxisRole::Knee, 1));
+    speed[knee] = 2.0;
+    response.emplace_back();
     for (int k = 0; k < 10; ++k) {
       world->collide(s.touch);
       world->actuate(speed);
       world->step(cfg.trial.dt);
       world->observe(s);
-      printf(" %.4f", s.rate[std::size_t(knee)]);
+      response.back().push_back(s.rate[knee]);
     }
-    printf("\n");
   }
+  EXPECT_LT(response[0][0], 1.0) << "torque-limited: ODE needs several steps";
+  for (std::size_t k = 0; k < 10; ++k) EXPECT_NEAR(response[1][k], response[0][k], 0.05 * response[0][k]) << "step " << k;
+}
+
+// The committed robust champions are judged under their own configuration in MuJoCo: the
+// engine is a condition (named in the JSON), and they walk there unchanged (docs/RESULTS.md).
+TEST(MujocoCli, EvalNamesTheEngineAndTheRobustChampionWalks) {
+  const auto r = test::run_gaitevo("eval --genome " + std::string(GAITEVO_SOURCE_DIR) +
+                                   "/results/robust-seed1.genome --engine mujoco");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["engine"], "mujoco");
+  EXPECT_FALSE(j["fell"].get<bool>());
+  EXPECT_GT(j["speed_mps"].get<double>(), 0.5);
+  EXPECT_EQ(r.err.find("model differs"), std::string::npos) << r.err;
+}
+
+TEST(MujocoCli, AnUnknownEngineIsAConfigurationError) {
+  const auto r = test::run_gaitevo("eval --random-genome 1 --engine bullet");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("trial.engine"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("\"mujoco\""), std::string::npos) << r.err;
+}
+
+TEST(MujocoCli, ExportWritesMjcfThatMujocoCompiles) {
+  const std::string path = ::testing::TempDir() + "gaitevo_export_test.xml";
+  const auto r = test::run_gaitevo("export --mjcf " + path + " --set world.course=random --set world.course_obstacles=3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  char error[1000] = "";
+  std::unique_ptr<mjModel, ModelDeleter> m(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
+  ASSERT_TRUE(m) << error;
+  EXPECT_EQ(m->nu, 14);
+  EXPECT_EQ(m->nkey, 1);
+  EXPECT_GE(m->ngeom, 12 + 1 + 3);  // the robot, the ground, the obstacles
+  for (int v = 0; v < m->nv; ++v) EXPECT_EQ(m->dof_frictionloss[v], 0.0) << "no servo rows in an export";
+  std::remove(path.c_str());
 }
