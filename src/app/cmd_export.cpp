@@ -1,13 +1,17 @@
-// gaitevo export: the robot and its scene for another engine (issue 15). --mjcf FILE writes
-// MuJoCo's MJCF (mjcf.hpp: the mapping, the actuators in network-output order, a "stand"
-// keyframe), for a configuration (--config, --set) or a genome's own (--genome).
+// gaitevo export: the robot, its scene and its controller for another engine (issue 15).
+// --mjcf FILE writes MuJoCo's MJCF (mjcf.hpp: the mapping, the actuators in network-output
+// order, a "stand" keyframe), for a configuration (--config, --set) or a genome's own
+// (--genome); --controller FILE the genome's controller as named JSON (weights, mirroring,
+// low-pass, mapping, reflex, servo law, time steps), with --trace-s a recorded trace.
 #include <iostream>
 
 #include "cli_common.hpp"
 #include "course.hpp"
 #include "errors.hpp"
 #include "fsutil.hpp"
+#include "elman.hpp"
 #include "genome.hpp"
+#include "trial.hpp"
 #include "mjcf.hpp"
 #include "robot.hpp"
 #include "terrain.hpp"
@@ -19,15 +23,111 @@ struct ExportOptions {
   ConfigOptions config;
   std::string genome_path;
   std::string mjcf_path;
+  std::string controller_path;
+  double trace_s = 0.0;
 };
 
-int run_export(const ExportOptions& o) {
-  const Config cfg = o.genome_path.empty() ? build_config(o.config) : genome_and_config(o.genome_path, o.config).second;
+nlohmann::ordered_json matrix(const Eigen::MatrixXd& m) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    nlohmann::ordered_json row = nlohmann::ordered_json::array();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+nlohmann::ordered_json vector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+// The controller as named JSON (docs/FORMATS.md, "Controller files"): what
+// scripts/controller_reference.py runs, and, with trace_s > 0, a recorded trace to check it on.
+nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& cfg, double trace_s) {
   const RobotSpec spec = make_robot_spec(cfg);
-  const WorldSpec scene = make_world_spec(cfg, course_of(cfg.world));
-  write_file_atomic(o.mjcf_path, mjcf_text(spec, scene, cfg, false));
-  std::cerr << "gaitevo export: wrote " << o.mjcf_path << " (" << spec.bodies.size() << " bodies, " << spec.axes.size()
-            << " actuators, " << scene.geoms.size() << " static geoms)\n";
+  const ControllerConfig& cc = cfg.controller;
+  const ElmanTopology topo = topology_for(spec);
+  const ElmanNet net(topo, genome.genes, cc.weight_range, cc.sigmoid_alpha);
+  nlohmann::ordered_json j;
+  j["format"] = "gaitevo-controller";
+  j["format_version"] = 1;
+  j["topology"] = topo.fingerprint();
+  j["model_fingerprint"] = model_fingerprint(cfg);
+  nlohmann::ordered_json inputs = nlohmann::ordered_json::array();
+  for (const SensorSpec& s : spec.sensors)
+    inputs.push_back({{"name", s.name}, {"mirror", s.mirror}, {"mirror_sign", s.mirror_sign}});
+  j["inputs"] = inputs;
+  j["input_normalisation"] = "docs/MODEL.md, \"Sensors\": every input in [-1, 1]; contacts +-1; hinge angles "
+                             "2 (angle - min) / (max - min) - 1; rates x controller.angular_velocity_scale " +
+                             std::to_string(cc.angular_velocity_scale) + " 1/(rad/s), clamped";
+  j["network"] = {{"hidden", topo.hidden},
+                  {"sigmoid", "s(c) = 2 / (1 + exp(-alpha c)) - 1"},
+                  {"alpha", cc.sigmoid_alpha},
+                  {"step", "hidden = s(w_in x + w_ctx context + b_h); context = hidden; out = s(w_out hidden + b_o)"},
+                  {"mirrored", topo.mirrored},
+                  {"w_in", matrix(net.w_in())},
+                  {"w_ctx", matrix(net.w_ctx())},
+                  {"b_h", vector(net.b_h())},
+                  {"w_out", matrix(net.w_out())},
+                  {"b_o", vector(net.b_o())}};
+  nlohmann::ordered_json axes = nlohmann::ordered_json::array();
+  for (const AxisSpec& a : spec.axes)
+    axes.push_back({{"name", a.name}, {"side", a.side}, {"mirror", a.mirror}, {"min_rad", a.min_rad},
+                    {"max_rad", a.max_rad}, {"rest_rad", a.rest_rad}, {"max_torque_nm", a.max_torque}});
+  j["outputs"] = {{"axes", axes},
+                  {"mirroring", "mirrored: the network's output k drives the k-th left axis; a second copy with "
+                                "the same weights reads input i = mirror_sign[i] x input[mirror[i]] and drives "
+                                "each left axis's mirror"},
+                  {"low_pass_tau_s", cc.output_tau},
+                  {"low_pass", "out += (1 - exp(-control_dt / tau)) (raw - out) when tau > 0, else out = raw"},
+                  {"mapping", cc.output_mapping},
+                  {"mapping_rule", cc.output_mapping == "range" ? "target = min + (out + 1) / 2 (max - min)"
+                                                                : "target = rest + out (max - rest) if out >= 0, else rest + out (rest - min)"}};
+  j["reflex"] = {{"posture_kp", cc.posture_kp}, {"posture_kd", cc.posture_kd}, {"step_kv", cc.step_kv},
+                 {"heading_frame", cc.heading_frame},
+                 {"rule", "hip flexion and abduction targets nudged: stance df = -(kp pitch + kd pitch_rate), "
+                          "da = away (kp roll + kd roll_rate); swing df = kv v_forward, da = away kv v_left "
+                          "(controller_reflex.cpp; docs/MODEL.md)"}};
+  j["servo"] = {{"gain_per_s", cfg.robot.servo_gain}, {"max_joint_speed_rad_s", cfg.robot.max_joint_speed},
+                {"law", "speed = clamp(gain (target - angle), -max_joint_speed, max_joint_speed), reached within the "
+                        "axis's torque limit (ODE's motor; MuJoCo: docs/MODEL.md)"}};
+  j["time_steps"] = {{"control_dt_s", cfg.trial.control_dt}, {"physics_dt_s", cfg.trial.dt}};
+  if (trace_s > 0) {
+    Config traced = cfg;
+    traced.trial.duration = trace_s;
+    traced.randomize.trials = 0;
+    traced.fitness.hold_s = 0.0;
+    TrialRecording rec;
+    rec.want_io = true;
+    run_trial(spec, genome.genes, traced, &rec);
+    j["trace"] = {{"what", "per control step: the inputs the controller read, and its outputs (after the low-pass, "
+                           "before the mapping and the reflex)"},
+                  {"inputs", nlohmann::ordered_json::array()},
+                  {"outputs", nlohmann::ordered_json::array()}};
+    const std::size_t ni = spec.sensors.size();
+    for (const auto& row : rec.io) {
+      j["trace"]["inputs"].push_back(std::vector<double>(row.begin(), row.begin() + std::ptrdiff_t(ni)));
+      j["trace"]["outputs"].push_back(std::vector<double>(row.begin() + std::ptrdiff_t(ni), row.end()));
+    }
+  }
+  return j;
+}
+
+int run_export(const ExportOptions& o) {
+  if (o.mjcf_path.empty() && o.controller_path.empty()) throw ConfigError("export: give --mjcf FILE and/or --controller FILE");
+  if (!o.controller_path.empty() && o.genome_path.empty()) throw ConfigError("export --controller needs --genome");
+  GenomeFile genome;
+  Config cfg;
+  if (o.genome_path.empty()) cfg = build_config(o.config);
+  else std::tie(genome, cfg) = genome_and_config(o.genome_path, o.config);
+  const RobotSpec spec = make_robot_spec(cfg);
+  if (!o.mjcf_path.empty()) {
+    const WorldSpec scene = make_world_spec(cfg, course_of(cfg.world));
+    write_file_atomic(o.mjcf_path, mjcf_text(spec, scene, cfg, false));
+    std::cerr << "gaitevo export: wrote " << o.mjcf_path << " (" << spec.bodies.size() << " bodies, "
+              << spec.axes.size() << " actuators, " << scene.geoms.size() << " static geoms)\n";
+  }
+  if (!o.controller_path.empty()) {
+    write_file_atomic(o.controller_path, controller_json(genome, cfg, o.trace_s).dump(1) + "\n");
+    std::cerr << "gaitevo export: wrote " << o.controller_path << "\n";
+  }
   return kExitOk;
 }
 
@@ -36,7 +136,10 @@ int run_export(const ExportOptions& o) {
 void register_export(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<ExportOptions>();
   CLI::App* cmd = app.add_subcommand("export", "Write the robot and its scene for another engine (MuJoCo's MJCF)");
-  cmd->add_option("--mjcf", o->mjcf_path, "write MuJoCo's MJCF here")->required();
+  cmd->add_option("--mjcf", o->mjcf_path, "write MuJoCo's MJCF here");
+  cmd->add_option("--controller", o->controller_path, "write the genome's controller as named JSON here");
+  cmd->add_option("--trace-s", o->trace_s, "with --controller: add this many seconds of recorded inputs and outputs")
+      ->check(CLI::Range(0.0, 600.0));
   cmd->add_option("--genome", o->genome_path, "a genome file: export its configuration");
   add_config_options(*cmd, o->config);
   cmd->callback([o, &exit_code] { exit_code = run_export(*o); });

@@ -38,6 +38,10 @@ class ElmanNet {
 
   const ElmanTopology& topology() const { return topology_; }
   const Eigen::MatrixXd& w_in() const { return w_in_; }
+  const Eigen::MatrixXd& w_ctx() const { return w_ctx_; }
+  const Eigen::VectorXd& b_h() const { return b_h_; }
+  const Eigen::MatrixXd& w_out() const { return w_out_; }
+  const Eigen::VectorXd& b_o() const { return b_o_; }
 
  private:
   ElmanTopology topology_;

@@ -7,6 +7,7 @@ TrialRecorder::TrialRecorder(TrialRecording& rec, const RobotSpec& spec, const W
   rec.trace.clear();
   rec.frames.clear();
   rec.commands.clear();
+  rec.io.clear();
   rec.trace_columns = {"time_s"};
   for (auto& a : spec.axes) rec.trace_columns.push_back(a.name + "_angle_rad");
   for (auto& a : spec.axes) rec.trace_columns.push_back(a.name + "_output");
@@ -27,6 +28,13 @@ void TrialRecorder::record(const State& s, std::span<const double> outputs) {
       row.insert(row.end(), {b.pos[0], b.pos[1], b.pos[2], b.quat[0], b.quat[1], b.quat[2], b.quat[3]});
     rec_.frames.push_back(std::move(row));
   }
+}
+
+void TrialRecorder::io(const Eigen::VectorXd& inputs, std::span<const double> outputs) {
+  if (!rec_.want_io) return;
+  std::vector<double> row(inputs.data(), inputs.data() + inputs.size());
+  row.insert(row.end(), outputs.begin(), outputs.end());
+  rec_.io.push_back(std::move(row));
 }
 
 void TrialRecorder::command(std::span<const double> speed) {

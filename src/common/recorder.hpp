@@ -3,6 +3,8 @@
 // frames) at the end of each control period within the trial.
 #include <span>
 
+#include <Eigen/Dense>
+
 #include "robot.hpp"
 #include "state.hpp"
 #include "trial.hpp"
@@ -15,6 +17,8 @@ class TrialRecorder {
   TrialRecorder(TrialRecording& rec, const RobotSpec& spec, const WorldSpec& scene);
   // One trace row and one frame (each when asked for) of the state after a control period.
   void record(const State& s, std::span<const double> outputs);
+  // What the controller read and answered at one control step (rec.want_io).
+  void io(const Eigen::VectorXd& inputs, std::span<const double> outputs);
   // The motor commands of one physics step (rec.want_commands).
   void command(std::span<const double> speed);
 

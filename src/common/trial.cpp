@@ -160,6 +160,7 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
       read_sensors(spec.sensors, s, inputs);
       perturb.sense(inputs);
       controller.act({s, inputs}, target);
+      if (recorder) recorder->io(inputs, controller.outputs());
       perturb.command(target, applied);
     }
     // 3 - Servos and pushes, then physics.

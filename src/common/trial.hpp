@@ -20,12 +20,17 @@ struct TrialRecording {
   bool want_trace = false;        // one row per control step (the data of Fig. 7)
   bool want_frames = false;       // body poses per control step (3-D replay)
   bool want_commands = false;     // motor commands per physics step (bench floor)
+  bool want_io = false;           // the controller's inputs and outputs per control step
+                                  // (gaitevo export --controller --trace-s: the numpy reference's check)
   std::vector<std::string> trace_columns;
   std::vector<std::vector<double>> trace;    // rows of trace_columns
   // frames[k] = time, then per body: x y z qw qx qy qz (robot body order)
   std::vector<std::vector<double>> frames;
   // commands[step] = per actuated axis: velocity, max force
   std::vector<std::vector<double>> commands;
+  // io[k] = the inputs the controller read at control step k (after sensor noise), then its
+  // outputs (controller.outputs(): after the low-pass, before the mapping and the reflex)
+  std::vector<std::vector<double>> io;
   // The static scene the trial ran in (filled whenever a recording is asked for).
   WorldSpec world;
 };

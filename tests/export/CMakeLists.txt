@@ -1,0 +1,28 @@
+# The controller outside gaitevo (issue 15): `gaitevo export --controller` with a recorded
+# trace, replayed by the numpy reference (scripts/controller_reference.py) to 1e-12; mirrored
+# with the output low-pass on, and without it.
+find_program(GAITEVO_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+execute_process(COMMAND ${GAITEVO_SYSTEM_PYTHON} -c "import numpy" RESULT_VARIABLE GAITEVO_NUMPY_RC
+                OUTPUT_QUIET ERROR_QUIET)
+if(NOT GAITEVO_SYSTEM_PYTHON OR NOT GAITEVO_NUMPY_RC EQUAL 0)
+  message(STATUS "export tests: off (no /usr/bin/python3 with numpy; Debian: apt-get install python3-numpy)")
+  return()
+endif()
+set(E ${CMAKE_CURRENT_BINARY_DIR})
+foreach(case IN ITEMS plain lowpass)
+  set(extra "")
+  if(case STREQUAL "lowpass")
+    set(extra --set controller.output_tau=0.05)
+  endif()
+  add_test(NAME export.controller.${case}.write
+           COMMAND $<TARGET_FILE:gaitevo> export --controller ${E}/${case}.json --trace-s 4
+                   --genome ${PROJECT_SOURCE_DIR}/results/robust-seed1.genome ${extra})
+  add_test(NAME export.controller.${case}.numpy
+           COMMAND ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${E}/${case}.json
+                   --tolerance 1e-12)
+  set_tests_properties(export.controller.${case}.numpy PROPERTIES DEPENDS export.controller.${case}.write)
+endforeach()
+# A file without a trace is refused by the reference (exit 2), not passed.
+add_test(NAME export.controller.notrace
+         COMMAND ${CMAKE_COMMAND} -E env sh -c
+                 "$<TARGET_FILE:gaitevo> export --controller ${E}/notrace.json --genome ${PROJECT_SOURCE_DIR}/results/flat-seed1.genome && ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${E}/notrace.json; test $? -eq 2")
