@@ -12,6 +12,7 @@
 #include "elman.hpp"
 #include "genome.hpp"
 #include "trial.hpp"
+#include "urdf.hpp"
 #include "mjcf.hpp"
 #include "robot.hpp"
 #include "terrain.hpp"
@@ -24,6 +25,7 @@ struct ExportOptions {
   std::string genome_path;
   std::string mjcf_path;
   std::string controller_path;
+  std::string urdf_path;
   double trace_s = 0.0;
 };
 
@@ -111,7 +113,8 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
 }
 
 int run_export(const ExportOptions& o) {
-  if (o.mjcf_path.empty() && o.controller_path.empty()) throw ConfigError("export: give --mjcf FILE and/or --controller FILE");
+  if (o.mjcf_path.empty() && o.urdf_path.empty() && o.controller_path.empty())
+    throw ConfigError("export: give --mjcf FILE, --urdf FILE and/or --controller FILE");
   if (!o.controller_path.empty() && o.genome_path.empty()) throw ConfigError("export --controller needs --genome");
   GenomeFile genome;
   Config cfg;
@@ -123,6 +126,10 @@ int run_export(const ExportOptions& o) {
     write_file_atomic(o.mjcf_path, mjcf_text(spec, scene, cfg, false));
     std::cerr << "gaitevo export: wrote " << o.mjcf_path << " (" << spec.bodies.size() << " bodies, "
               << spec.axes.size() << " actuators, " << scene.geoms.size() << " static geoms)\n";
+  }
+  if (!o.urdf_path.empty()) {
+    write_file_atomic(o.urdf_path, urdf_text(spec));
+    std::cerr << "gaitevo export: wrote " << o.urdf_path << "\n";
   }
   if (!o.controller_path.empty()) {
     write_file_atomic(o.controller_path, controller_json(genome, cfg, o.trace_s).dump(1) + "\n");
@@ -137,6 +144,7 @@ void register_export(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<ExportOptions>();
   CLI::App* cmd = app.add_subcommand("export", "Write the robot and its scene for another engine (MuJoCo's MJCF)");
   cmd->add_option("--mjcf", o->mjcf_path, "write MuJoCo's MJCF here");
+  cmd->add_option("--urdf", o->urdf_path, "write the robot as URDF here");
   cmd->add_option("--controller", o->controller_path, "write the genome's controller as named JSON here");
   cmd->add_option("--trace-s", o->trace_s, "with --controller: add this many seconds of recorded inputs and outputs")
       ->check(CLI::Range(0.0, 600.0));

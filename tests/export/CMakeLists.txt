@@ -1,3 +1,11 @@
+# URDF through urdfdom (liburdfdom-dev), when installed.
+find_package(urdfdom QUIET)
+if(urdfdom_FOUND)
+  gaitevo_add_test(urdf_test urdf_test.cpp LIBS urdfdom::urdfdom_model)
+else()
+  message(STATUS "URDF test: off (no urdfdom; Debian: apt-get install liburdfdom-dev)")
+endif()
+
 # The controller outside gaitevo (issue 15): `gaitevo export --controller` with a recorded
 # trace, replayed by the numpy reference (scripts/controller_reference.py) to 1e-12; mirrored
 # with the output low-pass on, and without it.
