@@ -420,6 +420,8 @@ void validate(const Config& c) {
     fail("robot.leg_radius", format_shortest(c.robot.leg_radius) + " m must be below half the thigh and shank length");
   if (c.robot.arm_radius * 2 >= c.robot.arm_length)
     fail("robot.arm_radius", format_shortest(c.robot.arm_radius) + " m must be below half robot.arm_length");
+  if (c.perturb.start_pitch_deg != 0 && c.world.slope_deg != 0)
+    fail("perturb.start_pitch_deg", "a tipped start stands on flat ground: set world.slope_deg = 0");
   if (c.randomize.mujoco_share > 0 && !mujoco_built())
     fail("randomize.mujoco_share", format_shortest(c.randomize.mujoco_share) +
                                        " needs MuJoCo: this gaitevo was built without it; valid here: 0");

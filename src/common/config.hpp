@@ -477,6 +477,8 @@ struct PerturbConfig {
   double start_yaw_deg = 0.0;       // deg: the robot's heading at the start (+ turns left)
   double start_speed = 0.0;         // m/s: every body's velocity at the start (a push at t = 0)
   double start_dir_deg = 0.0;       // deg: direction of start_speed, world frame (0 = +x, 90 = +y)
+  double start_pitch_deg = 0.0;     // deg: the whole robot tipped forward (+) or back about its
+                                    // feet's front (back) edge at the start (a passive-fall check)
 
   // The keys of [perturb], in the order of the TOML files.
   static void keys(KeyTable<PerturbConfig>& t) {
@@ -508,6 +510,8 @@ struct PerturbConfig {
     t.real(kConditionLater, "perturb.start_dir_deg", "deg", -360, 360,
            "direction of start_speed, world frame (0 = +x, 90 = +y)",
            &PerturbConfig::start_dir_deg);
+    t.real(kConditionLater, "perturb.start_pitch_deg", "deg", -45, 45,
+           "the robot tipped forward (+) about its feet's edge at the start", &PerturbConfig::start_pitch_deg);
   }
 };
 

@@ -68,6 +68,7 @@ void Perturber::push(World& world, long step) const {
 StartPose perturbed_start(const PerturbConfig& pc, const std::array<double, 3>& velocity) {
   StartPose p;
   p.yaw_rad = pc.start_yaw_deg * kDeg;
+  p.pitch_rad = pc.start_pitch_deg * kDeg;
   p.velocity = velocity;
   if (pc.start_speed > 0) {
     p.velocity[0] += pc.start_speed * std::cos(pc.start_dir_deg * kDeg);

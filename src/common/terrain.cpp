@@ -35,6 +35,10 @@ StartPose at_course_start(const Course& course, const WorldSpec& scene, StartPos
 }
 
 StartPose stand_on_terrain(const RobotSpec& spec, const WorldConfig& wc, StartPose pose) {
+  if (pose.pitch_rad != 0.0) {  // tipped about the feet's front edge (forward) or back edge
+    const BodySpec& f = spec.bodies[std::size_t(spec.left_foot)];
+    pose.pitch_pivot_x = f.pos[0] + (pose.pitch_rad > 0 ? 0.5 : -0.5) * f.size[0];
+  }
   if (wc.slope_deg == 0.0) return pose;
   const double a = wc.slope_deg * kDeg;
   pose.foot_pitch_rad = a;

@@ -20,6 +20,8 @@ struct StartPose {
   std::array<double, 3> velocity{0, 0, 0};  // m/s given to every body (a push at t = 0)
   double foot_pitch_rad = 0.0;             // each foot turned about its ankle (+ toes up)
   double lift_m = 0.0;                     // every body raised by this (feet on the terrain)
+  double pitch_rad = 0.0;                  // the whole robot tipped forward (+) about a lateral line
+  double pitch_pivot_x = 0.0;              // m: that line's x in the robot's frame (on the ground)
   std::array<double, 2> offset{0, 0};      // m: every body moved by this horizontally (a course's start)
   bool joint_power = false;                // fill State::joint_power (costs a little per step)
 };
@@ -40,6 +42,11 @@ class World {
   // NaN, a body flying off (faster than max_speed m/s), or the solver tearing a joint apart.
   virtual bool diverged(const State& s, double max_speed) const = 0;
 };
+
+// A body's pose under the start's rigid tilt (StartPose::pitch_rad about the lateral line at
+// pitch_pivot_x on the ground, in the robot's frame before the yaw): both worlds place the
+// robot with it.
+void tilt_pose(const StartPose& start, std::array<double, 3>& pos, std::array<double, 9>& rot);
 
 // The world of cfg.trial.engine ("ode" or "mujoco"; ConfigError for an engine this build
 // lacks).

@@ -236,6 +236,16 @@ class MujocoWorld final : public World {
     q[3] = std::cos(start.yaw_rad / 2);
     q[4] = q[5] = 0.0;
     q[6] = std::sin(start.yaw_rad / 2);
+    if (start.pitch_rad != 0.0) {  // the same rigid tilt as ODE's place (tilt_pose)
+      std::array<double, 3> pos{q[0] - start.offset[0], q[1] - start.offset[1], q[2] - start.lift_m};
+      std::array<double, 9> rot{};
+      mju_quat2Mat(rot.data(), q + 3);
+      tilt_pose(start, pos, rot);
+      q[0] = pos[0] + start.offset[0];
+      q[1] = pos[1] + start.offset[1];
+      q[2] = pos[2] + start.lift_m;
+      mju_mat2Quat(q + 3, rot.data());
+    }
     for (std::size_t i = 0; i < spec_.axes.size(); ++i) {
       const AxisSpec& a = spec_.axes[i];
       const int child = spec_.joints[std::size_t(a.joint)].child;

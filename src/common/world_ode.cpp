@@ -288,6 +288,17 @@ void OdeWorld::place(const StartPose& start) {
       dBodySetPosition(foot, anchor[0] + moved[0], anchor[1] + moved[1], anchor[2] + moved[2]);
     }
   }
+  if (start.pitch_rad != 0.0)
+    for (dBodyID b : bodies_) {
+      const dReal* p = dBodyGetPosition(b);
+      const dReal* R = dBodyGetRotation(b);
+      std::array<double, 3> pos{p[0], p[1], p[2]};
+      std::array<double, 9> rot{R[0], R[1], R[2], R[4], R[5], R[6], R[8], R[9], R[10]};
+      tilt_pose(start, pos, rot);
+      const dMatrix3 M = {rot[0], rot[1], rot[2], 0, rot[3], rot[4], rot[5], 0, rot[6], rot[7], rot[8], 0};
+      dBodySetRotation(b, M);
+      dBodySetPosition(b, pos[0], pos[1], pos[2]);
+    }
   if (start.lift_m != 0.0 || start.offset[0] != 0.0 || start.offset[1] != 0.0)
     for (dBodyID b : bodies_) {
       const dReal* p = dBodyGetPosition(b);

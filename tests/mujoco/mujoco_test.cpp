@@ -14,6 +14,7 @@
 #include "course.hpp"
 #include "mjcf.hpp"
 #include "robot.hpp"
+#include "perturb.hpp"
 #include "terrain.hpp"
 #include "world.hpp"
 #include "world_mujoco.hpp"
@@ -174,4 +175,26 @@ TEST(MujocoCli, ExportWritesMjcfThatMujocoCompiles) {
   EXPECT_GE(m->ngeom, 12 + 1 + 3);  // the robot, the ground, the obstacles
   for (int v = 0; v < m->nv; ++v) EXPECT_EQ(m->dof_frictionloss[v], 0.0) << "no servo rows in an export";
   std::remove(path.c_str());
+}
+
+// A tipped start (perturb.start_pitch_deg) places every body where ODE places it, with a
+// start yaw too: the passive-fall cross-check starts from the same pose in both engines.
+TEST(MujocoModel, TippedStartIsOdesPose) {
+  Config cfg = mujoco_config();
+  cfg.perturb.start_pitch_deg = 5.0;
+  cfg.perturb.start_yaw_deg = 30.0;
+  const RobotSpec spec = make_robot_spec(cfg);
+  const WorldSpec scene = make_world_spec(cfg, course_of(cfg.world));
+  const StartPose start = stand_on_terrain(spec, cfg.world, perturbed_start(cfg.perturb, {0, 0, 0}));
+  State mj, ode;
+  make_world(spec, scene, cfg, start)->observe(mj);
+  cfg.trial.engine = "ode";
+  make_world(spec, scene, cfg, start)->observe(ode);
+  for (std::size_t i = 0; i < spec.bodies.size(); ++i)
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_NEAR(mj.bodies[i].pos[k], ode.bodies[i].pos[k], 1e-9) << spec.bodies[i].name;
+      for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR(mj.bodies[i].rot[3 * k + c], ode.bodies[i].rot[3 * k + c], 1e-9);
+    }
+  // It leans forward: the centre of mass ahead of the ankles.
+  EXPECT_GT(ode.com[0], 0.1);
 }
