@@ -108,8 +108,9 @@ TEST(Config, EveryKeyChangedTogetherRoundTrips) {
   Config c;
   std::size_t changed = 0;
   for (const KeyInfo& k : config_keys()) changed += change_key(c, k);
-  // All but two: randomize.trials (above) and world.course (refused on world.slope_deg's slope).
-  EXPECT_GE(changed + 2, config_keys().size());
+  // All but three: randomize.trials (above), and world.course and perturb.start_pitch_deg
+  // (both refused on world.slope_deg's slope).
+  EXPECT_GE(changed + 3, config_keys().size());
   const Config d = parse_config(to_toml(c), "test");
   EXPECT_EQ(to_toml(d), to_toml(c));
   EXPECT_EQ(model_toml(d), model_toml(c));
