@@ -128,7 +128,7 @@ int run_export(const ExportOptions& o) {
               << spec.axes.size() << " actuators, " << scene.geoms.size() << " static geoms)\n";
   }
   if (!o.urdf_path.empty()) {
-    write_file_atomic(o.urdf_path, urdf_text(spec));
+    write_file_atomic(o.urdf_path, urdf_text(spec, cfg.robot.max_joint_speed));
     std::cerr << "gaitevo export: wrote " << o.urdf_path << "\n";
   }
   if (!o.controller_path.empty()) {

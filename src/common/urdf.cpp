@@ -44,21 +44,21 @@ std::string shapes(const BodySpec& b, const Vec3& at) {
 }
 
 std::string joint(const std::string& name, const std::string& type, const std::string& parent, const std::string& child,
-                  const Vec3& origin, const Vec3* axis, const AxisSpec* a) {
+                  const Vec3& origin, const Vec3* axis, const AxisSpec* a, double max_speed) {
   std::string out = "  <joint name=\"" + name + "\" type=\"" + type + "\">\n    <parent link=\"" + parent +
                     "\"/>\n    <child link=\"" + child + "\"/>\n    <origin xyz=\"" + vec(origin) + "\" rpy=\"0 0 0\"/>\n";
   if (axis) out += "    <axis xyz=\"" + vec(*axis) + "\"/>\n";
   if (a) {
     const auto [lo, hi] = engine_range(*a);
     out += "    <limit lower=\"" + num(lo) + "\" upper=\"" + num(hi) + "\" effort=\"" + num(a->max_torque) +
-           "\" velocity=\"0\"/>\n";
+           "\" velocity=\"" + num(max_speed) + "\"/>\n";
   }
   return out + "  </joint>\n";
 }
 
 }  // namespace
 
-std::string urdf_text(const RobotSpec& spec) {
+std::string urdf_text(const RobotSpec& spec, double max_joint_speed) {
   // Link frames sit at each body's parent joint (URDF's convention), parallel to the world at
   // the reference pose; the torso's at its centre.
   std::vector<Vec3> frame(spec.bodies.size());
@@ -82,18 +82,18 @@ std::string urdf_text(const RobotSpec& spec) {
     const std::string parent = spec.bodies[std::size_t(js.parent)].name, child = spec.bodies[std::size_t(js.child)].name;
     const Vec3 origin = minus(js.anchor, frame[std::size_t(js.parent)]);
     if (js.type == JointType::Fixed) {
-      out += joint(js.name, "fixed", parent, child, origin, nullptr, nullptr);
+      out += joint(js.name, "fixed", parent, child, origin, nullptr, nullptr, 0.0);
     } else if (js.type == JointType::Hinge) {
       const Vec3 axis{-js.axis[0], -js.axis[1], -js.axis[2]};
-      out += joint(axis_of(j, 0)->name, "revolute", parent, child, origin, &axis, axis_of(j, 0));
+      out += joint(axis_of(j, 0)->name, "revolute", parent, child, origin, &axis, axis_of(j, 0), max_joint_speed);
     } else {
       // A hip: flexion, rotation, abduction in ODE's Euler order, through two dummy links.
       const std::string d1 = js.name + "_dummy1", d2 = js.name + "_dummy2";
       const Vec3 zero{0, 0, 0}, I{kDummyInertia, kDummyInertia, kDummyInertia};
       for (const std::string& d : {d1, d2}) out += "  <link name=\"" + d + "\">\n" + inertial(zero, kDummyMass, I) + "  </link>\n";
-      out += joint(axis_of(j, 0)->name, "revolute", parent, d1, origin, &kHipHingeAxes[0], axis_of(j, 0));
-      out += joint(axis_of(j, 1)->name, "revolute", d1, d2, zero, &kHipHingeAxes[1], axis_of(j, 1));
-      out += joint(axis_of(j, 2)->name, "revolute", d2, child, zero, &kHipHingeAxes[2], axis_of(j, 2));
+      out += joint(axis_of(j, 0)->name, "revolute", parent, d1, origin, &kHipHingeAxes[0], axis_of(j, 0), max_joint_speed);
+      out += joint(axis_of(j, 1)->name, "revolute", d1, d2, zero, &kHipHingeAxes[1], axis_of(j, 1), max_joint_speed);
+      out += joint(axis_of(j, 2)->name, "revolute", d2, child, zero, &kHipHingeAxes[2], axis_of(j, 2), max_joint_speed);
     }
   }
   return out + "</robot>\n";

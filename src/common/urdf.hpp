@@ -11,7 +11,8 @@
 
 namespace gaitevo {
 
-std::string urdf_text(const RobotSpec& spec);
+// max_joint_speed: the servo cap (robot.max_joint_speed), every revolute joint's velocity limit.
+std::string urdf_text(const RobotSpec& spec, double max_joint_speed);
 
 inline constexpr double kDummyMass = 1e-3;     // kg, each of a hip's two dummy links
 inline constexpr double kDummyInertia = 1e-6;  // kg m^2, their principal moments

@@ -66,20 +66,27 @@ ModelHandle compile(const std::string& xml) {
 
 // A compiled model and a data block per thread, kept while trials use the same document (a
 // run's trials differ only in what the data holds, unless a condition changes the scene).
+// One world at a time per thread uses them (a trial has one world): a second would reset the
+// first's data, so it is refused.
 struct Compiled {
   std::string xml;
   ModelHandle model;
   DataHandle data;
+  bool in_use = false;
 };
 Compiled& compiled(const std::string& xml) {
   thread_local Compiled c;
+  if (c.in_use) throw std::logic_error("MuJoCo world: a second world on one thread would share the first's data");
   if (!c.model || c.xml != xml) {
-    c.data.reset();
-    c.model = compile(xml);
-    c.data.reset(mj_makeData(c.model.get()));
+    ModelHandle model = compile(xml);  // a refusal leaves the cache as it was
+    DataHandle data(mj_makeData(model.get()));
+    if (!data) throw std::runtime_error("MuJoCo: mj_makeData failed");
+    c.data = std::move(data);
+    c.model = std::move(model);
     c.xml = xml;
   }
   mj_resetData(c.model.get(), c.data.get());
+  c.in_use = true;
   return c;
 }
 
@@ -92,6 +99,7 @@ class MujocoWorld final : public World {
         target_(spec.axes.size(), 0.0) {
     install_handlers();
     Compiled& c = compiled(mjcf_text(spec, scene, cfg));
+    cache_ = &c;
     m_ = c.model.get();
     d_ = c.data.get();
     map_names(scene);
@@ -100,6 +108,10 @@ class MujocoWorld final : public World {
     place(start);
     mj_forward(m_, d_);
   }
+
+  ~MujocoWorld() override { cache_->in_use = false; }
+  MujocoWorld(const MujocoWorld&) = delete;
+  MujocoWorld& operator=(const MujocoWorld&) = delete;
 
   void collide(Contacts& touch) override {
     touch = Contacts{};
@@ -203,6 +215,7 @@ class MujocoWorld final : public World {
     }
     for (std::size_t i = 0; i < scene.geoms.size(); ++i) {
       const int g = mj_name2id(m_, mjOBJ_GEOM, mjcf_static_name(i).c_str());
+      if (g < 0) throw std::logic_error("MJCF lacks geom " + mjcf_static_name(i));
       static_geom_[std::size_t(g)] = int(i);
       static_role_.push_back(scene.geoms[i].role);
     }
@@ -259,7 +272,8 @@ class MujocoWorld final : public World {
   const RobotSpec& spec_;
   const int substeps_;
   const bool joint_power_;
-  mjModel* m_ = nullptr;  // owned by the thread's cache
+  Compiled* cache_ = nullptr;  // the thread's cache, which owns m_ and d_
+  mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
   std::vector<int> body_id_;        // per RobotSpec body
   std::vector<int> robot_body_;     // per MuJoCo geom: RobotSpec body or -1

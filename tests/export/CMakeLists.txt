@@ -2,6 +2,8 @@
 find_package(urdfdom QUIET)
 if(urdfdom_FOUND)
   gaitevo_add_test(urdf_test urdf_test.cpp LIBS urdfdom::urdfdom_model)
+elseif(GAITEVO_MUJOCO STREQUAL "ON")
+  message(FATAL_ERROR "GAITEVO_MUJOCO=ON (the engine-transfer checks) but no urdfdom: apt-get install liburdfdom-dev")
 else()
   message(STATUS "URDF test: off (no urdfdom; Debian: apt-get install liburdfdom-dev)")
 endif()
@@ -13,6 +15,9 @@ find_program(GAITEVO_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 execute_process(COMMAND ${GAITEVO_SYSTEM_PYTHON} -c "import numpy" RESULT_VARIABLE GAITEVO_NUMPY_RC
                 OUTPUT_QUIET ERROR_QUIET)
 if(NOT GAITEVO_SYSTEM_PYTHON OR NOT GAITEVO_NUMPY_RC EQUAL 0)
+  if(GAITEVO_MUJOCO STREQUAL "ON")
+    message(FATAL_ERROR "GAITEVO_MUJOCO=ON (the engine-transfer checks) but no /usr/bin/python3 with numpy: apt-get install python3-numpy")
+  endif()
   message(STATUS "export tests: off (no /usr/bin/python3 with numpy; Debian: apt-get install python3-numpy)")
   return()
 endif()
@@ -33,4 +38,4 @@ endforeach()
 # A file without a trace is refused by the reference (exit 2), not passed.
 add_test(NAME export.controller.notrace
          COMMAND ${CMAKE_COMMAND} -E env sh -c
-                 "$<TARGET_FILE:gaitevo> export --controller ${E}/notrace.json --genome ${PROJECT_SOURCE_DIR}/results/flat-seed1.genome && ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${E}/notrace.json; test $? -eq 2")
+                 "$<TARGET_FILE:gaitevo> export --controller ${E}/notrace.json --genome ${PROJECT_SOURCE_DIR}/results/flat-seed1.genome || exit 1; ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${E}/notrace.json; test $? -eq 2")

@@ -14,7 +14,7 @@ using namespace gaitevo;
 
 TEST(Urdf, HasOdesMassesInertiasAxesRangesAndPoses) {
   const RobotSpec spec = make_robot_spec(Config{});
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_text(spec));
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_text(spec, 8.0));
   ASSERT_TRUE(model);
   EXPECT_EQ(model->getRoot()->name, "torso");
   for (const BodySpec& b : spec.bodies) {
@@ -51,6 +51,7 @@ TEST(Urdf, HasOdesMassesInertiasAxesRangesAndPoses) {
     EXPECT_NEAR(j->limits->lower, range[0], 1e-9) << a.name;
     EXPECT_NEAR(j->limits->upper, range[1], 1e-9) << a.name;
     EXPECT_NEAR(j->limits->effort, a.max_torque, 1e-9) << a.name;
+    EXPECT_EQ(j->limits->velocity, 8.0) << a.name;
   }
   // 12 bodies and two dummy links per hip.
   std::vector<urdf::LinkSharedPtr> links;

@@ -147,12 +147,15 @@ TEST(MujocoServo, KneeStepResponseFollowsOdes) {
 // engine is a condition (named in the JSON), and they walk there unchanged (docs/RESULTS.md).
 TEST(MujocoCli, EvalNamesTheEngineAndTheRobustChampionWalks) {
   const auto r = test::run_gaitevo("eval --genome " + std::string(GAITEVO_SOURCE_DIR) +
-                                   "/results/robust-seed1.genome --engine mujoco");
+                                   "/results/robust-seed1.genome --engine mujoco --duration 30");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["engine"], "mujoco");
   EXPECT_FALSE(j["fell"].get<bool>());
   EXPECT_GT(j["speed_mps"].get<double>(), 0.5);
+  EXPECT_EQ(j["gait"]["class"], "walk");
+  EXPECT_GE(j["gait"]["steps_left"].get<int>(), 6);
+  EXPECT_GE(j["gait"]["steps_right"].get<int>(), 6);
   EXPECT_EQ(r.err.find("model differs"), std::string::npos) << r.err;
 }
 
