@@ -96,7 +96,7 @@ class MujocoWorld final : public World {
  public:
   MujocoWorld(const RobotSpec& spec, const WorldSpec& scene, const Config& cfg, const StartPose& start)
       : spec_(spec), substeps_(cfg.trial.mujoco_substeps), joint_power_(start.joint_power),
-        target_(spec.axes.size(), 0.0) {
+        target_(spec.axes.size(), 0.0), hip_limit_(spec.axes.size(), 0.0) {
     install_handlers();
     Compiled& c = compiled(mjcf_text(spec, scene, cfg));
     cache_ = &c;
@@ -183,11 +183,19 @@ class MujocoWorld final : public World {
   // MuJoCo's solver drives the hinge to the commanded speed together with the contacts. B is
   // MuJoCo's damping of a friction row, 2 / (dmax x timeconst) (solreffriction,
   // solimpfriction of mjcf.cpp).
+  // A hip's flexion and abduction rows act, in ODE, along ax1 x ax2 and ax0 x ax1: at most
+  // FMax x cos(rotation) reaches the Euler coordinate, so their bound here is that.
   void drive_servos() {
+    for (const Hip& h : hips_) {
+      const double c = std::fabs(hip_rotation_cos(h));
+      for (std::size_t k : {h.axis[0], h.axis[2]}) hip_limit_[k] = spec_.axes[k].max_torque * c;
+    }
     for (int r = 0; r < d_->nefc; ++r) {
       if (d_->efc_type[r] != mjCNSTR_FRICTION_DOF) continue;
       const int axis = dof_axis_[std::size_t(d_->efc_id[r])];
-      if (axis >= 0) d_->efc_aref[r] += servo_b_ * target_[std::size_t(axis)];
+      if (axis < 0) continue;
+      d_->efc_aref[r] += servo_b_ * target_[std::size_t(axis)];
+      if (hip_limit_[std::size_t(axis)] > 0) d_->efc_frictionloss[r] = hip_limit_[std::size_t(axis)];
     }
   }
 
@@ -282,6 +290,7 @@ class MujocoWorld final : public World {
   std::vector<int> axis_joint_;     // per RobotSpec axis: MuJoCo joint
   std::vector<Hip> hips_;
   std::vector<double> target_;      // per axis: the commanded MuJoCo joint speed, rad/s
+  std::vector<double> hip_limit_;   // per axis: a hip flexion/abduction row's bound (0: its own)
   std::vector<int> dof_axis_;       // per MuJoCo dof: the RobotSpec axis, or -1
   double servo_b_ = 0.0;            // 1/s: MuJoCo's damping of a friction row
   int root_qpos_ = 0, root_dof_ = 0;
