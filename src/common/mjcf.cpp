@@ -120,7 +120,7 @@ class Writer {
     const std::size_t j = std::size_t(&js - spec_.joints.data());
     const Vec3 at = minus(js.anchor, child.pos);
     for (int dof = 0; dof < (js.type == JointType::Ball ? 3 : 1); ++dof) {
-      const AxisSpec* a = axis_of(j, dof);
+      const AxisSpec* a = axis_of_joint(spec_, j, dof);
       const Vec3 axis = js.type == JointType::Ball ? kHipHingeAxes[std::size_t(dof)]
                                                    : Vec3{-js.axis[0], -js.axis[1], -js.axis[2]};
       std::string line = pad + "<joint name=\"" + (a ? a->name : js.name + std::to_string(dof)) +
@@ -136,12 +136,6 @@ class Writer {
       if (cfg_.robot.joint_damping > 0) line += " damping=\"" + num(cfg_.robot.joint_damping) + "\"";
       out_ += line + "/>\n";
     }
-  }
-
-  const AxisSpec* axis_of(std::size_t joint, int dof) const {
-    for (const AxisSpec& a : spec_.axes)
-      if (std::size_t(a.joint) == joint && a.dof == dof) return &a;
-    return nullptr;
   }
 
   void actuators() {

@@ -112,6 +112,12 @@ int find_axis(const RobotSpec& spec, AxisRole role, int side) {
   return -1;
 }
 
+const AxisSpec* axis_of_joint(const RobotSpec& spec, std::size_t joint, int dof) {
+  for (const AxisSpec& a : spec.axes)
+    if (std::size_t(a.joint) == joint && a.dof == dof) return &a;
+  return nullptr;
+}
+
 double total_mass(const RobotSpec& spec) {
   double m = 0;
   for (auto& b : spec.bodies) m += b.mass;

@@ -71,6 +71,9 @@ int find_axis(const RobotSpec& spec, AxisRole role, int side);
 // Builds the description from the configuration (pure; no ODE calls).
 RobotSpec make_robot_spec(const Config& cfg);
 
+// The axis of joint `joint`'s degree of freedom `dof` (0 for a hinge), or nullptr (a fixed joint).
+const AxisSpec* axis_of_joint(const RobotSpec& spec, std::size_t joint, int dof);
+
 // Total mass, kg.
 double total_mass(const RobotSpec& spec);
 

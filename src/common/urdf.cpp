@@ -64,11 +64,7 @@ std::string urdf_text(const RobotSpec& spec, double max_joint_speed) {
   std::vector<Vec3> frame(spec.bodies.size());
   frame[std::size_t(spec.torso)] = spec.bodies[std::size_t(spec.torso)].pos;
   for (const JointSpec& js : spec.joints) frame[std::size_t(js.child)] = js.anchor;
-  auto axis_of = [&](std::size_t j, int dof) -> const AxisSpec* {
-    for (const AxisSpec& a : spec.axes)
-      if (std::size_t(a.joint) == j && a.dof == dof) return &a;
-    return nullptr;
-  };
+  auto axis_of = [&](std::size_t j, int dof) { return axis_of_joint(spec, j, dof); };
   std::string out = "<?xml version=\"1.0\"?>\n<!-- written by gaitevo (src/common/urdf.cpp): docs/MODEL.md, \"URDF\"."
                     " The torso is a floating base; joint angles are ODE's (minus ODE's axes); no servo law, "
                     "contacts or ground. -->\n<robot name=\"gaitevo\">\n";

@@ -43,6 +43,10 @@ class World {
   virtual bool diverged(const State& s, double max_speed) const = 0;
 };
 
+// The engine-neutral part of World::diverged: a NaN, a body beyond 1e4 m, faster than
+// max_speed m/s or spinning faster than 100 rad/s.
+bool bodies_diverged(const State& s, double max_speed);
+
 // A body's pose under the start's rigid tilt (StartPose::pitch_rad about the lateral line at
 // pitch_pivot_x on the ground, in the robot's frame before the yaw): both worlds place the
 // robot with it.

@@ -18,7 +18,6 @@
 namespace gaitevo {
 namespace {
 
-constexpr double kMaxAngularSpeed = 100.0;  // rad/s: a body spinning faster has diverged (as ODE's)
 
 // MuJoCo reports errors through a handler that must not return into the engine.
 struct MujocoError : std::runtime_error {
@@ -95,7 +94,7 @@ using Vec3 = std::array<double, 3>;
 class MujocoWorld final : public World {
  public:
   MujocoWorld(const RobotSpec& spec, const WorldSpec& scene, const Config& cfg, const StartPose& start)
-      : spec_(spec), substeps_(cfg.trial.mujoco_substeps), joint_power_(start.joint_power),
+      : spec_(spec), substeps_(cfg.trial.mujoco_substeps), mass_(total_mass(spec)), joint_power_(start.joint_power),
         target_(spec.axes.size(), 0.0), hip_limit_(spec.axes.size(), 0.0) {
     install_handlers();
     Compiled& c = compiled(mjcf_text(spec, scene, cfg));
@@ -279,6 +278,7 @@ class MujocoWorld final : public World {
 
   const RobotSpec& spec_;
   const int substeps_;
+  const double mass_;               // kg, the robot's total
   const bool joint_power_;
   Compiled* cache_ = nullptr;  // the thread's cache, which owns m_ and d_
   mjModel* m_ = nullptr;
@@ -302,7 +302,6 @@ void MujocoWorld::observe(State& s) const {
   s.bodies.resize(nb);
   s.com = {0, 0, 0};
   s.com_vel = {0, 0, 0};
-  double mass = 0;
   for (std::size_t i = 0; i < nb; ++i) {
     BodyState& b = s.bodies[i];
     const int id = body_id_[i];
@@ -316,15 +315,14 @@ void MujocoWorld::observe(State& s) const {
     for (std::size_t k = 0; k < 4; ++k) b.quat[k] = d_->xquat[4 * id + int(k)];
     for (std::size_t k = 0; k < 9; ++k) b.rot[k] = d_->xmat[9 * id + int(k)];
     const double mi = spec_.bodies[i].mass;
-    mass += mi;
     for (std::size_t k = 0; k < 3; ++k) {
       s.com[k] += mi * b.pos[k];
       s.com_vel[k] += mi * b.vel[k];
     }
   }
   for (std::size_t k = 0; k < 3; ++k) {
-    s.com[k] /= mass;
-    s.com_vel[k] /= mass;
+    s.com[k] /= mass_;
+    s.com_vel[k] /= mass_;
   }
   const std::size_t na = spec_.axes.size();
   s.angle.resize(na);
@@ -356,17 +354,7 @@ void MujocoWorld::observe(State& s) const {
 }
 
 bool MujocoWorld::diverged(const State& s, double max_speed) const {
-  if (failed_) return true;
-  for (const BodyState& b : s.bodies) {
-    for (int k = 0; k < 3; ++k)
-      if (!std::isfinite(b.pos[k]) || !std::isfinite(b.vel[k]) || !std::isfinite(b.omega[k]) || std::fabs(b.pos[k]) > 1e4)
-        return true;
-    const auto& v = b.vel;
-    const auto& w = b.omega;
-    if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] > max_speed * max_speed) return true;
-    if (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] > kMaxAngularSpeed * kMaxAngularSpeed) return true;
-  }
-  return false;
+  return failed_ || bodies_diverged(s, max_speed);
 }
 
 }  // namespace
@@ -379,7 +367,5 @@ std::unique_ptr<World> make_mujoco_world(const RobotSpec& spec, const WorldSpec&
 void mujoco_set_joints(World& world, std::span<const double> qpos_axes, std::span<const double> qvel_axes) {
   dynamic_cast<MujocoWorld&>(world).set_joints(qpos_axes, qvel_axes);
 }
-
-std::string mujoco_version() { return mj_versionString(); }
 
 }  // namespace gaitevo

@@ -17,7 +17,4 @@ std::unique_ptr<World> make_mujoco_world(const RobotSpec& spec, const WorldSpec&
 // that compare MuJoCo's readers with ODE's.
 void mujoco_set_joints(World& world, std::span<const double> qpos_axes, std::span<const double> qvel_axes);
 
-// MuJoCo's library version ("2.2.2").
-std::string mujoco_version();
-
 }  // namespace gaitevo

@@ -32,7 +32,6 @@ constexpr double kWorldCfm = 1e-5;           // joint constraint force mixing
 constexpr double kContactLayerM = 0.001;     // m of penetration allowed before contacts push
 constexpr int kMaxContactsPerPair = 4;
 constexpr double kJointSeparationM = 0.05;   // m between a joint's anchors: the solver has failed
-constexpr double kMaxAngularSpeed = 100.0;   // rad/s: a body spinning faster has diverged
 
 using Vec3 = std::array<double, 3>;
 
@@ -411,15 +410,7 @@ void OdeWorld::observe(State& s) const {
 }
 
 bool OdeWorld::diverged(const State& s, double max_speed) const {
-  for (const BodyState& b : s.bodies) {
-    for (int k = 0; k < 3; ++k)
-      if (!std::isfinite(b.pos[k]) || !std::isfinite(b.vel[k]) || !std::isfinite(b.omega[k]) || std::fabs(b.pos[k]) > 1e4)
-        return true;
-    const auto& v = b.vel;
-    const auto& w = b.omega;
-    if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] > max_speed * max_speed) return true;
-    if (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] > kMaxAngularSpeed * kMaxAngularSpeed) return true;
-  }
+  if (bodies_diverged(s, max_speed)) return true;
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     dVector3 a1, a2;
     const JointSpec& js = spec_.joints[j];

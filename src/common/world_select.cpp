@@ -17,6 +17,20 @@ bool mujoco_built() {
 #endif
 }
 
+bool bodies_diverged(const State& s, double max_speed) {
+  constexpr double kMaxAngularSpeed = 100.0;  // rad/s: a body spinning faster has diverged
+  for (const BodyState& b : s.bodies) {
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(b.pos[k]) || !std::isfinite(b.vel[k]) || !std::isfinite(b.omega[k]) || std::fabs(b.pos[k]) > 1e4)
+        return true;
+    const auto& v = b.vel;
+    const auto& w = b.omega;
+    if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] > max_speed * max_speed) return true;
+    if (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] > kMaxAngularSpeed * kMaxAngularSpeed) return true;
+  }
+  return false;
+}
+
 void tilt_pose(const StartPose& start, std::array<double, 3>& pos, std::array<double, 9>& rot) {
   if (start.pitch_rad == 0.0) return;
   // Rt = Rz(yaw) Ry(pitch) Rz(-yaw): the tilt about the robot's lateral axis, in the world.
