@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The evolved controller outside gaitevo: a numpy reference of `gaitevo export --controller`'s
 JSON (issue 15). Runs the Elman network (mirrored or not) and the output low-pass over the
-recorded inputs of the file's "trace" and compares its outputs with the recorded ones.
+recorded inputs of the file's "trace", then the output mapping, the balance reflex (from the
+recorded torso rotation, angular velocity, CoM velocity and contacts) and the servo law (from
+the recorded joint angles), and compares outputs, targets and servo speeds with the recorded ones.
 
 usage: scripts/controller_reference.py CONTROLLER.json [--tolerance 1e-12]
 Exit 0 when every output is within the tolerance, 1 otherwise, 2 for a file without a trace.
@@ -68,12 +70,61 @@ class Controller:
     def targets(self, mapping):
         """The joint targets before the balance reflex, rad."""
         t = []
-        for o, a in zip(self.out, self.axes):
+        for o, a in zip(self.out.tolist(), self.axes):
             if mapping == "range":
                 t.append(a["min_rad"] + 0.5 * (o + 1) * (a["max_rad"] - a["min_rad"]))
             else:
                 t.append(a["rest_rad"] + (o * (a["max_rad"] - a["rest_rad"]) if o >= 0 else o * (a["rest_rad"] - a["min_rad"])))
         return t
+
+
+class Reflex:
+    """The balance reflex: nudges each side's hip flexion and abduction targets."""
+
+    def __init__(self, c):
+        r = c["reflex"]
+        self.active = r["active"]
+        self.kp, self.kd, self.kv, self.heading = r["posture_kp"], r["posture_kd"], r["step_kv"], r["heading_frame"]
+        self.axes = c["outputs"]["axes"]
+        find = lambda role, side: next(k for k, a in enumerate(self.axes) if a["role"] == role and a["side"] == side)
+        self.flex = [find("hip_flexion", s) for s in (0, 1)]
+        self.abd = [find("hip_abduction", s) for s in (0, 1)]
+
+    def nudge(self, t, k, d):
+        a = self.axes[k]
+        t[k] = min(max(t[k] + d, a["min_rad"]), a["max_rad"])
+
+    def apply(self, t, R, w, v, touch):
+        if not self.active:
+            return t
+        if self.heading:
+            yaw = math.atan2(R[3], R[0])
+            pitch = math.atan2(math.cos(yaw) * R[2] + math.sin(yaw) * R[5], R[8])
+            roll = math.atan2(math.sin(yaw) * R[2] - math.cos(yaw) * R[5], R[8])
+            v_fwd = math.cos(yaw) * v[0] + math.sin(yaw) * v[1]
+            v_left = -math.sin(yaw) * v[0] + math.cos(yaw) * v[1]
+        else:
+            pitch, roll = math.atan2(R[2], R[8]), math.atan2(-R[5], R[8])
+            v_fwd, v_left = v[0], v[1]
+        pitch_rate = R[1] * w[0] + R[4] * w[1] + R[7] * w[2]
+        roll_rate = R[0] * w[0] + R[3] * w[1] + R[6] * w[2]
+        for side in (0, 1):
+            away = 1.0 if side == 0 else -1.0
+            if touch[side]:
+                df = -(self.kp * pitch + self.kd * pitch_rate)
+                da = away * (self.kp * roll + self.kd * roll_rate)
+            else:
+                df = self.kv * v_fwd
+                da = away * self.kv * v_left
+            self.nudge(t, self.flex[side], df)
+            self.nudge(t, self.abd[side], da)
+        return t
+
+
+def servo(c, targets, angles):
+    """speed = clamp(gain (target - angle), -max, max), rad/s."""
+    g, vmax = c["servo"]["gain_per_s"], c["servo"]["max_joint_speed_rad_s"]
+    return [min(max(g * (t - q), -vmax), vmax) for t, q in zip(targets, angles)]
 
 
 def main():
@@ -88,16 +139,23 @@ def main():
         print("controller_reference: %s has no trace (gaitevo export --controller F --genome G --trace-s S)" % a.controller,
               file=sys.stderr)
         return 2
-    ctrl = Controller(c)
-    worst = 0.0
-    for x, want in zip(c["trace"]["inputs"], c["trace"]["outputs"]):
-        got = ctrl.act(x)
-        worst = max(worst, float(np.max(np.abs(got - np.asarray(want)))))
-    n = len(c["trace"]["inputs"])
-    print("controller_reference: %d control steps, %d outputs each: largest difference %.3g (tolerance %.3g)"
-          % (n, len(ctrl.axes), worst, a.tolerance))
-    return 0 if worst <= a.tolerance and n > 0 else 1
-
+    ctrl, reflex, tr = Controller(c), Reflex(c), c["trace"]
+    mapping = c["outputs"]["mapping"]
+    worst = {"outputs": 0.0, "targets": 0.0, "speeds": 0.0}
+    diff = lambda got, want: float(np.max(np.abs(np.asarray(got) - np.asarray(want))))
+    steps = zip(tr["inputs"], tr["outputs"], tr["torso_rot"], tr["torso_omega"], tr["com_vel"], tr["touch"],
+                tr["angles"], tr["targets"], tr["speeds"])
+    n = 0
+    for x, out, R, w, v, touch, angles, targets, speeds in steps:
+        worst["outputs"] = max(worst["outputs"], diff(ctrl.act(x), out))
+        t = reflex.apply(ctrl.targets(mapping), R, w, v, touch)
+        worst["targets"] = max(worst["targets"], diff(t, targets))
+        worst["speeds"] = max(worst["speeds"], diff(servo(c, t, angles), speeds))
+        n += 1
+    print("controller_reference: %d control steps, %d axes: largest difference in outputs %.3g, targets %.3g, "
+          "servo speeds %.3g (tolerance %.3g)" % (n, len(ctrl.axes), worst["outputs"], worst["targets"], worst["speeds"],
+                                                 a.tolerance))
+    return 0 if max(worst.values()) <= a.tolerance and n > 0 else 1
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -38,6 +38,19 @@ nlohmann::ordered_json matrix(const Eigen::MatrixXd& m) {
   }
   return rows;
 }
+const char* role_name(AxisRole r) {
+  switch (r) {
+    case AxisRole::HipFlexion: return "hip_flexion";
+    case AxisRole::HipRotation: return "hip_rotation";
+    case AxisRole::HipAbduction: return "hip_abduction";
+    case AxisRole::Knee: return "knee";
+    case AxisRole::Ankle: return "ankle";
+    case AxisRole::Shoulder: return "shoulder";
+    case AxisRole::Elbow: return "elbow";
+  }
+  return "?";
+}
+
 nlohmann::ordered_json vector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 // The controller as named JSON (docs/FORMATS.md, "Controller files"): what
@@ -71,7 +84,7 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
                   {"b_o", vector(net.b_o())}};
   nlohmann::ordered_json axes = nlohmann::ordered_json::array();
   for (const AxisSpec& a : spec.axes)
-    axes.push_back({{"name", a.name}, {"side", a.side}, {"mirror", a.mirror}, {"min_rad", a.min_rad},
+    axes.push_back({{"name", a.name}, {"role", role_name(a.role)}, {"side", a.side}, {"mirror", a.mirror}, {"min_rad", a.min_rad},
                     {"max_rad", a.max_rad}, {"rest_rad", a.rest_rad}, {"max_torque_nm", a.max_torque}});
   j["outputs"] = {{"axes", axes},
                   {"mirroring", "mirrored: the network's output k drives the k-th left axis; a second copy with "
@@ -84,9 +97,14 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
                                                                 : "target = rest + out (max - rest) if out >= 0, else rest + out (rest - min)"}};
   j["reflex"] = {{"posture_kp", cc.posture_kp}, {"posture_kd", cc.posture_kd}, {"step_kv", cc.step_kv},
                  {"heading_frame", cc.heading_frame},
-                 {"rule", "hip flexion and abduction targets nudged: stance df = -(kp pitch + kd pitch_rate), "
-                          "da = away (kp roll + kd roll_rate); swing df = kv v_forward, da = away kv v_left "
-                          "(controller_reflex.cpp; docs/MODEL.md)"}};
+                 {"active", cc.posture_kp != 0 || cc.posture_kd != 0 || cc.step_kv != 0},
+                 {"rule", "each side's hip flexion and abduction targets nudged, then clamped to the axis's range: "
+                          "foot on the ground df = -(kp pitch + kd pitch_rate), da = away (kp roll + kd roll_rate); "
+                          "in the air df = kv v_forward, da = away kv v_left; away = +1 left, -1 right; pitch = "
+                          "atan2(R[2], R[8]), roll = atan2(-R[5], R[8]), pitch_rate = R[1] w0 + R[4] w1 + R[7] w2, "
+                          "roll_rate = R[0] w0 + R[3] w1 + R[6] w2, v = CoM velocity x, y; heading_frame: pitch, "
+                          "roll and v along and across the torso's yaw atan2(R[3], R[0]) (controller_reflex.cpp, "
+                          "state.hpp; docs/MODEL.md)"}};
   j["servo"] = {{"gain_per_s", cfg.robot.servo_gain}, {"max_joint_speed_rad_s", cfg.robot.max_joint_speed},
                 {"law", "speed = clamp(gain (target - angle), -max_joint_speed, max_joint_speed), reached within the "
                         "axis's torque limit (ODE's motor; MuJoCo: docs/MODEL.md)"}};
@@ -96,18 +114,32 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
     traced.trial.duration = trace_s;
     traced.randomize.trials = 0;
     traced.fitness.hold_s = 0.0;
+    traced.trial.stop_on_fall = false;  // the whole trace, a fall included
+    traced.perturb = PerturbConfig{};  // the speeds follow from the targets by the servo law alone
     TrialRecording rec;
     rec.want_io = true;
     run_trial(spec, genome.genes, traced, &rec);
-    j["trace"] = {{"what", "per control step: the inputs the controller read, and its outputs (after the low-pass, "
-                           "before the mapping and the reflex)"},
-                  {"inputs", nlohmann::ordered_json::array()},
-                  {"outputs", nlohmann::ordered_json::array()}};
-    const std::size_t ni = spec.sensors.size();
-    for (const auto& row : rec.io) {
-      j["trace"]["inputs"].push_back(std::vector<double>(row.begin(), row.begin() + std::ptrdiff_t(ni)));
-      j["trace"]["outputs"].push_back(std::vector<double>(row.begin() + std::ptrdiff_t(ni), row.end()));
-    }
+    const auto column = [&](auto field) {
+      nlohmann::ordered_json a = nlohmann::ordered_json::array();
+      for (const TrialRecording::ControlStep& c : rec.io) a.push_back(field(c));
+      return a;
+    };
+    using Step = TrialRecording::ControlStep;
+    j["trace"] = {
+        {"what", "per control step of the genome's nominal trial (no perturbations): the inputs the controller "
+                 "read; its outputs (after the low-pass, before the mapping and the reflex); what the reflex "
+                 "read (the torso's row-major rotation and angular velocity, the CoM velocity, world frame; "
+                 "the feet's contacts, left and right); the joint angles the servo law read; the targets "
+                 "after the mapping and the reflex; the servo speeds commanded"},
+        {"inputs", column([](const Step& c) { return c.inputs; })},
+        {"outputs", column([](const Step& c) { return c.outputs; })},
+        {"torso_rot", column([](const Step& c) { return c.torso_rot; })},
+        {"torso_omega", column([](const Step& c) { return c.torso_omega; })},
+        {"com_vel", column([](const Step& c) { return c.com_vel; })},
+        {"touch", column([](const Step& c) { return std::array<int, 2>{c.touch[0], c.touch[1]}; })},
+        {"angles", column([](const Step& c) { return c.angles; })},
+        {"targets", column([](const Step& c) { return c.targets; })},
+        {"speeds", column([](const Step& c) { return c.speeds; })}};
   }
   return j;
 }

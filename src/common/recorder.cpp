@@ -2,7 +2,8 @@
 
 namespace gaitevo {
 
-TrialRecorder::TrialRecorder(TrialRecording& rec, const RobotSpec& spec, const WorldSpec& scene) : rec_(rec) {
+TrialRecorder::TrialRecorder(TrialRecording& rec, const RobotSpec& spec, const WorldSpec& scene)
+    : rec_(rec), torso_(spec.torso) {
   rec.world = scene;
   rec.trace.clear();
   rec.frames.clear();
@@ -30,11 +31,21 @@ void TrialRecorder::record(const State& s, std::span<const double> outputs) {
   }
 }
 
-void TrialRecorder::io(const Eigen::VectorXd& inputs, std::span<const double> outputs) {
+void TrialRecorder::io(const State& s, const Eigen::VectorXd& inputs, std::span<const double> outputs,
+                       std::span<const double> targets, std::span<const double> speeds) {
   if (!rec_.want_io) return;
-  std::vector<double> row(inputs.data(), inputs.data() + inputs.size());
-  row.insert(row.end(), outputs.begin(), outputs.end());
-  rec_.io.push_back(std::move(row));
+  TrialRecording::ControlStep c;
+  c.inputs.assign(inputs.data(), inputs.data() + inputs.size());
+  c.outputs.assign(outputs.begin(), outputs.end());
+  const BodyState& torso = s.bodies[std::size_t(torso_)];
+  c.torso_rot = torso.rot;
+  c.torso_omega = torso.omega;
+  c.com_vel = s.com_vel;
+  c.touch = {s.touch.left, s.touch.right};
+  c.angles.assign(s.angle.begin(), s.angle.end());
+  c.targets.assign(targets.begin(), targets.end());
+  c.speeds.assign(speeds.begin(), speeds.end());
+  rec_.io.push_back(std::move(c));
 }
 
 void TrialRecorder::command(std::span<const double> speed) {

@@ -155,17 +155,20 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
     run.world->collide(s.touch);
     metrics.contact(s.touch);
     // 2 - Sensors and controller at the control rate, through the perturbations.
-    if (run.clock.control(step)) {
+    const bool control = run.clock.control(step);
+    if (control) {
       if (rays.active()) rays.scan(s);
       read_sensors(spec.sensors, s, inputs);
       perturb.sense(inputs);
       controller.act({s, inputs}, target);
-      if (recorder) recorder->io(inputs, controller.outputs());
       perturb.command(target, applied);
     }
     // 3 - Servos and pushes, then physics.
     servo(spec, cfg.robot, s, applied, speed);
-    if (recorder) recorder->command(speed);
+    if (recorder) {
+      if (control) recorder->io(s, inputs, controller.outputs(), target, speed);
+      recorder->command(speed);
+    }
     run.world->actuate(speed);
     perturb.push(*run.world, step);
     run.advance(step, pose_hash, hash);

@@ -28,9 +28,19 @@ struct TrialRecording {
   std::vector<std::vector<double>> frames;
   // commands[step] = per actuated axis: velocity, max force
   std::vector<std::vector<double>> commands;
-  // io[k] = the inputs the controller read at control step k (after sensor noise), then its
-  // outputs (controller.outputs(): after the low-pass, before the mapping and the reflex)
-  std::vector<std::vector<double>> io;
+  // io[k]: control step k as the controller and the servos saw it (the numpy reference's check).
+  struct ControlStep {
+    std::vector<double> inputs;    // what the controller read (after sensor noise)
+    std::vector<double> outputs;   // controller.outputs(): after the low-pass, before mapping and reflex
+    std::array<double, 9> torso_rot{};    // the torso's rotation (row-major), what the reflex reads
+    std::array<double, 3> torso_omega{};  // rad/s, world frame
+    std::array<double, 3> com_vel{};      // m/s, world frame
+    std::array<bool, 2> touch{};          // feet on the ground: left, right
+    std::vector<double> angles;    // rad, per axis: what the servo law reads
+    std::vector<double> targets;   // rad, per axis: after the mapping and the reflex
+    std::vector<double> speeds;    // rad/s, per axis: the servo command of this step
+  };
+  std::vector<ControlStep> io;
   // The static scene the trial ran in (filled whenever a recording is asked for).
   WorldSpec world;
 };

@@ -71,6 +71,11 @@ std::unique_ptr<World> make_ode_world(const RobotSpec& spec, const WorldSpec& sc
 // another engine's joint readers are checked against.
 void ode_read_joints(const RobotSpec& spec, const Config& cfg, State& s);
 
+// The world-frame axis of every robot axis (spec.axes order) as ODE's joints hold it at the
+// reference pose (a hip's rotation axis: abduction x flexion, ODE's Euler mode): what another
+// engine's joint axes are checked against.
+std::vector<std::array<double, 3>> ode_joint_axes(const RobotSpec& spec, const Config& cfg);
+
 // Sets ODE's process-wide state for a trial: initialises ODE once per process and this
 // thread's collision data, and reseeds ODE's random generator (QuickStep reorders
 // constraints with it), so that no trial sees what an earlier one left behind.

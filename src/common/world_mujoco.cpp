@@ -340,12 +340,15 @@ void MujocoWorld::observe(State& s) const {
   }
   s.joint_power = 0.0;
   if (joint_power_) {
-    // Per joint: |sum over its hinges of servo force x hinge rate| (ODE: per joint too). The
-    // servo forces are the dof-friction rows' (drive_servos).
+    // Per joint: |sum over its hinges of (servo + limit force) x hinge rate|, as ODE's joint
+    // feedback holds its motor and limit rows. The servo forces are the dof-friction rows'
+    // (drive_servos), the limits the joint-limit rows' (efc_id: a joint, one dof per hinge).
     std::vector<double> p(spec_.joints.size(), 0.0);
     for (int r = 0; r < d_->nefc; ++r) {
-      if (d_->efc_type[r] != mjCNSTR_FRICTION_DOF) continue;
-      const int dof = d_->efc_id[r];
+      int dof = -1;
+      if (d_->efc_type[r] == mjCNSTR_FRICTION_DOF) dof = d_->efc_id[r];
+      else if (d_->efc_type[r] == mjCNSTR_LIMIT_JOINT) dof = m_->jnt_dofadr[d_->efc_id[r]];
+      else continue;
       const int axis = dof_axis_[std::size_t(dof)];
       if (axis >= 0) p[std::size_t(spec_.axes[std::size_t(axis)].joint)] += d_->efc_force[r] * d_->qvel[dof];
     }

@@ -103,6 +103,30 @@ class OdeWorld final : public World {
     for (const AxisSpec& a : spec_.axes) set_param(a, dParamFMax, 0.0);
   }
 
+  // World-frame axis of every robot axis (spec_.axes order) as ODE's joints hold it now: a
+  // hinge's axis; a hip AMotor's axes 0 and 2, and axis 1 = axis 2 x axis 0 (ODE's Euler mode).
+  std::vector<std::array<double, 3>> joint_axes() const {
+    std::vector<std::array<double, 3>> out;
+    for (const AxisSpec& a : spec_.axes) {
+      const std::size_t j = std::size_t(a.joint);
+      dVector3 v{0, 0, 0, 0};
+      if (spec_.joints[j].type == JointType::Hinge) {
+        dJointGetHingeAxis(joints_[j], v);
+      } else if (a.dof != 1) {
+        dJointGetAMotorAxis(motors_[j], a.dof, v);
+      } else {
+        dVector3 a0, a2;
+        dJointGetAMotorAxis(motors_[j], 0, a0);
+        dJointGetAMotorAxis(motors_[j], 2, a2);
+        v[0] = a2[1] * a0[2] - a2[2] * a0[1];
+        v[1] = a2[2] * a0[0] - a2[0] * a0[2];
+        v[2] = a2[0] * a0[1] - a2[1] * a0[0];
+      }
+      out.push_back({v[0], v[1], v[2]});
+    }
+    return out;
+  }
+
   void set_bodies(const std::vector<BodyState>& bodies) {
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
       const BodyState& b = bodies[i];
@@ -461,6 +485,12 @@ void ode_read_joints(const RobotSpec& spec, const Config& cfg, State& s) {
   world.step(1e-12);
   world.observe(read);
   s.angle = read.angle;
+}
+
+std::vector<std::array<double, 3>> ode_joint_axes(const RobotSpec& spec, const Config& cfg) {
+  ode_prepare_trial();
+  const WorldSpec empty;
+  return OdeWorld(spec, empty, cfg, StartPose{}).joint_axes();
 }
 
 void ode_prepare_trial() {

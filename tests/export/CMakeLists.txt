@@ -9,8 +9,9 @@ else()
 endif()
 
 # The controller outside gaitevo (issue 15): `gaitevo export --controller` with a recorded
-# trace, replayed by the numpy reference (scripts/controller_reference.py) to 1e-12; mirrored
-# with the output low-pass on, and without it.
+# trace, replayed by the numpy reference (scripts/controller_reference.py) to 1e-12 through the
+# network, the mapping, the balance reflex and the servo law; mirrored with the output low-pass
+# on and without it, and with the reflex in the heading frame and the range mapping.
 find_program(GAITEVO_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 execute_process(COMMAND ${GAITEVO_SYSTEM_PYTHON} -c "import numpy" RESULT_VARIABLE GAITEVO_NUMPY_RC
                 OUTPUT_QUIET ERROR_QUIET)
@@ -22,10 +23,12 @@ if(NOT GAITEVO_SYSTEM_PYTHON OR NOT GAITEVO_NUMPY_RC EQUAL 0)
   return()
 endif()
 set(E ${CMAKE_CURRENT_BINARY_DIR})
-foreach(case IN ITEMS plain lowpass)
+foreach(case IN ITEMS plain lowpass heading)
   set(extra "")
   if(case STREQUAL "lowpass")
     set(extra --set controller.output_tau=0.05)
+  elseif(case STREQUAL "heading")
+    set(extra --set controller.heading_frame=true --set controller.output_mapping=range)
   endif()
   add_test(NAME export.controller.${case}.write
            COMMAND $<TARGET_FILE:gaitevo> export --controller ${E}/${case}.json --trace-s 4

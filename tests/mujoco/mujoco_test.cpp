@@ -82,6 +82,27 @@ TEST(MujocoModel, HasOdesMassesInertiasAxesAndRanges) {
   EXPECT_EQ(m->nkey, 1);
 }
 
+// Checked against ODE's joints themselves, not the writer's constants: at the reference pose
+// every MuJoCo hinge's world axis is minus the axis ODE's joint holds (so qpos = ODE's angle).
+TEST(MujocoModel, JointAxesAreMinusOdesInTheWorldFrame) {
+  const Config cfg = mujoco_config();
+  const RobotSpec spec = make_robot_spec(cfg);
+  auto m = compile_file(mjcf_text(spec, WorldSpec{}, cfg));
+  ASSERT_TRUE(m);
+  std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(m.get()), mj_deleteData);
+  mj_kinematics(m.get(), d.get());
+  const auto ode = ode_joint_axes(spec, cfg);
+  ASSERT_EQ(ode.size(), spec.axes.size());
+  for (std::size_t i = 0; i < spec.axes.size(); ++i) {
+    const int j = mj_name2id(m.get(), mjOBJ_JOINT, spec.axes[i].name.c_str());
+    ASSERT_GE(j, 0) << spec.axes[i].name;
+    const double norm = std::hypot(ode[i][0], ode[i][1], ode[i][2]);
+    EXPECT_NEAR(norm, 1.0, 1e-9) << spec.axes[i].name;
+    for (std::size_t k = 0; k < 3; ++k)
+      EXPECT_NEAR(d->xaxis[3 * j + int(k)], -ode[i][k], 1e-9) << spec.axes[i].name << " " << k;
+  }
+}
+
 TEST(MujocoModel, ReadsJointsAsOdeDoesAtABentPose) {
   Config cfg = mujoco_config();
   cfg.trial.gravity = 0;
@@ -157,6 +178,24 @@ TEST(MujocoCli, EvalNamesTheEngineAndTheRobustChampionWalks) {
   EXPECT_GE(j["gait"]["steps_left"].get<int>(), 6);
   EXPECT_GE(j["gait"]["steps_right"].get<int>(), 6);
   EXPECT_EQ(r.err.find("model differs"), std::string::npos) << r.err;
+}
+
+// The joints' work counts what ODE's joint feedback counts, the limits included: a limp robot
+// (no servo torque) folds onto its joint limits, and only the limits do work.
+TEST(MujocoCli, JointWorkCountsTheLimitsAsOdesDoes) {
+  const std::string limp =
+      " --set robot.hip_torque=0 --set robot.knee_torque=0 --set robot.ankle_torque=0"
+      " --set robot.shoulder_torque=0 --set robot.elbow_torque=0 --set trial.stop_on_fall=false"
+      " --set fitness.hold_s=0 --set trial.duration=2";
+  double energy[2] = {0, 0};
+  for (int e = 0; e < 2; ++e) {
+    const auto r = test::run_gaitevo("eval --random-genome 3 --engine " + std::string(e ? "mujoco" : "ode") + limp);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    energy[e] = nlohmann::json::parse(r.out)["energy_j"].get<double>();
+  }
+  EXPECT_GT(energy[0], 10.0) << "ODE: the limits stop the fold";
+  EXPECT_GT(energy[1], 0.5 * energy[0]);
+  EXPECT_LT(energy[1], 2.0 * energy[0]);
 }
 
 TEST(MujocoCli, AnUnknownEngineIsAConfigurationError) {
