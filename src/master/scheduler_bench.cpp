@@ -15,6 +15,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include "conditions.hpp"
 #include "checkpoint.hpp"
 #include "controller.hpp"
 #include "errors.hpp"
@@ -124,18 +125,22 @@ void add_synthetic(nlohmann::ordered_json& j, const SchedulerBenchOptions& o) {
 }  // namespace
 
 TrialFunction synthetic_trial(double ms, double spread) {
-  return [ms, spread](const Config& cfg, const TaskSpec&, std::span<const double> genes) {
+  return [ms, spread](const Config& cfg, const TaskSpec& task, std::span<const double> genes) {
     const std::size_t k = std::min<std::size_t>(8, genes.size());
     double mean = 0.0;
     for (std::size_t i = 0; i < k; ++i) mean += genes[i];
     mean = k > 0 ? mean / double(k) : 0.5;
     const double z = (mean - 0.5) / std::sqrt(1.0 / (12.0 * double(std::max<std::size_t>(k, 1))));
-    const double factor = std::clamp(std::exp(spread * z), 1.0 / 20.0, 20.0);
+    // How long the genome stays up, in units of a random genome's median fall, ends at the
+    // trial's own horizon (its trial.duration: drawn per trial in randomised generations).
+    const double horizon = task_config(cfg, task).trial.duration / kSyntheticMedianFallS;
+    const double factor = std::min(std::clamp(std::exp(spread * z), 1.0 / 20.0, 20.0), horizon);
     if (ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(ms * factor));
     TrialResult r;
     r.fitness = factor;
     r.distance_m = factor;
-    r.time_s = cfg.trial.duration * factor / 20.0;  // like a trial that ends at a fall
+    r.time_s = kSyntheticMedianFallS * factor;  // the simulated time it stands for
+    r.fell = factor < horizon;
     return r;
   };
 }

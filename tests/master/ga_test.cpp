@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "conditions.hpp"
+#include "scheduler_bench.hpp"
 #include "test_support.hpp"
 
 namespace gaitevo {
@@ -600,6 +602,34 @@ TEST(Ga, PopulationStats) {
   EXPECT_DOUBLE_EQ(s.std_fitness, std::sqrt(1.5));
   EXPECT_DOUBLE_EQ(s.fell_fraction, 0.5);
   EXPECT_EQ(s.diverged, 1);
+}
+
+// The synthetic task of `bench --scheduler` (docs/SCALING.md): a genome's time follows from
+// its genes, and no task outlasts its trial's horizon (trial.duration, drawn per trial in
+// randomised generations) over the median fall: a long-lived genome takes its horizon.
+TEST(SyntheticTrial, ATaskEndsAtItsTrialsHorizon) {
+  Config cfg;
+  cfg.randomize.trials = 4;
+  cfg.randomize.duration_min = 10.0;
+  cfg.randomize.duration_max = 30.0;
+  const TrialFunction trial = synthetic_trial(0.0, 1.0);
+  const std::vector<double> tall(64, 1.0), median(64, 0.5), short_lived(64, 0.0);
+  std::set<double> horizons;
+  for (int t = 0; t < 4; ++t) {
+    const TaskSpec task{TrialKind::Training, 1, t, -1};
+    const double horizon_s = task_config(cfg, task).trial.duration;
+    EXPECT_GE(horizon_s, 10.0);
+    EXPECT_LE(horizon_s, 30.0);
+    horizons.insert(horizon_s);
+    EXPECT_DOUBLE_EQ(trial(cfg, task, tall).time_s, horizon_s) << "a genome that never falls";
+    EXPECT_TRUE(trial(cfg, task, short_lived).fell);
+    EXPECT_DOUBLE_EQ(trial(cfg, task, short_lived).time_s, kSyntheticMedianFallS / 20.0);
+    EXPECT_DOUBLE_EQ(trial(cfg, task, median).time_s, kSyntheticMedianFallS) << "z = 0: the median";
+  }
+  EXPECT_EQ(horizons.size(), 4u) << "the horizons are drawn per trial";
+  const TaskSpec plain{};
+  cfg.randomize.trials = 0;
+  EXPECT_DOUBLE_EQ(trial(cfg, plain, tall).time_s, cfg.trial.duration);
 }
 
 }  // namespace
