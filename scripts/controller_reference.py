@@ -4,6 +4,9 @@ JSON (issue 15). Runs the Elman network (mirrored or not) and the output low-pas
 recorded inputs of the file's "trace", then the output mapping, the balance reflex (from the
 recorded torso rotation, angular velocity, CoM velocity and contacts) and the servo law (from
 the recorded joint angles), and compares outputs, targets and servo speeds with the recorded ones.
+It also recomputes every input it can from the recorded state (contacts, hinge angles, hip
+rates, heading, torso tilt and its rates, the clock) by the file's input definitions and
+compares them with the inputs the controller read.
 
 usage: scripts/controller_reference.py CONTROLLER.json [--tolerance 1e-12]
 Exit 0 when every output is within the tolerance, 1 otherwise, 2 for a file without a trace.
@@ -13,7 +16,11 @@ import json
 import math
 import sys
 
-import numpy as np
+try:
+    import numpy as np
+except ImportError:
+    sys.exit(print("controller_reference: needs numpy (Debian: apt-get install python3-numpy; run it with "
+                   "/usr/bin/python3)", file=sys.stderr) or 2)
 
 
 def sigmoid(c, alpha):
@@ -121,6 +128,46 @@ class Reflex:
         return t
 
 
+def clamp1(x):
+    return min(max(x, -1.0), 1.0)
+
+
+def torso_angles(R, heading):
+    """pitch, roll of the torso (the reflex's and the tilt inputs' formulas)."""
+    if heading:
+        yaw = math.atan2(R[3], R[0])
+        return (math.atan2(math.cos(yaw) * R[2] + math.sin(yaw) * R[5], R[8]),
+                math.atan2(math.sin(yaw) * R[2] - math.cos(yaw) * R[5], R[8]))
+    return math.atan2(R[2], R[8]), math.atan2(-R[5], R[8])
+
+
+def input_value(c, d, t, k):
+    """Input d (the file's definition) at trace step k, or None when the trace lacks its source."""
+    kind, i, scale = d["kind"], d["index"], d["scale"]
+    R, w = t["torso_rot"][k], t["torso_omega"][k]
+    if kind == "contact":
+        return 1.0 if t["touch"][k][i] else -1.0
+    if kind == "hinge_angle":
+        a = c["outputs"]["axes"][i]
+        return clamp1(2 * (t["angles"][k][i] - a["min_rad"]) / (a["max_rad"] - a["min_rad"]) - 1)
+    if kind == "hip_rate":
+        return clamp1(t["rates"][k][i] * scale)
+    if kind in ("heading_sin", "heading_cos"):
+        yaw = math.atan2(R[3], R[0])
+        return math.sin(yaw) if kind == "heading_sin" else math.cos(yaw)
+    if kind in ("torso_pitch", "torso_roll"):
+        pitch, roll = torso_angles(R, c["input_settings"]["heading_frame"])
+        return clamp1((pitch if kind == "torso_pitch" else roll) * scale)
+    if kind == "torso_pitch_rate":
+        return clamp1((R[1] * w[0] + R[4] * w[1] + R[7] * w[2]) * scale)
+    if kind == "torso_roll_rate":
+        return clamp1((R[0] * w[0] + R[3] * w[1] + R[6] * w[2]) * scale)
+    if kind in ("clock_sin", "clock_cos"):
+        phase = scale * t["time"][k]
+        return math.sin(phase) if kind == "clock_sin" else math.cos(phase)
+    return None  # foot angles, the goal, range rays: not in the trace
+
+
 def servo(c, targets, angles):
     """speed = clamp(gain (target - angle), -max, max), rad/s."""
     g, vmax = c["servo"]["gain_per_s"], c["servo"]["max_joint_speed_rad_s"]
@@ -146,15 +193,22 @@ def main():
     steps = zip(tr["inputs"], tr["outputs"], tr["torso_rot"], tr["torso_omega"], tr["com_vel"], tr["touch"],
                 tr["angles"], tr["targets"], tr["speeds"])
     n = 0
+    recomputed = [d["name"] for d in c["inputs"] if input_value(c, d, tr, 0) is not None] if tr["inputs"] else []
+    worst["inputs"] = 0.0
     for x, out, R, w, v, touch, angles, targets, speeds in steps:
+        for j, d in enumerate(c["inputs"]):
+            got = input_value(c, d, tr, n)
+            if got is not None:
+                worst["inputs"] = max(worst["inputs"], abs(got - x[j]))
         worst["outputs"] = max(worst["outputs"], diff(ctrl.act(x), out))
         t = reflex.apply(ctrl.targets(mapping), R, w, v, touch)
         worst["targets"] = max(worst["targets"], diff(t, targets))
         worst["speeds"] = max(worst["speeds"], diff(servo(c, t, angles), speeds))
         n += 1
-    print("controller_reference: %d control steps, %d axes: largest difference in outputs %.3g, targets %.3g, "
-          "servo speeds %.3g (tolerance %.3g)" % (n, len(ctrl.axes), worst["outputs"], worst["targets"], worst["speeds"],
-                                                 a.tolerance))
+    print("controller_reference: %d control steps, %d axes: largest difference in inputs %.3g (%d of %d recomputed "
+          "from the state), outputs %.3g, targets %.3g, servo speeds %.3g (tolerance %.3g)"
+          % (n, len(ctrl.axes), worst["inputs"], len(recomputed), len(c["inputs"]), worst["outputs"], worst["targets"],
+             worst["speeds"], a.tolerance))
     return 0 if max(worst.values()) <= a.tolerance and n > 0 else 1
 
 if __name__ == "__main__":

@@ -67,11 +67,23 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
   j["model_fingerprint"] = model_fingerprint(cfg);
   nlohmann::ordered_json inputs = nlohmann::ordered_json::array();
   for (const SensorSpec& s : spec.sensors)
-    inputs.push_back({{"name", s.name}, {"mirror", s.mirror}, {"mirror_sign", s.mirror_sign}});
+    inputs.push_back({{"name", s.name}, {"mirror", s.mirror}, {"mirror_sign", s.mirror_sign}, {"kind", s.def.kind},
+                      {"index", s.def.index}, {"scale", s.def.scale}});
   j["inputs"] = inputs;
-  j["input_normalisation"] = "docs/MODEL.md, \"Sensors\": every input in [-1, 1]; contacts +-1; hinge angles "
-                             "2 (angle - min) / (max - min) - 1; rates x controller.angular_velocity_scale " +
-                             std::to_string(cc.angular_velocity_scale) + " 1/(rad/s), clamped";
+  j["input_normalisation"] =
+      "every input in [-1, 1] (docs/MODEL.md, \"Sensors\"; docs/FORMATS.md, \"Controller files\"): contact +1 "
+      "touching, -1 not (index: 0 left, 1 right); hinge_angle clamp(2 (angle - min) / (max - min) - 1) of axis "
+      "`index` (outputs.axes ranges); hip_rate clamp(scale x rate) of axis `index` (scale = 1 / "
+      "controller.angular_velocity_scale; a hip's flexion and abduction rates are ODE's AMotor rates, "
+      "cos(rotation) x the Euler rates); heading_sin/cos sin/cos(yaw), yaw = atan2(R[3], R[0]) of the torso; "
+      "torso_pitch/roll clamp(scale x pitch/roll) with the reflex's formulas (scale = 180 / (pi "
+      "controller.tilt_scale_deg) per rad; heading frame when reflex.heading_frame); torso_pitch_rate/roll_rate "
+      "clamp(scale x pitch_rate/roll_rate); clock_sin/cos sin/cos(scale x time), scale = 2 pi controller.clock_hz; "
+      "foot_pitch/roll, goal_sin/cos and ray: docs/MODEL.md";
+  j["input_settings"] = {{"angular_velocity_scale_rad_s", cc.angular_velocity_scale},
+                         {"tilt_scale_deg", cc.tilt_scale_deg},
+                         {"clock_hz", cc.clock_hz},
+                         {"heading_frame", cc.heading_frame}};
   j["network"] = {{"hidden", topo.hidden},
                   {"sigmoid", "s(c) = 2 / (1 + exp(-alpha c)) - 1"},
                   {"alpha", cc.sigmoid_alpha},
@@ -129,7 +141,8 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
         {"what", "per control step of the genome's nominal trial (no perturbations): the inputs the controller "
                  "read; its outputs (after the low-pass, before the mapping and the reflex); what the reflex "
                  "read (the torso's row-major rotation and angular velocity, the CoM velocity, world frame; "
-                 "the feet's contacts, left and right); the joint angles the servo law read; the targets "
+                 "the feet's contacts, left and right); the time; the joint angles and rates the sensors "
+                 "and the servo law read; the targets "
                  "after the mapping and the reflex; the servo speeds commanded"},
         {"inputs", column([](const Step& c) { return c.inputs; })},
         {"outputs", column([](const Step& c) { return c.outputs; })},
@@ -137,7 +150,9 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
         {"torso_omega", column([](const Step& c) { return c.torso_omega; })},
         {"com_vel", column([](const Step& c) { return c.com_vel; })},
         {"touch", column([](const Step& c) { return std::array<int, 2>{c.touch[0], c.touch[1]}; })},
+        {"time", column([](const Step& c) { return c.time; })},
         {"angles", column([](const Step& c) { return c.angles; })},
+        {"rates", column([](const Step& c) { return c.rates; })},
         {"targets", column([](const Step& c) { return c.targets; })},
         {"speeds", column([](const Step& c) { return c.speeds; })}};
   }
@@ -174,11 +189,12 @@ int run_export(const ExportOptions& o) {
 
 void register_export(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<ExportOptions>();
-  CLI::App* cmd = app.add_subcommand("export", "Write the robot and its scene for another engine (MuJoCo's MJCF)");
+  CLI::App* cmd = app.add_subcommand(
+      "export", "Write the robot for another engine: MuJoCo MJCF (with its scene), URDF, the controller as JSON");
   cmd->add_option("--mjcf", o->mjcf_path, "write MuJoCo's MJCF here");
   cmd->add_option("--urdf", o->urdf_path, "write the robot as URDF here");
   cmd->add_option("--controller", o->controller_path, "write the genome's controller as named JSON here");
-  cmd->add_option("--trace-s", o->trace_s, "with --controller: add this many seconds of recorded inputs and outputs")
+  cmd->add_option("--trace-s", o->trace_s, "with --controller: add a trace of this many seconds of the nominal trial (inputs, outputs, targets, servo speeds)")
       ->check(CLI::Range(0.0, 600.0));
   cmd->add_option("--genome", o->genome_path, "a genome file: export its configuration");
   add_config_options(*cmd, o->config);

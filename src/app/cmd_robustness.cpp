@@ -28,7 +28,7 @@ int report(const RobustnessOptions& o, Evaluator& evaluator, const GenomeFile& g
   nlohmann::ordered_json b;
   if (o.no_cache) b = run_battery(evaluator, cfg, genome.genes);
   else b = cached_battery(evaluator, cfg, genome.genes, o.genome_path, &from_cache);
-  if (from_cache) std::cerr << "gaitevo robustness: from the cache " << battery_cache_path(o.genome_path) << "\n";
+  if (from_cache) std::cerr << "gaitevo robustness: from the cache " << battery_cache_path(o.genome_path, cfg.trial.engine) << "\n";
   if (o.json) std::cout << b.dump() << std::endl;
   else std::cout << battery_table(b);
   return kExitOk;

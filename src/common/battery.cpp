@@ -134,9 +134,9 @@ nlohmann::ordered_json battery_json(const Config& cfg, const std::vector<Battery
   return j;
 }
 
-std::string battery_cache_path(const std::string& genome_path) {
+std::string battery_cache_path(const std::string& genome_path, const std::string& engine) {
   std::filesystem::path p(genome_path);
-  p.replace_extension(".robustness.json");
+  p.replace_extension(engine == "ode" ? ".robustness.json" : ".robustness." + engine + ".json");
   return p.string();
 }
 

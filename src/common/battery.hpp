@@ -38,8 +38,10 @@ bool battery_passed(const TrialResult& r, double duration);
 // and one entry per condition.
 nlohmann::ordered_json battery_json(const Config& cfg, const std::vector<BatteryCondition>& conditions,
                                     const std::vector<TrialResult>& results);
-// The cache of a genome file's battery: FILE.genome -> FILE.robustness.json.
-std::string battery_cache_path(const std::string& genome_path);
+// The cache of a genome file's battery in an engine: FILE.genome -> FILE.robustness.json (ODE),
+// FILE.robustness.ENGINE.json (another engine), so that one engine's battery never replaces
+// another's.
+std::string battery_cache_path(const std::string& genome_path, const std::string& engine);
 // What a cached battery must match: the genes, the configuration as far as a trial depends on
 // it (model_toml: robot, controller, trial, fitness and the conditions, keys added later only
 // away from their defaults; GA and run keys left out, so a new search option leaves every

@@ -42,7 +42,9 @@ void TrialRecorder::io(const State& s, const Eigen::VectorXd& inputs, std::span<
   c.torso_omega = torso.omega;
   c.com_vel = s.com_vel;
   c.touch = {s.touch.left, s.touch.right};
+  c.time = s.time;
   c.angles.assign(s.angle.begin(), s.angle.end());
+  c.rates.assign(s.rate.begin(), s.rate.end());
   c.targets.assign(targets.begin(), targets.end());
   c.speeds.assign(speeds.begin(), speeds.end());
   rec_.io.push_back(std::move(c));

@@ -28,9 +28,9 @@ void link_mirrors(std::vector<SensorSpec>& table) {
 }
 
 // A row whose mirror is the same name on the other side, with the given sign.
-SensorSpec row(std::string name, SensorReader read, double mirror_sign = 1.0) {
+SensorSpec row(std::string name, SensorReader read, SensorDef def, double mirror_sign = 1.0) {
   std::string mirror = other_side(name);
-  return {std::move(name), std::move(read), std::move(mirror), mirror_sign, -1};
+  return {std::move(name), std::move(read), std::move(mirror), mirror_sign, -1, std::move(def)};
 }
 
 }  // namespace
@@ -42,47 +42,50 @@ std::vector<SensorSpec> make_sensor_table(const RobotSpec& spec, const Controlle
   const double tilt_gain = 180.0 / (std::numbers::pi * cc.tilt_scale_deg);
   const double two_pi_f = 2 * std::numbers::pi * cc.clock_hz;
   // 1 - Foot contacts: +1 touching, -1 not.
-  t.push_back(row("l_contact", [](const State& s) { return s.touch.left ? 1.0 : -1.0; }));
-  t.push_back(row("r_contact", [](const State& s) { return s.touch.right ? 1.0 : -1.0; }));
+  t.push_back(row("l_contact", [](const State& s) { return s.touch.left ? 1.0 : -1.0; }, {"contact", 0}));
+  t.push_back(row("r_contact", [](const State& s) { return s.touch.right ? 1.0 : -1.0; }, {"contact", 1}));
   // 2 - Hinge angles, their range mapped to [-1, 1].
   for (std::size_t i = 0; i < spec.axes.size(); ++i) {
     const AxisSpec& a = spec.axes[i];
     if (spec.joints[std::size_t(a.joint)].type != JointType::Hinge) continue;
     const double lo = a.min_rad, span = a.max_rad - a.min_rad;
-    t.push_back(row(a.name + "_angle", [i, lo, span](const State& s) { return clamp1(2 * (s.angle[i] - lo) / span - 1); }));
+    t.push_back(row(a.name + "_angle", [i, lo, span](const State& s) { return clamp1(2 * (s.angle[i] - lo) / span - 1); },
+                    {"hinge_angle", int(i)}));
   }
   // 3 - Hip (ball joint) angular rates.
   for (std::size_t i = 0; i < spec.axes.size(); ++i) {
     const AxisSpec& a = spec.axes[i];
     if (spec.joints[std::size_t(a.joint)].type != JointType::Ball) continue;
-    t.push_back(row(a.name + "_rate", [i, vel_scale](const State& s) { return clamp1(s.rate[i] * vel_scale); }));
+    t.push_back(row(a.name + "_rate", [i, vel_scale](const State& s) { return clamp1(s.rate[i] * vel_scale); },
+                    {"hip_rate", int(i), vel_scale}));
   }
   // 4 - Compass: sin and cos of the torso's heading (sin flips in the mirror).
-  t.push_back(row("heading_sin", [torso](const State& s) { return std::sin(yaw_of(s.bodies[torso].rot)); }, -1.0));
-  t.push_back(row("heading_cos", [torso](const State& s) { return std::cos(yaw_of(s.bodies[torso].rot)); }));
+  t.push_back(row("heading_sin", [torso](const State& s) { return std::sin(yaw_of(s.bodies[torso].rot)); }, {"heading_sin"}, -1.0));
+  t.push_back(row("heading_cos", [torso](const State& s) { return std::cos(yaw_of(s.bodies[torso].rot)); }, {"heading_cos"}));
   // 5 - Optional groups.
   if (cc.tilt_inputs) {
     // In the world's x and y, or along and across the torso's heading (controller.heading_frame).
     double (*const pitch)(const std::array<double, 9>&) = cc.heading_frame ? heading_pitch_of : pitch_of;
     double (*const roll)(const std::array<double, 9>&) = cc.heading_frame ? heading_roll_of : roll_of;
-    t.push_back(row("torso_pitch", [torso, tilt_gain, pitch](const State& s) { return clamp1(pitch(s.bodies[torso].rot) * tilt_gain); }));
+    t.push_back(row("torso_pitch", [torso, tilt_gain, pitch](const State& s) { return clamp1(pitch(s.bodies[torso].rot) * tilt_gain); },
+                    {"torso_pitch", -1, tilt_gain}));
     t.push_back(row("torso_roll", [torso, tilt_gain, roll](const State& s) { return clamp1(roll(s.bodies[torso].rot) * tilt_gain); },
-                    -1.0));
+                    {"torso_roll", -1, tilt_gain}, -1.0));
   }
   if (cc.gyro_inputs) {
     t.push_back(row("torso_pitch_rate", [torso, vel_scale](const State& s) {
       const BodyState& b = s.bodies[torso];
       return clamp1(pitch_rate_of(b.rot, b.omega) * vel_scale);
-    }));
+    }, {"torso_pitch_rate", -1, vel_scale}));
     t.push_back(row("torso_roll_rate", [torso, vel_scale](const State& s) {
       const BodyState& b = s.bodies[torso];
       return clamp1(roll_rate_of(b.rot, b.omega) * vel_scale);
-    }, -1.0));
+    }, {"torso_roll_rate", -1, vel_scale}, -1.0));
   }
   if (cc.clock_inputs) {
     // The mirrored copy runs half a period later: both components negated.
-    t.push_back(row("clock_sin", [two_pi_f](const State& s) { return std::sin(two_pi_f * s.time); }, -1.0));
-    t.push_back(row("clock_cos", [two_pi_f](const State& s) { return std::cos(two_pi_f * s.time); }, -1.0));
+    t.push_back(row("clock_sin", [two_pi_f](const State& s) { return std::sin(two_pi_f * s.time); }, {"clock_sin", -1, two_pi_f}, -1.0));
+    t.push_back(row("clock_cos", [two_pi_f](const State& s) { return std::cos(two_pi_f * s.time); }, {"clock_cos", -1, two_pi_f}, -1.0));
   }
   if (cc.foot_angle_inputs) {
     // The paper's two angle sensors per foot: pitch (toes up +) and roll of the sole in the
@@ -90,10 +93,11 @@ std::vector<SensorSpec> make_sensor_table(const RobotSpec& spec, const Controlle
     for (const auto& [side, foot] : {std::pair{"l_", spec.left_foot}, std::pair{"r_", spec.right_foot}}) {
       const std::size_t f = std::size_t(foot);
       t.push_back(row(std::string(side) + "foot_pitch",
-                      [f, tilt_gain](const State& s) { return clamp1(-heading_pitch_of(s.bodies[f].rot) * tilt_gain); }));
+                      [f, tilt_gain](const State& s) { return clamp1(-heading_pitch_of(s.bodies[f].rot) * tilt_gain); },
+                      {"foot_pitch", side[0] == 'l' ? 0 : 1, tilt_gain}));
       t.push_back(row(std::string(side) + "foot_roll",
                       [f, tilt_gain](const State& s) { return clamp1(heading_roll_of(s.bodies[f].rot) * tilt_gain); },
-                      -1.0));
+                      {"foot_roll", side[0] == 'l' ? 0 : 1, tilt_gain}, -1.0));
     }
   }
   if (cc.heading_inputs) {
@@ -103,14 +107,14 @@ std::vector<SensorSpec> make_sensor_table(const RobotSpec& spec, const Controlle
       const BodyState& b = s.bodies[torso];
       return std::atan2(s.goal[1] - b.pos[1], s.goal[0] - b.pos[0]) - yaw_of(b.rot);
     };
-    t.push_back(row("goal_sin", [error](const State& s) { return std::sin(error(s)); }, -1.0));
-    t.push_back(row("goal_cos", [error](const State& s) { return std::cos(error(s)); }));
+    t.push_back(row("goal_sin", [error](const State& s) { return std::sin(error(s)); }, {"goal_sin"}, -1.0));
+    t.push_back(row("goal_cos", [error](const State& s) { return std::cos(error(s)); }, {"goal_cos"}));
   }
   for (int k = 0; k < cc.range_rays; ++k) {
     // Ray k's mirror is ray N-1-k (left and right swap).
     const std::size_t i = std::size_t(k);
     t.push_back({"ray_" + std::to_string(k), [i](const State& s) { return i < s.ranges.size() ? s.ranges[i] : -1.0; },
-                 "ray_" + std::to_string(cc.range_rays - 1 - k), 1.0, -1});
+                 "ray_" + std::to_string(cc.range_rays - 1 - k), 1.0, -1, {"ray", k}});
   }
   link_mirrors(t);
   return t;

@@ -17,6 +17,17 @@ struct RobotSpec;
 // Reads one input from the state, in input units (most are clamped to [-1, 1]).
 using SensorReader = std::function<double(const State&)>;
 
+// What a sensor reads, for a reader outside gaitevo (`export --controller`, docs/FORMATS.md):
+// value = clamp(scale x source, -1, 1) for rates, tilts and the clock's phase; the source is
+// named by `kind`, `index` is the axis (angles, rates) or the side (contacts, feet: 0 left).
+struct SensorDef {
+  std::string kind;          // contact, hinge_angle, hip_rate, heading_sin, heading_cos, torso_pitch,
+                             // torso_roll, torso_pitch_rate, torso_roll_rate, clock_sin, clock_cos,
+                             // foot_pitch, foot_roll, goal_sin, goal_cos, ray
+  int index = -1;
+  double scale = 1.0;        // 1/(rad/s) for rates, 1/rad for tilts, rad/s for the clock
+};
+
 struct SensorSpec {
   std::string name;          // e.g. "l_contact", "torso_pitch"
   SensorReader read;
@@ -26,6 +37,7 @@ struct SensorSpec {
   std::string mirror_name;   // the counterpart's name (this sensor's own for central ones)
   double mirror_sign = 1.0;
   int mirror = -1;
+  SensorDef def;
 };
 
 // The table for a robot (its bodies and axes) and controller configuration, in input order:

@@ -36,7 +36,9 @@ struct TrialRecording {
     std::array<double, 3> torso_omega{};  // rad/s, world frame
     std::array<double, 3> com_vel{};      // m/s, world frame
     std::array<bool, 2> touch{};          // feet on the ground: left, right
+    double time = 0.0;             // s since the start
     std::vector<double> angles;    // rad, per axis: what the servo law reads
+    std::vector<double> rates;     // rad/s, per axis: what the rate inputs read
     std::vector<double> targets;   // rad, per axis: after the mapping and the reflex
     std::vector<double> speeds;    // rad/s, per axis: the servo command of this step
   };

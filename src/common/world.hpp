@@ -71,10 +71,18 @@ std::unique_ptr<World> make_ode_world(const RobotSpec& spec, const WorldSpec& sc
 // another engine's joint readers are checked against.
 void ode_read_joints(const RobotSpec& spec, const Config& cfg, State& s);
 
-// The world-frame axis of every robot axis (spec.axes order) as ODE's joints hold it at the
-// reference pose (a hip's rotation axis: abduction x flexion, ODE's Euler mode): what another
-// engine's joint axes are checked against.
-std::vector<std::array<double, 3>> ode_joint_axes(const RobotSpec& spec, const Config& cfg);
+// What ODE's own bodies and joints hold at the reference pose, read back through ODE's API:
+// what another engine's model and the exports are checked against (not the writers' inputs).
+struct OdeReadback {
+  std::vector<double> mass;                   // kg, per body (dBodyGetMass)
+  std::vector<std::array<double, 3>> inertia; // kg m^2, per body: the diagonal, body axes
+  std::vector<double> inertia_offdiag;        // kg m^2, per body: the largest off-diagonal term
+  std::vector<std::array<double, 3>> axis;    // per robot axis (spec.axes order), world frame:
+                                              // a hinge's axis; a hip AMotor's axes 0 and 2 and
+                                              // axis 1 = axis 2 x axis 0 (ODE's Euler mode)
+  std::vector<std::array<double, 2>> range;   // rad, per robot axis: ODE's lo and hi stops
+};
+OdeReadback ode_readback(const RobotSpec& spec, const Config& cfg);
 
 // Sets ODE's process-wide state for a trial: initialises ODE once per process and this
 // thread's collision data, and reseeds ODE's random generator (QuickStep reorders

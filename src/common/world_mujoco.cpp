@@ -89,6 +89,18 @@ Compiled& compiled(const std::string& xml) {
   return c;
 }
 
+// Holds the thread's compiled model for one world and gives it back when the world goes,
+// also when the world's constructor throws after taking it (a member is destroyed then).
+struct Lease {
+  Compiled* held = nullptr;
+  Lease() = default;
+  Lease(const Lease&) = delete;
+  Lease& operator=(const Lease&) = delete;
+  ~Lease() {
+    if (held) held->in_use = false;
+  }
+};
+
 using Vec3 = std::array<double, 3>;
 
 class MujocoWorld final : public World {
@@ -98,7 +110,7 @@ class MujocoWorld final : public World {
         target_(spec.axes.size(), 0.0), hip_limit_(spec.axes.size(), 0.0) {
     install_handlers();
     Compiled& c = compiled(mjcf_text(spec, scene, cfg));
-    cache_ = &c;
+    lease_.held = &c;
     m_ = c.model.get();
     d_ = c.data.get();
     map_names(scene);
@@ -108,7 +120,6 @@ class MujocoWorld final : public World {
     mj_forward(m_, d_);
   }
 
-  ~MujocoWorld() override { cache_->in_use = false; }
   MujocoWorld(const MujocoWorld&) = delete;
   MujocoWorld& operator=(const MujocoWorld&) = delete;
 
@@ -280,7 +291,7 @@ class MujocoWorld final : public World {
   const int substeps_;
   const double mass_;               // kg, the robot's total
   const bool joint_power_;
-  Compiled* cache_ = nullptr;  // the thread's cache, which owns m_ and d_
+  Lease lease_;  // the thread's cache, which owns m_ and d_, held while this world lives
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
   std::vector<int> body_id_;        // per RobotSpec body

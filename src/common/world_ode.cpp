@@ -1,5 +1,6 @@
 // The world stage in ODE: bodies, joints and motors from the RobotSpec, static geoms from the
 // WorldSpec, contacts through dSpaceCollide2, and the engine-neutral State read back.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -103,6 +104,21 @@ class OdeWorld final : public World {
     for (const AxisSpec& a : spec_.axes) set_param(a, dParamFMax, 0.0);
   }
 
+  // What ODE's bodies and joints hold now (OdeReadback).
+  OdeReadback readback() const {
+    OdeReadback r;
+    for (dBodyID b : bodies_) {
+      dMass m;
+      dBodyGetMass(b, &m);
+      r.mass.push_back(m.mass);
+      r.inertia.push_back({m.I[0], m.I[5], m.I[10]});
+      r.inertia_offdiag.push_back(std::max({std::fabs(m.I[1]), std::fabs(m.I[2]), std::fabs(m.I[6])}));
+    }
+    r.axis = joint_axes();
+    for (const AxisSpec& a : spec_.axes) r.range.push_back({get_param(a, dParamLoStop), get_param(a, dParamHiStop)});
+    return r;
+  }
+
   // World-frame axis of every robot axis (spec_.axes order) as ODE's joints hold it now: a
   // hinge's axis; a hip AMotor's axes 0 and 2, and axis 1 = axis 2 x axis 0 (ODE's Euler mode).
   std::vector<std::array<double, 3>> joint_axes() const {
@@ -152,6 +168,11 @@ class OdeWorld final : public World {
   void watch_power();
   void set_limits();
   void apply_damping();
+  double get_param(const AxisSpec& a, int param) const {
+    if (spec_.joints[std::size_t(a.joint)].type == JointType::Hinge)
+      return dJointGetHingeParam(joints_[std::size_t(a.joint)], param);
+    return dJointGetAMotorParam(motors_[std::size_t(a.joint)], param + dParamGroup * a.dof);
+  }
   void set_param(const AxisSpec& a, int param, double value) {
     if (spec_.joints[std::size_t(a.joint)].type == JointType::Hinge) {
       dJointSetHingeParam(joints_[std::size_t(a.joint)], param, value);
@@ -487,10 +508,10 @@ void ode_read_joints(const RobotSpec& spec, const Config& cfg, State& s) {
   s.angle = read.angle;
 }
 
-std::vector<std::array<double, 3>> ode_joint_axes(const RobotSpec& spec, const Config& cfg) {
+OdeReadback ode_readback(const RobotSpec& spec, const Config& cfg) {
   ode_prepare_trial();
   const WorldSpec empty;
-  return OdeWorld(spec, empty, cfg, StartPose{}).joint_axes();
+  return OdeWorld(spec, empty, cfg, StartPose{}).readback();
 }
 
 void ode_prepare_trial() {

@@ -20,7 +20,7 @@ nlohmann::ordered_json run_battery(Evaluator& evaluator, const Config& cfg, cons
 
 nlohmann::ordered_json cached_battery(Evaluator& evaluator, const Config& cfg, const Genes& genes,
                                       const std::string& genome_path, bool* from_cache) {
-  const std::string path = battery_cache_path(genome_path);
+  const std::string path = battery_cache_path(genome_path, cfg.trial.engine);
   if (auto cached = load_battery_cache(path, battery_key(cfg, genes, cfg.trial.engine))) {
     if (from_cache) *from_cache = true;
     return *cached;

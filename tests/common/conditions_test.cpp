@@ -238,6 +238,58 @@ TEST(Battery, CacheKeyFollowsWhatATrialDependsOn) {
     EXPECT_NE(battery_key(d, genes, "ode"), key);
   }
   EXPECT_NE(battery_key(c, {0.1, 0.3}, "ode"), key);
+  EXPECT_NE(battery_key(c, genes, "mujoco"), key) << "the engine is part of the key";
+}
+
+// Each engine's battery has its own cache file beside the genome: a MuJoCo battery never
+// replaces the ODE one a champion was committed with (FILE.robustness.json).
+TEST(Battery, EachEngineCachesInItsOwnFile) {
+  EXPECT_EQ(battery_cache_path("results/robust-seed1.genome", "ode"), "results/robust-seed1.robustness.json");
+  EXPECT_EQ(battery_cache_path("results/robust-seed1.genome", "mujoco"), "results/robust-seed1.robustness.mujoco.json");
+}
+
+// The integrator group perturbs each engine's own settings, never the other engine's keys.
+TEST(Battery, IntegratorConditionsAreTheEnginesOwn) {
+  for (const std::string engine : {"ode", "mujoco"}) {
+    Config c;
+    c.trial.engine = engine;
+    int integrator = 0;
+    for (const BatteryCondition& b : robustness_battery(c)) {
+      if (b.group != "integrator") continue;
+      ++integrator;
+      const Config d = battery_config(c, b);
+      const bool mujoco_keys = d.trial.mujoco_iterations != c.trial.mujoco_iterations ||
+                               d.trial.mujoco_contact_timeconst != c.trial.mujoco_contact_timeconst ||
+                               d.trial.mujoco_contact_dampratio != c.trial.mujoco_contact_dampratio;
+      const bool ode_keys = d.trial.solver_iterations != c.trial.solver_iterations ||
+                            d.robot.contact_erp != c.robot.contact_erp || d.robot.contact_cfm != c.robot.contact_cfm;
+      const bool dt = d.trial.dt != c.trial.dt;
+      EXPECT_EQ(int(mujoco_keys) + int(ode_keys) + int(dt), 1) << engine << " " << b.name;
+      EXPECT_FALSE(engine == "ode" ? mujoco_keys : ode_keys) << engine << " " << b.name;
+    }
+    EXPECT_EQ(integrator, 4) << engine;
+  }
+}
+
+// randomize.mujoco_share: that share of the drawn trials runs in MuJoCo, drawn after every
+// other field, so the rest of each condition is the same draw whatever the share.
+TEST(Conditions, TheEngineIsDrawnLastAtItsShare) {
+  Config c = randomised();
+  Config half = c;
+  half.randomize.mujoco_share = 0.5;
+  int mujoco = 0, n = 0;
+  for (int gen = 1; gen <= 50; ++gen)
+    for (int t = 0; t < 4; ++t, ++n) {
+      const Config a = task_config(c, {TrialKind::Training, gen, t});
+      Config b = task_config(half, {TrialKind::Training, gen, t});
+      EXPECT_EQ(a.trial.engine, "ode");
+      mujoco += b.trial.engine == "mujoco";
+      b.trial.engine = a.trial.engine;
+      b.randomize.mujoco_share = a.randomize.mujoco_share;
+      EXPECT_TRUE(differing_keys(a, b, false).empty()) << gen << "/" << t;
+    }
+  EXPECT_GT(mujoco, n * 35 / 100);
+  EXPECT_LT(mujoco, n * 65 / 100);
 }
 
 }  // namespace

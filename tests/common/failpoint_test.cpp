@@ -59,6 +59,7 @@ TEST(Failpoint, FileKindsFollowTheRunFolderNames) {
   EXPECT_EQ(failpoint_file_kind("run/best/gen-0003.genome"), "best");
   EXPECT_EQ(failpoint_file_kind("results/robust-seed1.genome"), "genome");
   EXPECT_EQ(failpoint_file_kind("results/robust-seed1.robustness.json"), "cache");
+  EXPECT_EQ(failpoint_file_kind("results/robust-seed1.robustness.mujoco.json"), "cache");
   EXPECT_EQ(failpoint_file_kind("run/report.html"), "report");
   EXPECT_EQ(failpoint_file_kind("run/run.toml"), "run");
   EXPECT_EQ(failpoint_file_kind("run/timing.csv"), "timing");

@@ -42,3 +42,9 @@ endforeach()
 add_test(NAME export.controller.notrace
          COMMAND ${CMAKE_COMMAND} -E env sh -c
                  "$<TARGET_FILE:gaitevo> export --controller ${E}/notrace.json --genome ${PROJECT_SOURCE_DIR}/results/flat-seed1.genome || exit 1; ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${E}/notrace.json; test $? -eq 2")
+# The reference is a check that can fail: the plain file with its hip-rate scale 25x off (the
+# inputs recomputed from the trace's state then differ) is refused with exit 1.
+add_test(NAME export.controller.tampered
+         COMMAND ${CMAKE_COMMAND} -E env sh -c
+                 "${GAITEVO_SYSTEM_PYTHON} -c \"import json; c = json.load(open('${E}/plain.json')); [d.update(scale=25 * d['scale']) for d in c['inputs'] if d['kind'] == 'hip_rate']; json.dump(c, open('${E}/tampered.json', 'w'))\" || exit 2; ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${E}/tampered.json; test $? -eq 1")
+set_tests_properties(export.controller.tampered PROPERTIES DEPENDS export.controller.plain.write)

@@ -13,18 +13,20 @@
 using namespace gaitevo;
 
 TEST(Urdf, HasOdesMassesInertiasAxesRangesAndPoses) {
-  const RobotSpec spec = make_robot_spec(Config{});
+  const Config cfg;
+  const RobotSpec spec = make_robot_spec(cfg);
+  const OdeReadback ode = ode_readback(spec, cfg);  // ODE's own bodies and joints
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_text(spec, 8.0));
   ASSERT_TRUE(model);
   EXPECT_EQ(model->getRoot()->name, "torso");
-  for (const BodySpec& b : spec.bodies) {
+  for (std::size_t i = 0; i < spec.bodies.size(); ++i) {
+    const BodySpec& b = spec.bodies[i];
     const urdf::LinkConstSharedPtr link = model->getLink(b.name);
     ASSERT_TRUE(link && link->inertial) << b.name;
-    EXPECT_NEAR(link->inertial->mass, b.mass, 1e-9) << b.name;
-    const auto I = body_inertia(b);
-    EXPECT_NEAR(link->inertial->ixx, I[0], 1e-9) << b.name;
-    EXPECT_NEAR(link->inertial->iyy, I[1], 1e-9) << b.name;
-    EXPECT_NEAR(link->inertial->izz, I[2], 1e-9) << b.name;
+    EXPECT_NEAR(link->inertial->mass, ode.mass[i], 1e-9) << b.name;
+    EXPECT_NEAR(link->inertial->ixx, ode.inertia[i][0], 1e-9) << b.name;
+    EXPECT_NEAR(link->inertial->iyy, ode.inertia[i][1], 1e-9) << b.name;
+    EXPECT_NEAR(link->inertial->izz, ode.inertia[i][2], 1e-9) << b.name;
     // The body's centre: the joint origins from the root, plus the inertial's origin.
     urdf::Vector3 p = link->inertial->origin.position;
     for (urdf::LinkConstSharedPtr l = link; l->parent_joint; l = l->getParent()) {
@@ -36,20 +38,18 @@ TEST(Urdf, HasOdesMassesInertiasAxesRangesAndPoses) {
     EXPECT_NEAR(p.y + root[1], b.pos[1], 1e-9) << b.name;
     EXPECT_NEAR(p.z + root[2], b.pos[2], 1e-9) << b.name;
   }
-  for (const AxisSpec& a : spec.axes) {
+  for (std::size_t i = 0; i < spec.axes.size(); ++i) {
+    const AxisSpec& a = spec.axes[i];
     const urdf::JointConstSharedPtr j = model->getJoint(a.name);
     ASSERT_TRUE(j) << a.name;
     EXPECT_EQ(j->type, urdf::Joint::REVOLUTE) << a.name;
-    const JointSpec& js = spec.joints[std::size_t(a.joint)];
-    const std::array<double, 3> axis =
-        js.type == JointType::Ball ? kHipHingeAxes[std::size_t(a.dof)] : std::array<double, 3>{-js.axis[0], -js.axis[1], -js.axis[2]};
-    EXPECT_NEAR(j->axis.x, axis[0], 1e-9) << a.name;
-    EXPECT_NEAR(j->axis.y, axis[1], 1e-9) << a.name;
-    EXPECT_NEAR(j->axis.z, axis[2], 1e-9) << a.name;
-    const auto range = engine_range(a);
+    // Link frames are parallel to the world at the reference pose: minus ODE's world axis.
+    EXPECT_NEAR(j->axis.x, -ode.axis[i][0], 1e-9) << a.name;
+    EXPECT_NEAR(j->axis.y, -ode.axis[i][1], 1e-9) << a.name;
+    EXPECT_NEAR(j->axis.z, -ode.axis[i][2], 1e-9) << a.name;
     ASSERT_TRUE(j->limits) << a.name;
-    EXPECT_NEAR(j->limits->lower, range[0], 1e-9) << a.name;
-    EXPECT_NEAR(j->limits->upper, range[1], 1e-9) << a.name;
+    EXPECT_NEAR(j->limits->lower, ode.range[i][0], 1e-9) << a.name << ": ODE's lo stop";
+    EXPECT_NEAR(j->limits->upper, ode.range[i][1], 1e-9) << a.name << ": ODE's hi stop";
     EXPECT_NEAR(j->limits->effort, a.max_torque, 1e-9) << a.name;
     EXPECT_EQ(j->limits->velocity, 8.0) << a.name;
   }

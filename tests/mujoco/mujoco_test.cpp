@@ -48,19 +48,23 @@ Config mujoco_config() {
 
 }  // namespace
 
+// Against ODE's own bodies and joints (ode_readback), not the values the writer was given.
 TEST(MujocoModel, HasOdesMassesInertiasAxesAndRanges) {
   const Config cfg = mujoco_config();
   const RobotSpec spec = make_robot_spec(cfg);
   const WorldSpec scene = make_world_spec(cfg, course_of(cfg.world));
   auto m = compile_file(mjcf_text(spec, scene, cfg));
   ASSERT_TRUE(m);
+  const OdeReadback ode = ode_readback(spec, cfg);  // ODE's own bodies and joints
   EXPECT_EQ(m->nbody, int(spec.bodies.size()) + 1);  // + MuJoCo's world body
-  for (const BodySpec& b : spec.bodies) {
+  for (std::size_t i = 0; i < spec.bodies.size(); ++i) {
+    const BodySpec& b = spec.bodies[i];
     const int id = mj_name2id(m.get(), mjOBJ_BODY, b.name.c_str());
     ASSERT_GE(id, 0) << b.name;
-    EXPECT_NEAR(m->body_mass[id], b.mass, 1e-9) << b.name;
-    const auto I = body_inertia(b);
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(m->body_inertia[3 * id + k], I[std::size_t(k)], 1e-9) << b.name << " " << k;
+    EXPECT_NEAR(m->body_mass[id], ode.mass[i], 1e-9) << b.name;
+    EXPECT_EQ(ode.inertia_offdiag[i], 0.0) << b.name << ": principal axes are the body's";
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(m->body_inertia[3 * id + k], ode.inertia[i][std::size_t(k)], 1e-9) << b.name << " " << k;
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(m->body_ipos[3 * id + k], 0.0, 1e-12) << b.name;
   }
   ASSERT_EQ(m->nu, int(spec.axes.size()));
@@ -69,14 +73,12 @@ TEST(MujocoModel, HasOdesMassesInertiasAxesAndRanges) {
     const int j = mj_name2id(m.get(), mjOBJ_JOINT, a.name.c_str());
     ASSERT_GE(j, 0) << a.name;
     EXPECT_EQ(mj_id2name(m.get(), mjOBJ_ACTUATOR, int(i)), a.name) << "actuators in network-output order";
-    const JointSpec& js = spec.joints[std::size_t(a.joint)];
-    const std::array<double, 3> axis =
-        js.type == JointType::Ball ? kHipHingeAxes[std::size_t(a.dof)] : std::array<double, 3>{-js.axis[0], -js.axis[1], -js.axis[2]};
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(m->jnt_axis[3 * j + k], axis[std::size_t(k)], 1e-9) << a.name;
-    const auto range = engine_range(a);
+    // Link frames are parallel to the world at the reference pose: the local axis is the
+    // world axis, minus ODE's joint's (so that qpos is ODE's angle).
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(m->jnt_axis[3 * j + k], -ode.axis[i][std::size_t(k)], 1e-9) << a.name;
     EXPECT_TRUE(m->jnt_limited[j]) << a.name;
-    EXPECT_NEAR(m->jnt_range[2 * j], range[0], 1e-9) << a.name;
-    EXPECT_NEAR(m->jnt_range[2 * j + 1], range[1], 1e-9) << a.name;
+    EXPECT_NEAR(m->jnt_range[2 * j], ode.range[i][0], 1e-9) << a.name << ": ODE's lo stop";
+    EXPECT_NEAR(m->jnt_range[2 * j + 1], ode.range[i][1], 1e-9) << a.name << ": ODE's hi stop";
     EXPECT_NEAR(m->actuator_forcerange[2 * i + 1], a.max_torque, 1e-9) << a.name;
   }
   EXPECT_EQ(m->nkey, 1);
@@ -91,7 +93,7 @@ TEST(MujocoModel, JointAxesAreMinusOdesInTheWorldFrame) {
   ASSERT_TRUE(m);
   std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(m.get()), mj_deleteData);
   mj_kinematics(m.get(), d.get());
-  const auto ode = ode_joint_axes(spec, cfg);
+  const auto ode = ode_readback(spec, cfg).axis;
   ASSERT_EQ(ode.size(), spec.axes.size());
   for (std::size_t i = 0; i < spec.axes.size(); ++i) {
     const int j = mj_name2id(m.get(), mjOBJ_JOINT, spec.axes[i].name.c_str());

@@ -74,7 +74,7 @@ TEST(Champions, ReproduceTheirFitnessAndTheClaimedOnesWalk) {
 TEST(Champions, PassTheRobustnessBatteryAtTheirRecordedRate) {
   int checked = 0;
   for (const fs::path& f : champions()) {
-    const std::string cache = battery_cache_path(f.string());
+    const std::string cache = battery_cache_path(f.string(), "ode");
     if (!fs::exists(cache)) continue;
     const GenomeFile g = read_genome_file(f.string());
     const Config cfg = parse_config(*g.config_toml, f.string());
@@ -100,7 +100,7 @@ TEST(Champions, RobustOnesStayUpSixtySecondsAndPassNinetyPercent) {
     cfg.trial.duration = 60;
     const TrialResult r = run_trial(make_robot_spec(cfg), g.genes, cfg);
     EXPECT_FALSE(r.fell) << f << " falls at " << r.fall_time_s << " s of 60";
-    const auto recorded = nlohmann::ordered_json::parse(read_file(battery_cache_path(f.string())));
+    const auto recorded = nlohmann::ordered_json::parse(read_file(battery_cache_path(f.string(), "ode")));
     EXPECT_GE(recorded["pass_rate"].get<double>(), 0.9) << f;
   }
 }
