@@ -648,6 +648,9 @@ struct GaConfig {
                                     // 2x the mean, the worst 0) or "tournament"
   int tournament_size = 2;          // "tournament": genomes drawn uniformly, the fittest is the parent
   std::uint64_t seed = 1;           // seed of every random stream of the run
+  bool overlap_validation = true;   // randomised runs: a generation's validation set runs in one
+                                    // batch with the next generation's trials (the same bits; one
+                                    // barrier per generation instead of two)
 
   // The keys of [ga], in the order of the TOML files.
   static void keys(KeyTable<GaConfig>& t) {
@@ -672,6 +675,9 @@ struct GaConfig {
     t.integer(kSearch, "ga.tournament_size", "genomes", 1, 1000,
               "tournament selection: genomes per tournament", &GaConfig::tournament_size);
     t.seed(kSearch, "ga.seed", "seed of every random stream of the run", &GaConfig::seed);
+    t.boolean(kSearch, "ga.overlap_validation",
+              "randomised runs: validate a generation in one batch with the next one's trials (same results)",
+              &GaConfig::overlap_validation);
   }
 };
 

@@ -282,39 +282,83 @@ bool survived(const TrialResult& r) { return !r.fell && !r.diverged; }
 
 }  // namespace
 
-GeneticAlgorithm::Judged GeneticAlgorithm::train(Evaluator& evaluator, const std::vector<Genes>& pop, int gen,
-                                                 int level, const std::vector<double>& expected_s) const {
-  std::vector<Task> tasks;
-  for (int g = 0; g < static_cast<int>(pop.size()); ++g) {
-    const double guess = std::size_t(g) < expected_s.size() ? expected_s[std::size_t(g)] : 0.0;
-    for (int t = 0; t < rz_.trials; ++t) tasks.push_back({g, {TrialKind::Training, gen, t, level}, guess});
+GeneticAlgorithm::Bred GeneticAlgorithm::breed_next(int gen, const std::vector<Genes>& population,
+                                                    const std::vector<TrialResult>& results,
+                                                    const std::string& engine_text, int randomize_level) const {
+  Engine engine;
+  set_engine_state(engine, engine_text);
+  Bred b;
+  b.gen = gen + 1;
+  std::vector<double> expected_s;  // each genome's parent's trial time: a guess of its own
+  int first_new = 0;
+  if (gen == 0) {
+    b.pop = ancestor_ ? initial_population_from(*ancestor_, ga_, engine)
+                      : initial_population(ga_.population, gene_count_, engine);
+  } else {
+    std::vector<double> fitness(results.size());
+    for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = results[i].fitness;
+    Offspring off = breed(ga_, population, fitness, engine);
+    b.pop = std::move(off.genomes);
+    for (int p : off.parent) expected_s.push_back(results[std::size_t(p)].time_s);
+    first_new = static_cast<int>(off.elite_parent.size());
+    // Elites keep their results: trials are deterministic.
+    for (int p : off.elite_parent) b.kept.push_back(results[std::size_t(p)]);
   }
-  return aggregate(evaluator.run(pop, tasks), pop.size(), rz_.trials);
+  b.engine = engine_state(engine);
+  const auto guess = [&](int g) { return std::size_t(g) < expected_s.size() ? expected_s[std::size_t(g)] : 0.0; };
+  if (randomised_generation(rz_, b.gen)) {
+    // Every genome on this generation's draws, elites included.
+    b.level = level_of(b.gen, randomize_level);
+    const int spec_level = rz_.schedule == "adaptive" ? b.level : -1;
+    for (int g = 0; g < static_cast<int>(b.pop.size()); ++g)
+      for (int t = 0; t < rz_.trials; ++t) b.tasks.push_back({g, {TrialKind::Training, b.gen, t, spec_level}, guess(g)});
+  } else {
+    for (int g = first_new; g < static_cast<int>(b.pop.size()); ++g) b.tasks.push_back({g, TaskSpec{}, guess(g)});
+  }
+  return b;
 }
 
-GeneticAlgorithm::Judged GeneticAlgorithm::judge(Evaluator& evaluator, const std::vector<Genes>& pop,
-                                                 const std::vector<int>& candidates) const {
+GeneticAlgorithm::Evaluated GeneticAlgorithm::evaluated(Bred bred, std::span<const TrialResult> task_results) const {
+  if (task_results.size() != bred.tasks.size()) throw std::logic_error("evaluator returned a wrong result count");
+  Evaluated e;
+  e.gen = bred.gen;
+  e.level = bred.level;
+  e.engine = std::move(bred.engine);
+  e.evaluations = static_cast<int>(bred.tasks.size());
+  if (bred.level >= 0) {
+    Judged trained = aggregate(task_results, bred.pop.size(), rz_.trials);
+    e.results = std::move(trained.results);
+    e.survival = std::move(trained.survival);
+  } else {
+    e.results = std::move(bred.kept);
+    e.results.insert(e.results.end(), task_results.begin(), task_results.end());
+  }
+  e.pop = std::move(bred.pop);
+  return e;
+}
+
+std::vector<Task> GeneticAlgorithm::validation_tasks(const std::vector<int>& candidates, double expected_s) const {
   std::vector<Task> tasks;
   for (int c : candidates)
-    for (int t = 0; t < rz_.validation_trials; ++t) tasks.push_back({c, {TrialKind::Validation, 0, t}});
-  return aggregate(evaluator.run(pop, tasks), candidates.size(), rz_.validation_trials);
+    for (int t = 0; t < rz_.validation_trials; ++t) tasks.push_back({c, {TrialKind::Validation, 0, t}, expected_s});
+  return tasks;
 }
 
 // `count` genomes' `k` trials each, in task order, aggregated per genome in trial-index order.
-GeneticAlgorithm::Judged GeneticAlgorithm::aggregate(const std::vector<TrialResult>& trials, std::size_t count,
+GeneticAlgorithm::Judged GeneticAlgorithm::aggregate(std::span<const TrialResult> trials, std::size_t count,
                                                      int k) const {
   if (trials.size() != count * std::size_t(k)) throw std::logic_error("evaluator returned a wrong result count");
   Judged out;
   for (std::size_t g = 0; g < count; ++g) {
-    const auto mine = std::span(trials).subspan(g * std::size_t(k), std::size_t(k));
+    const auto mine = trials.subspan(g * std::size_t(k), std::size_t(k));
     out.results.push_back(aggregate_result(mine, rz_));
     out.survival.push_back(double(std::count_if(mine.begin(), mine.end(), survived)) / double(k));
   }
   return out;
 }
 
-int GeneticAlgorithm::level_of(int gen) const {
-  if (rz_.schedule == "adaptive") return state_.randomize_level;
+int GeneticAlgorithm::level_of(int gen, int randomize_level) const {
+  if (rz_.schedule == "adaptive") return randomize_level;
   return std::clamp(gen - rz_.start_generation + 1, 0, std::max(rz_.ramp_generations, 0));
 }
 
@@ -337,79 +381,74 @@ bool GeneticAlgorithm::better_champion(const TrialResult& a, double survival_a, 
 }
 
 const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
-  Engine engine;
-  set_engine_state(engine, state_.engine);
-  std::vector<Genes> pop;
-  std::vector<TrialResult> results;
-  std::vector<double> expected_s;  // each genome's parent's trial time: a guess of its own
-  int first_new = 0;
-  if (state_.generation == 0) {
-    pop = ancestor_ ? initial_population_from(*ancestor_, ga_, engine)
-                    : initial_population(ga_.population, gene_count_, engine);
+  // 1 - This generation, bred and evaluated: by the last step's batch (ga.overlap_validation),
+  // or now.
+  std::optional<Evaluated> ahead = std::move(lookahead_);
+  lookahead_.reset();
+  Evaluated cur;
+  if (ahead && ahead->gen == state_.generation + 1) {
+    cur = std::move(*ahead);
   } else {
-    std::vector<double> fitness(state_.results.size());
-    for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = state_.results[i].fitness;
-    Offspring off = breed(ga_, state_.population, fitness, engine);
-    pop = std::move(off.genomes);
-    for (int p : off.parent) expected_s.push_back(state_.results[std::size_t(p)].time_s);
-    first_new = static_cast<int>(off.elite_parent.size());
-    // Elites keep their results: trials are deterministic.
-    for (int p : off.elite_parent) results.push_back(state_.results[p]);
+    Bred b = breed_next(state_.generation, state_.population, state_.results, state_.engine, state_.randomize_level);
+    const std::vector<TrialResult> r = evaluator.run(b.pop, b.tasks);
+    cur = evaluated(std::move(b), r);
   }
-  // Evaluation: every genome on this generation's draws, or every genome but the elites.
-  const int gen = state_.generation + 1;
-  int evaluations = 0;
-  int level = -1;
-  std::vector<double> survival;
-  if (randomised_generation(rz_, gen)) {
-    level = level_of(gen);
-    Judged trained = train(evaluator, pop, gen, rz_.schedule == "adaptive" ? level : -1, expected_s);
-    results = std::move(trained.results);
-    survival = std::move(trained.survival);
-    evaluations = static_cast<int>(pop.size()) * rz_.trials;
-  } else {
-    const std::vector<Genes> todo(pop.begin() + first_new, pop.end());
-    const std::vector<double> todo_s(expected_s.begin() + std::min<std::ptrdiff_t>(first_new, std::ssize(expected_s)), expected_s.end());
-    std::vector<TrialResult> fresh = evaluator.evaluate(todo, todo_s);
-    if (fresh.size() != todo.size()) throw std::logic_error("evaluator returned a wrong result count");
-    results.insert(results.end(), fresh.begin(), fresh.end());
-    evaluations = static_cast<int>(todo.size());
-  }
+  const std::vector<TrialResult>& results = cur.results;
 
   GenerationStats s = population_stats(results);
-  s.generation = gen;
+  s.generation = cur.gen;
+  int evaluations = cur.evaluations;
   int next = state_.randomize_level;
-  if (level >= 0) {
-    std::vector<double> fitness(results.size());
-    for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = results[i].fitness;
+  std::vector<double> fitness(results.size());
+  for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = results[i].fitness;
+  if (cur.level >= 0) {
     const std::vector<int> order = rank_order(fitness);
     const std::size_t elites = std::clamp<std::size_t>(std::size_t(elite_count(ga_)), 1, order.size());
     double sum = 0.0;
-    for (std::size_t k = 0; k < elites; ++k) sum += survival[std::size_t(order[k])];
-    s.randomize_level = level;
+    for (std::size_t k = 0; k < elites; ++k) sum += cur.survival[std::size_t(order[k])];
+    s.randomize_level = cur.level;
     s.elite_survival = sum / double(elites);
-    next = next_level(level, s.elite_survival);
+    next = next_level(cur.level, s.elite_survival);
   }
-  // The champion: the best so far by its result, or in randomised runs by the validation set
-  // (the generation's best few by training fitness are judged on it).
+  // 2 - The champion: the best so far by its result, or in randomised runs by the validation
+  // set (the generation's best few by training fitness are judged on it). The validation batch
+  // also evaluates the next generation when ga.overlap_validation allows: breeding does not
+  // depend on the validation, and results are stored by task, so no bit changes.
   Champion champion = state_.champion;
   std::optional<TrialResult> best_judged;
   std::vector<int> candidates{s.best_index};
-  Judged judged{{results[s.best_index]}, {-1.0}};
+  Judged judged{{results[std::size_t(s.best_index)]}, {-1.0}};
+  std::optional<Evaluated> following;
   if (rz_.trials > 0) {
-    std::vector<double> fitness(results.size());
-    for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = results[i].fitness;
     const std::vector<int> order = rank_order(fitness);
     candidates.assign(order.begin(), order.begin() + std::min<std::size_t>(order.size(), std::size_t(rz_.validate_top)));
-    judged = judge(evaluator, pop, candidates);
-    evaluations += static_cast<int>(candidates.size()) * rz_.validation_trials;
+    // Validation trials run the full horizon (the longest a trial can be): dispatched first,
+    // they do not hold the barrier.
+    std::vector<Task> tasks = validation_tasks(candidates, std::max(rz_.duration_max, rz_.duration_min));
+    const std::size_t n_validation = tasks.size();
+    std::vector<Genes> genomes = cur.pop;
+    std::optional<Bred> bred;
+    if (ga_.overlap_validation && cur.gen < ga_.generations) {
+      bred = breed_next(cur.gen, cur.pop, results, cur.engine, next);
+      const int offset = static_cast<int>(genomes.size());
+      genomes.insert(genomes.end(), bred->pop.begin(), bred->pop.end());
+      for (Task t : bred->tasks) {
+        t.genome += offset;
+        tasks.push_back(t);
+      }
+    }
+    const std::vector<TrialResult> all = evaluator.run(genomes, tasks);
+    if (all.size() != tasks.size()) throw std::logic_error("evaluator returned a wrong result count");
+    judged = aggregate(std::span(all).first(n_validation), candidates.size(), rz_.validation_trials);
+    if (bred) following = evaluated(std::move(*bred), std::span(all).subspan(n_validation));
+    evaluations += static_cast<int>(n_validation);
     best_judged = judged.results.front();
   }
   // Walking (randomize.champion_must_walk), then survival (champion_survival), then fitness.
   for (std::size_t c = 0; c < candidates.size(); ++c) {
     if (champion.generation == 0 ||
         better_champion(judged.results[c], judged.survival[c], champion.result, champion.survival)) {
-      champion.genes = pop[std::size_t(candidates[c])];
+      champion.genes = cur.pop[std::size_t(candidates[c])];
       champion.result = judged.results[c];
       champion.survival = judged.survival[c];
       champion.generation = s.generation;
@@ -421,16 +460,17 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
   s.champion_fitness = champion.result.fitness;
   s.champion_generation = champion.generation;
 
-  // Commit: nothing above changed the state, so an exception leaves it as it was.
+  // 3 - Commit: nothing above changed the state, so an exception leaves it as it was.
   state_.generation = s.generation;
-  state_.population = std::move(pop);
-  state_.results = std::move(results);
-  state_.engine = engine_state(engine);
+  state_.population = std::move(cur.pop);
+  state_.results = std::move(cur.results);
+  state_.engine = std::move(cur.engine);
   state_.champion = std::move(champion);
   state_.evaluations_total = s.evaluations_total;
   state_.randomize_level = next;
   state_.best_judged = std::move(best_judged);
   state_.history.push_back(std::move(s));
+  lookahead_ = std::move(following);
   return state_.history.back();
 }
 

@@ -158,14 +158,37 @@ class GeneticAlgorithm {
     std::vector<TrialResult> results;
     std::vector<double> survival;
   };
-  // Every genome's training trials of generation `gen` at `level`, aggregated per genome.
-  Judged train(Evaluator& evaluator, const std::vector<Genes>& pop, int gen, int level,
-               const std::vector<double>& expected_s) const;
-  // The validation-set result of each candidate genome.
-  Judged judge(Evaluator& evaluator, const std::vector<Genes>& pop, const std::vector<int>& candidates) const;
-  Judged aggregate(const std::vector<TrialResult>& trials, std::size_t count, int k) const;
-  // The level generation `gen` trains at, and the next randomised generation's after it.
-  int level_of(int gen) const;
+  // A generation bred, with the tasks that evaluate it (genome indices into `pop`).
+  struct Bred {
+    int gen = 0;
+    std::vector<Genes> pop;
+    std::vector<TrialResult> kept;  // plain generations: the elites' results, kept
+    std::vector<Task> tasks;
+    int level = -1;                 // randomised: the level it trains at; -1 plain
+    std::string engine;             // engine_state() after breeding it
+  };
+  // A generation evaluated, not yet judged on the validation set.
+  struct Evaluated {
+    int gen = 0;
+    std::vector<Genes> pop;
+    std::vector<TrialResult> results;
+    std::vector<double> survival;   // randomised: per genome
+    int level = -1;
+    int evaluations = 0;
+    std::string engine;
+  };
+  // Generation gen + 1 from generation gen's population and results (gen 0: the initial one),
+  // the engine's state after gen and the adaptive schedule's level.
+  Bred breed_next(int gen, const std::vector<Genes>& population, const std::vector<TrialResult>& results,
+                  const std::string& engine, int randomize_level) const;
+  // A bred generation with the results of its tasks.
+  Evaluated evaluated(Bred bred, std::span<const TrialResult> task_results) const;
+  // The validation-set tasks of the candidate genomes (indices into the batch's genomes).
+  std::vector<Task> validation_tasks(const std::vector<int>& candidates, double expected_s) const;
+  Judged aggregate(std::span<const TrialResult> trials, std::size_t count, int k) const;
+  // The level generation `gen` trains at (the adaptive schedule: randomize_level), and the
+  // next randomised generation's after it.
+  int level_of(int gen, int randomize_level) const;
   int next_level(int level, double elite_survival) const;
   // Whether candidate a (its validation result and survival) beats b as champion.
   bool better_champion(const TrialResult& a, double survival_a, const TrialResult& b, double survival_b) const;
@@ -175,6 +198,9 @@ class GeneticAlgorithm {
   int gene_count_;
   GaState state_;
   std::optional<Genes> ancestor_;
+  // ga.overlap_validation: the next generation, evaluated in the batch that validated the
+  // last one (in memory only: a resumed run evaluates it again, to the same bits).
+  std::optional<Evaluated> lookahead_;
 };
 
 // Statistics of an evaluated population (generation number and totals filled by the caller).

@@ -62,6 +62,7 @@ double thread_cpu_seconds() {
 nlohmann::ordered_json bench_master(const Config& base, int generations, Evaluator& evaluator) {
   Config cfg = base;
   cfg.trial.stop_on_fall = false;
+  cfg.ga.generations = generations;  // the last step evaluates no generation beyond (overlap_validation)
   const ControllerLayout layout = controller_layout(make_robot_spec(cfg));
   GeneticAlgorithm ga(cfg.ga, layout.gene_count, cfg.randomize);
   // Checkpoints go to a scratch folder that is removed afterwards.

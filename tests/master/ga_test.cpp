@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "conditions.hpp"
+#include "run_folder.hpp"
 #include "scheduler_bench.hpp"
 #include "test_support.hpp"
 
@@ -361,7 +362,8 @@ TEST(Ga, RandomisedGenerationsRunEveryGenomeOnEveryDrawAndJudgeTheChampion) {
   rz.validation_trials = 2;
   rz.validate_top = 4;
   rz.start_generation = 2;
-  const GaConfig ga = small_ga(5);
+  GaConfig ga = small_ga(5);
+  ga.overlap_validation = false;  // each step evaluates its own generation only (counted below)
   GeneticAlgorithm alg(ga, 8, rz);
   ConditionEvaluator ev;
   alg.step(ev);  // generation 1: plain trials (the curriculum), champion still judged
@@ -389,6 +391,65 @@ TEST(Ga, RandomisedGenerationsRunEveryGenomeOnEveryDrawAndJudgeTheChampion) {
   ASSERT_TRUE(st.best_judged.has_value());
   const auto& best = st.population[std::size_t(s2.best_index)];
   EXPECT_NEAR(st.best_judged->fitness, 100.0 - std::accumulate(best.begin(), best.end(), 0.0) + 0.5, 1e-12);
+}
+
+// ga.overlap_validation: a generation's validation set runs in one batch with the next
+// generation's trials (one barrier per generation instead of two), and the run is the same
+// bits: every generation's statistics, population, results and champion; the same trials in
+// all; a plain and an adaptive schedule; the last generation evaluates nothing beyond.
+TEST(Ga, OverlappedValidationIsTheSameRunInOneBatchPerGeneration) {
+  for (const std::string schedule : {"generation", "adaptive"}) {
+    RandomizeConfig rz;
+    rz.trials = 3;
+    rz.validation_trials = 2;
+    rz.validate_top = 4;
+    rz.start_generation = 3;  // plain generations first, validated too
+    rz.schedule = schedule;
+    rz.ramp_generations = 4;
+    struct Batches : ConditionEvaluator {
+      int batches = 0;
+      std::vector<TrialResult> run(const std::vector<Genes>& g, const std::vector<Task>& t) override {
+        ++batches;
+        return ConditionEvaluator::run(g, t);
+      }
+      // The level a trial runs at counts too, and some trials fall (the adaptive schedule moves).
+      TrialResult score(const Genes& g, const TaskSpec& t) const override {
+        TrialResult r = ConditionEvaluator::score(g, t);
+        r.fitness += 0.0001 * t.level;
+        r.fell = t.kind == TrialKind::Training && g[0] < 0.3;
+        return r;
+      }
+    };
+    GaConfig ga = small_ga(7);
+    ga.generations = 8;
+    ga.overlap_validation = false;
+    GeneticAlgorithm apart(ga, 8, rz);
+    ga.overlap_validation = true;
+    GeneticAlgorithm together(ga, 8, rz);
+    Batches a, b;
+    for (int g = 1; g <= ga.generations; ++g) {
+      const GenerationStats sa = apart.step(a);
+      const GenerationStats sb = together.step(b);
+      EXPECT_EQ(stats_csv_row(sa), stats_csv_row(sb)) << schedule << " generation " << g;
+      EXPECT_EQ(sa.randomize_level, sb.randomize_level);
+      EXPECT_EQ(sa.elite_survival, sb.elite_survival);
+      EXPECT_EQ(apart.state().population, together.state().population);
+      EXPECT_EQ(apart.state().engine, together.state().engine);
+      EXPECT_EQ(apart.state().champion.genes, together.state().champion.genes);
+      EXPECT_EQ(apart.state().champion.result.fitness, together.state().champion.result.fitness);
+      EXPECT_EQ(apart.state().randomize_level, together.state().randomize_level);
+      EXPECT_EQ(b.batches, g + 1) << "one batch per generation after the first";
+    }
+    EXPECT_EQ(a.batches, 2 * ga.generations);
+    EXPECT_EQ(a.calls, b.calls) << "no trial more: the last generation evaluates nothing beyond";
+    // A GA rebuilt from the state (a resume) has no look-ahead: it evaluates the next
+    // generation itself, to the same bits.
+    ga.generations = 10;
+    GeneticAlgorithm resumed(ga, 8, together.state(), rz);
+    GeneticAlgorithm continued(ga, 8, apart.state(), rz);
+    Batches c, d;
+    EXPECT_EQ(stats_csv_row(resumed.step(c)), stats_csv_row(continued.step(d)));
+  }
 }
 
 // Rank weights depend on the order only: a collapsed population (one genome far above a
