@@ -166,21 +166,34 @@ TEST(MujocoServo, KneeStepResponseFollowsOdes) {
   for (std::size_t k = 0; k < 10; ++k) EXPECT_NEAR(response[1][k], response[0][k], 0.05 * response[0][k]) << "step " << k;
 }
 
-// The committed robust champions are judged under their own configuration in MuJoCo: the
-// engine is a condition (named in the JSON), and they walk there unchanged (docs/RESULTS.md).
-TEST(MujocoCli, EvalNamesTheEngineAndTheRobustChampionWalks) {
-  const auto r = test::run_gaitevo("eval --genome " + std::string(GAITEVO_SOURCE_DIR) +
-                                   "/results/robust-seed1.genome --engine mujoco --duration 30");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["engine"], "mujoco");
-  EXPECT_FALSE(j["fell"].get<bool>());
-  EXPECT_GT(j["speed_mps"].get<double>(), 0.5);
-  EXPECT_EQ(j["gait"]["class"], "walk");
-  EXPECT_GE(j["gait"]["steps_left"].get<int>(), 6);
-  EXPECT_GE(j["gait"]["steps_right"].get<int>(), 6);
-  EXPECT_EQ(r.err.find("model differs"), std::string::npos) << r.err;
+// The champions that walk in MuJoCo (docs/RESULTS.md) are judged under their own
+// configuration there: the engine is a condition (named in the JSON), no "model differs"
+// warning, and they walk 30 s by the walking criterion: robust-seed1 unchanged, and the
+// remedy run's champion (results/mujoco/remedy-seed2.genome, robust-seed2 evolved 13
+// generations with half its trials in MuJoCo) also at dt 2.5 ms, which training never saw.
+class MujocoWalker : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MujocoWalker, WalksThirtySecondsInMujoco) {
+  const std::string genome = std::string(GAITEVO_SOURCE_DIR) + "/results/" + GetParam();
+  for (const std::string extra : {"", " --set trial.dt=0.0025"}) {
+    if (!extra.empty() && GetParam().find("remedy") == std::string::npos) continue;
+    const auto r = test::run_gaitevo("eval --genome " + genome + " --engine mujoco --duration 30" + extra);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["engine"], "mujoco");
+    EXPECT_FALSE(j["fell"].get<bool>()) << extra;
+    EXPECT_GT(j["speed_mps"].get<double>(), 0.5) << extra;
+    EXPECT_EQ(j["gait"]["class"], "walk") << extra;
+    EXPECT_GE(j["gait"]["steps_left"].get<int>(), 6) << extra;
+    EXPECT_GE(j["gait"]["steps_right"].get<int>(), 6) << extra;
+    // (trial.dt is part of the model: that run warns so, rightly.)
+    if (extra.empty()) EXPECT_EQ(r.err.find("model differs"), std::string::npos) << r.err;
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(Champions, MujocoWalker,
+                         ::testing::Values("robust-seed1.genome", "mujoco/remedy-seed2.genome"),
+                         [](const auto& info) { return info.param.find("remedy") != std::string::npos ? std::string("remedy_seed2") : std::string("robust_seed1"); });
 
 // The joints' work counts what ODE's joint feedback counts, the limits included: a limp robot
 // (no servo torque) folds onto its joint limits, and only the limits do work.
