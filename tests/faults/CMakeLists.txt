@@ -6,6 +6,6 @@ set(GAITEVO_FAULT_TESTS failpoints real_faults bad_results)
 foreach(t IN LISTS GAITEVO_FAULT_TESTS)
   add_test(NAME faults.${t}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.sh $<TARGET_FILE:gaitevo>)
-  set_tests_properties(faults.${t} PROPERTIES TIMEOUT 600 RESOURCE_LOCK gaitevo_mpi
+  set_tests_properties(faults.${t} PROPERTIES TIMEOUT 600 RESOURCE_LOCK gaitevo_mpi COST 100
                        SKIP_RETURN_CODE 77 LABELS "faults")
 endforeach()

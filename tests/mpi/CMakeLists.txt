@@ -13,6 +13,8 @@ set(GAITEVO_MPI_TESTS
 foreach(t IN LISTS GAITEVO_MPI_TESTS)
   add_test(NAME mpi.${t}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.sh $<TARGET_FILE:gaitevo>)
-  set_tests_properties(mpi.${t} PROPERTIES TIMEOUT 300 RESOURCE_LOCK gaitevo_mpi
+  # COST: started first, so that the serial chain under the lock does not start last (a clean
+  # tree has no ctest cost data yet).
+  set_tests_properties(mpi.${t} PROPERTIES TIMEOUT 300 RESOURCE_LOCK gaitevo_mpi COST 100
                        LABELS "mpi")
 endforeach()
