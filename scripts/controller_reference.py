@@ -85,6 +85,27 @@ class Controller:
         return t
 
 
+def clamp1(x):
+    return min(max(x, -1.0), 1.0)
+
+
+def torso_angles(R, heading):
+    """pitch, roll of the torso (the reflex's and the tilt inputs' formulas)."""
+    if heading:
+        yaw = math.atan2(R[3], R[0])
+        return (math.atan2(math.cos(yaw) * R[2] + math.sin(yaw) * R[5], R[8]),
+                math.atan2(math.sin(yaw) * R[2] - math.cos(yaw) * R[5], R[8]))
+    return math.atan2(R[2], R[8]), math.atan2(-R[5], R[8])
+
+
+def pitch_rate(R, w):
+    return R[1] * w[0] + R[4] * w[1] + R[7] * w[2]
+
+
+def roll_rate(R, w):
+    return R[0] * w[0] + R[3] * w[1] + R[6] * w[2]
+
+
 class Reflex:
     """The balance reflex: nudges each side's hip flexion and abduction targets."""
 
@@ -104,41 +125,25 @@ class Reflex:
     def apply(self, t, R, w, v, touch):
         if not self.active:
             return t
+        pitch, roll = torso_angles(R, self.heading)
         if self.heading:
             yaw = math.atan2(R[3], R[0])
-            pitch = math.atan2(math.cos(yaw) * R[2] + math.sin(yaw) * R[5], R[8])
-            roll = math.atan2(math.sin(yaw) * R[2] - math.cos(yaw) * R[5], R[8])
             v_fwd = math.cos(yaw) * v[0] + math.sin(yaw) * v[1]
             v_left = -math.sin(yaw) * v[0] + math.cos(yaw) * v[1]
         else:
-            pitch, roll = math.atan2(R[2], R[8]), math.atan2(-R[5], R[8])
             v_fwd, v_left = v[0], v[1]
-        pitch_rate = R[1] * w[0] + R[4] * w[1] + R[7] * w[2]
-        roll_rate = R[0] * w[0] + R[3] * w[1] + R[6] * w[2]
+        p_rate, r_rate = pitch_rate(R, w), roll_rate(R, w)
         for side in (0, 1):
             away = 1.0 if side == 0 else -1.0
             if touch[side]:
-                df = -(self.kp * pitch + self.kd * pitch_rate)
-                da = away * (self.kp * roll + self.kd * roll_rate)
+                df = -(self.kp * pitch + self.kd * p_rate)
+                da = away * (self.kp * roll + self.kd * r_rate)
             else:
                 df = self.kv * v_fwd
                 da = away * self.kv * v_left
             self.nudge(t, self.flex[side], df)
             self.nudge(t, self.abd[side], da)
         return t
-
-
-def clamp1(x):
-    return min(max(x, -1.0), 1.0)
-
-
-def torso_angles(R, heading):
-    """pitch, roll of the torso (the reflex's and the tilt inputs' formulas)."""
-    if heading:
-        yaw = math.atan2(R[3], R[0])
-        return (math.atan2(math.cos(yaw) * R[2] + math.sin(yaw) * R[5], R[8]),
-                math.atan2(math.sin(yaw) * R[2] - math.cos(yaw) * R[5], R[8]))
-    return math.atan2(R[2], R[8]), math.atan2(-R[5], R[8])
 
 
 def input_value(c, d, t, k):
@@ -159,9 +164,9 @@ def input_value(c, d, t, k):
         pitch, roll = torso_angles(R, c["input_settings"]["heading_frame"])
         return clamp1((pitch if kind == "torso_pitch" else roll) * scale)
     if kind == "torso_pitch_rate":
-        return clamp1((R[1] * w[0] + R[4] * w[1] + R[7] * w[2]) * scale)
+        return clamp1(pitch_rate(R, w) * scale)
     if kind == "torso_roll_rate":
-        return clamp1((R[0] * w[0] + R[3] * w[1] + R[6] * w[2]) * scale)
+        return clamp1(roll_rate(R, w) * scale)
     if kind in ("clock_sin", "clock_cos"):
         phase = scale * t["time"][k]
         return math.sin(phase) if kind == "clock_sin" else math.cos(phase)

@@ -109,7 +109,7 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
                                                                 : "target = rest + out (max - rest) if out >= 0, else rest + out (rest - min)"}};
   j["reflex"] = {{"posture_kp", cc.posture_kp}, {"posture_kd", cc.posture_kd}, {"step_kv", cc.step_kv},
                  {"heading_frame", cc.heading_frame},
-                 {"active", cc.posture_kp != 0 || cc.posture_kd != 0 || cc.step_kv != 0},
+                 {"active", reflex_active(cc)},
                  {"rule", "each side's hip flexion and abduction targets nudged, then clamped to the axis's range: "
                           "foot on the ground df = -(kp pitch + kd pitch_rate), da = away (kp roll + kd roll_rate); "
                           "in the air df = kv v_forward, da = away kv v_left; away = +1 left, -1 right; pitch = "

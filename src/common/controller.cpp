@@ -15,7 +15,7 @@ ControllerLayout controller_layout(const RobotSpec& spec) {
 std::unique_ptr<Controller> make_controller(const RobotSpec& spec, const ControllerConfig& cc,
                                             std::span<const double> genes, double control_period) {
   std::unique_ptr<Controller> c = make_elman_controller(spec, cc, genes, control_period);
-  if (cc.posture_kp != 0 || cc.posture_kd != 0 || cc.step_kv != 0) c = with_balance_reflex(std::move(c), spec, cc);
+  if (reflex_active(cc)) c = with_balance_reflex(std::move(c), spec, cc);
   return c;
 }
 

@@ -55,6 +55,10 @@ std::unique_ptr<Controller> make_controller(const RobotSpec& spec, const Control
 std::unique_ptr<Controller> make_elman_controller(const RobotSpec& spec, const ControllerConfig& cc,
                                                   std::span<const double> genes, double control_period);
 
+// Whether the configuration has a balance reflex (any of its gains set).
+inline bool reflex_active(const ControllerConfig& cc) {
+  return cc.posture_kp != 0 || cc.posture_kd != 0 || cc.step_kv != 0;
+}
 // The balance reflex around another controller (docs/MODEL.md): after the inner controller,
 // a hip whose foot is on the ground counters torso pitch and roll; a swing hip steps along the
 // centre of mass's velocity. Gains as in ControllerConfig (posture_kp, posture_kd, step_kv).

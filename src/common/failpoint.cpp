@@ -126,8 +126,8 @@ std::string_view failpoint_file_kind(std::string_view path) {
   if (name == "stats.csv") return "stats";
   if (name == "timing.csv") return "timing";
   if (name == "champion.genome") return "champion";
-  if (name.ends_with(".robustness.json") || (name.ends_with(".json") && name.find(".robustness.") != std::string::npos))
-    return "cache";  // FILE.robustness.json, FILE.robustness.ENGINE.json
+  // FILE.robustness.json, FILE.robustness.ENGINE.json
+  if (name.ends_with(".json") && name.find(".robustness.") != std::string::npos) return "cache";
   if (name.ends_with(".genome")) return p.parent_path().filename() == "best" ? "best" : "genome";
   if (name == "run.toml") return "run";
   if (name.ends_with(".html")) return "report";

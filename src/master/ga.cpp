@@ -401,8 +401,8 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
   int next = state_.randomize_level;
   std::vector<double> fitness(results.size());
   for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = results[i].fitness;
+  const std::vector<int> order = rank_order(fitness);
   if (cur.level >= 0) {
-    const std::vector<int> order = rank_order(fitness);
     const std::size_t elites = std::clamp<std::size_t>(std::size_t(elite_count(ga_)), 1, order.size());
     double sum = 0.0;
     for (std::size_t k = 0; k < elites; ++k) sum += cur.survival[std::size_t(order[k])];
@@ -420,7 +420,6 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
   Judged judged{{results[std::size_t(s.best_index)]}, {-1.0}};
   std::optional<Evaluated> following;
   if (rz_.trials > 0) {
-    const std::vector<int> order = rank_order(fitness);
     candidates.assign(order.begin(), order.begin() + std::min<std::size_t>(order.size(), std::size_t(rz_.validate_top)));
     // Validation trials run the full horizon (the longest a trial can be): dispatched first,
     // they do not hold the barrier.

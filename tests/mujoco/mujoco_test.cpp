@@ -187,7 +187,9 @@ TEST_P(MujocoWalker, WalksThirtySecondsInMujoco) {
     EXPECT_GE(j["gait"]["steps_left"].get<int>(), 6) << extra;
     EXPECT_GE(j["gait"]["steps_right"].get<int>(), 6) << extra;
     // (trial.dt is part of the model: that run warns so, rightly.)
-    if (extra.empty()) EXPECT_EQ(r.err.find("model differs"), std::string::npos) << r.err;
+    if (extra.empty()) {
+      EXPECT_EQ(r.err.find("model differs"), std::string::npos) << r.err;
+    }
   }
 }
 
