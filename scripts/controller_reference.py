@@ -146,6 +146,39 @@ class Reflex:
         return t
 
 
+class Steering:
+    """The steering reflex: nudges each side's hip rotation target toward the goal, away from rays."""
+
+    def __init__(self, c):
+        r = c.get("steering", {"active": False})
+        self.active = r["active"]
+        if not self.active:
+            return
+        self.kh, self.ka, self.max = r["steer_gain"], r["avoid_gain"], math.radians(r["steer_max_deg"])
+        names = [d["name"] for d in c["inputs"]]
+        self.goal = (names.index("goal_sin"), names.index("goal_cos")) if "goal_sin" in names else None
+        self.rays = [(names.index("ray_%d" % k), a) for k, a in enumerate(r["ray_angles_rad"])]
+        self.axes = c["outputs"]["axes"]
+        self.rot = [next(k for k, a in enumerate(self.axes) if a["role"] == "hip_rotation" and a["side"] == s)
+                    for s in (0, 1)]
+
+    def apply(self, t, x, touch):
+        if not self.active:
+            return t
+        e = math.atan2(x[self.goal[0]], x[self.goal[1]]) if self.goal else 0.0
+        away = 0.0
+        for i, a in self.rays:
+            side = 1.0 if a < 0 else -1.0 if a > 0 else (1.0 if e >= 0 else -1.0)
+            away += (x[i] + 1.0) / 2.0 * side * math.cos(a)
+        turn = min(max(self.kh * e + self.ka * away, -self.max), self.max)
+        for side in (0, 1):
+            foot_yaw = -turn if touch[side] else turn
+            k = self.rot[side]
+            ax = self.axes[k]
+            t[k] = min(max(t[k] + (foot_yaw if side == 0 else -foot_yaw), ax["min_rad"]), ax["max_rad"])
+        return t
+
+
 def input_value(c, d, t, k):
     """Input d (the file's definition) at trace step k, or None when the trace lacks its source."""
     kind, i, scale = d["kind"], d["index"], d["scale"]
@@ -191,7 +224,7 @@ def main():
         print("controller_reference: %s has no trace (gaitevo export --controller F --genome G --trace-s S)" % a.controller,
               file=sys.stderr)
         return 2
-    ctrl, reflex, tr = Controller(c), Reflex(c), c["trace"]
+    ctrl, reflex, steering, tr = Controller(c), Reflex(c), Steering(c), c["trace"]
     mapping = c["outputs"]["mapping"]
     worst = {"outputs": 0.0, "targets": 0.0, "speeds": 0.0}
     diff = lambda got, want: float(np.max(np.abs(np.asarray(got) - np.asarray(want))))
@@ -206,7 +239,7 @@ def main():
             if got is not None:
                 worst["inputs"] = max(worst["inputs"], abs(got - x[j]))
         worst["outputs"] = max(worst["outputs"], diff(ctrl.act(x), out))
-        t = reflex.apply(ctrl.targets(mapping), R, w, v, touch)
+        t = steering.apply(reflex.apply(ctrl.targets(mapping), R, w, v, touch), x, touch)
         worst["targets"] = max(worst["targets"], diff(t, targets))
         worst["speeds"] = max(worst["speeds"], diff(servo(c, t, angles), speeds))
         n += 1

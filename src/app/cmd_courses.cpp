@@ -8,6 +8,7 @@
 
 #include "cli_common.hpp"
 #include "course.hpp"
+#include "elman.hpp"
 #include "errors.hpp"
 #include "robot.hpp"
 #include "text.hpp"
@@ -22,7 +23,30 @@ struct CoursesOptions {
   int count = 20;
   double duration_s = 60.0;
   bool json = false;
+  std::vector<std::string> lesion;  // --lesion: inputs (or groups) the network is made to ignore
 };
+
+// The input names a --lesion value stands for: a group (heading, rays, foot_angles) or one
+// input's name.
+std::vector<std::string> lesioned_inputs(const std::vector<std::string>& values, const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  for (const std::string& v : values) {
+    auto add_if = [&](auto pred) {
+      for (const std::string& n : names)
+        if (pred(n)) out.push_back(n);
+    };
+    if (v == "heading") add_if([](const std::string& n) { return n == "goal_sin" || n == "goal_cos"; });
+    else if (v == "rays") add_if([](const std::string& n) { return n.rfind("ray_", 0) == 0; });
+    else if (v == "foot_angles") add_if([](const std::string& n) { return n.find("_foot_") != std::string::npos; });
+    else if (std::find(names.begin(), names.end(), v) != names.end()) out.push_back(v);
+    else {
+      std::string valid;
+      for (const std::string& n : names) valid += (valid.empty() ? "" : ", ") + n;
+      throw ConfigError("--lesion " + v + ": not an input of this genome; valid: heading, rays, foot_angles or one of " + valid);
+    }
+  }
+  return out;
+}
 
 // The configuration of course `seed`: a generated course (unless the configuration names a
 // course file), one plain trial of the given length.
@@ -61,11 +85,20 @@ std::string table(const nlohmann::ordered_json& j) {
                   c["fell"].get<bool>() ? format_g(c["time_s"].get<double>(), 4).c_str() : "-");
     out += line;
   }
-  std::snprintf(line, sizeof line, "completed %d/%d (%.1f%%) within %s s; heading error %.1f deg, speed %.2f m/s (medians)\n",
+  std::snprintf(line, sizeof line,
+                "completed %d/%d (%.1f%%) within %s s, fell %d; heading error %.1f deg, speed %.2f m/s (medians); "
+                "heading step (all waypoints, no fall, <= 10 deg, >= 0.5 m/s) %d/%d\n",
                 j["completed"].get<int>(), j["count"].get<int>(), 100.0 * j["completed_share"].get<double>(),
-                format_shortest(j["duration_s"].get<double>()).c_str(), j["median_heading_error_deg"].get<double>(),
-                j["median_speed_mps"].get<double>());
+                format_shortest(j["duration_s"].get<double>()).c_str(), j["fell"].get<int>(),
+                j["median_heading_error_deg"].get<double>(), j["median_speed_mps"].get<double>(),
+                j["heading_step_passed"].get<int>(), j["count"].get<int>());
   return out + line;
+}
+
+// Issue 12's heading step on one course: every waypoint reached, no fall, heading error at
+// most 10 deg, at least 0.5 m/s of progress.
+bool passes_heading_step(const TrialResult& r, double speed_mps) {
+  return r.course.completed && !r.fell && r.course.heading_error_deg <= 10.0 && speed_mps >= 0.5;
 }
 
 double median(std::vector<double> v) {
@@ -76,14 +109,18 @@ double median(std::vector<double> v) {
 }
 
 int run_courses(const CoursesOptions& o) {
-  const auto [genome, cfg] = genome_and_config(o.genome_path, o.config);
+  auto [genome, cfg] = genome_and_config(o.genome_path, o.config);
+  const RobotSpec spec = make_robot_spec(cfg);
+  const std::vector<std::string> lesioned = lesioned_inputs(o.lesion, spec.input_names);
+  if (!lesioned.empty()) genome.genes = lesion_inputs(genome.genes, topology_for(spec), spec.input_names, lesioned);
   nlohmann::ordered_json j;
   j["genome"] = o.genome_path;
+  j["lesioned_inputs"] = lesioned;
   j["first_seed"] = o.first_seed;
   j["count"] = o.count;
   j["duration_s"] = o.duration_s;
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  int completed = 0;
+  int completed = 0, fell = 0, heading_step = 0;
   std::vector<double> heading, speed;
   for (int k = 0; k < o.count; ++k) {
     const std::uint64_t seed = o.first_seed + std::uint64_t(k);
@@ -91,12 +128,16 @@ int run_courses(const CoursesOptions& o) {
     const TrialResult r = run_trial(make_robot_spec(c), genome.genes, c);
     rows.push_back(row(seed, r));
     completed += r.course.completed ? 1 : 0;
+    fell += r.fell ? 1 : 0;
     heading.push_back(r.course.heading_error_deg);
     speed.push_back(rows.back()["speed_mps"].get<double>());
+    heading_step += passes_heading_step(r, speed.back()) ? 1 : 0;
   }
   j["courses"] = std::move(rows);
   j["completed"] = completed;
   j["completed_share"] = o.count > 0 ? double(completed) / double(o.count) : 0.0;
+  j["fell"] = fell;
+  j["heading_step_passed"] = heading_step;
   j["median_heading_error_deg"] = median(heading);
   j["median_speed_mps"] = median(speed);
   if (o.json) std::cout << j.dump() << std::endl;
@@ -120,6 +161,9 @@ void register_courses(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(0.01, 3600.0))
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "print one JSON object instead of the table");
+  cmd->add_option("--lesion", o->lesion,
+                  "make the network ignore an input (its input weights 0): heading, rays, foot_angles or an input's "
+                  "name (repeatable; the sensor ablation)");
   cmd->callback([o, &exit_code] { exit_code = run_courses(*o); });
 }
 

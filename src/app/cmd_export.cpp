@@ -117,6 +117,17 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
                           "roll_rate = R[0] w0 + R[3] w1 + R[6] w2, v = CoM velocity x, y; heading_frame: pitch, "
                           "roll and v along and across the torso's yaw atan2(R[3], R[0]) (controller_reflex.cpp, "
                           "state.hpp; docs/MODEL.md)"}};
+  nlohmann::ordered_json rays = nlohmann::ordered_json::array();
+  for (double a : range_ray_angles(cc)) rays.push_back(a);
+  j["steering"] = {{"steer_gain", cc.steer_gain}, {"avoid_gain", cc.avoid_gain},
+                   {"steer_max_deg", cc.steer_max_deg}, {"ray_angles_rad", rays},
+                   {"active", steering_active(cc)},
+                   {"rule", "after the balance reflex: turn = clamp(steer_gain e + avoid_gain sum_k p_k side_k "
+                            "cos(a_k), -max, max), e = atan2(goal_sin, goal_cos) (0 without the goal inputs), "
+                            "p_k = (ray_k + 1) / 2, side_k = +1 for a_k < 0, -1 for a_k > 0, sign(e) (+1 at 0) "
+                            "for a_k = 0, a_k = ray_angles_rad[k]; each side's hip rotation target += s (foot on "
+                            "the ground ? -turn : turn), s = +1 left, -1 right, clamped to the axis's range "
+                            "(controller_steer.cpp; docs/MODEL.md)"}};
   j["servo"] = {{"gain_per_s", cfg.robot.servo_gain}, {"max_joint_speed_rad_s", cfg.robot.max_joint_speed},
                 {"law", "speed = clamp(gain (target - angle), -max_joint_speed, max_joint_speed), reached within the "
                         "axis's torque limit (ODE's motor; MuJoCo: docs/MODEL.md)"}};

@@ -408,6 +408,12 @@ void validate(const Config& c) {
                                        format_shortest(c.world.course_leg_max_m) + " m");
   if (c.world.course != "none" && (c.world.slope_deg != 0 || (c.randomize.trials > 0 && c.randomize.slope_deg > 0)))
     fail("world.course", "courses stand on flat ground: set world.slope_deg = 0 and randomize.slope_deg = 0 with a course");
+  if (c.controller.steer_gain > 0 && !c.controller.heading_inputs)
+    fail("controller.steer_gain", format_shortest(c.controller.steer_gain) +
+                                      " steers by the heading inputs: set controller.heading_inputs = true, or 0 for no steering");
+  if (c.controller.avoid_gain > 0 && c.controller.range_rays == 0)
+    fail("controller.avoid_gain", format_shortest(c.controller.avoid_gain) +
+                                      " steers by the range rays: set controller.range_rays >= 1, or 0 for no avoidance");
   if (c.fitness.measure == "course" && c.world.course == "none")
     fail("fitness.measure", "\"course\" needs a course: set world.course to \"random\" or a course file");
   if (c.ga.selection == "tournament" && c.ga.tournament_size > c.ga.population)

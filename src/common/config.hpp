@@ -254,8 +254,17 @@ struct ControllerConfig {
   int range_rays = 0;               // range sensors from the torso (0 = off), spread over range_fov_deg
   double range_fov_deg = 120.0;     // deg: the rays' horizontal spread, centred on the heading
   double range_m = 4.0;             // m: a ray reaches the ground this far ahead (input -1 = nothing)
+  double range_height_m = 0.0;      // m: 0 = rays from the torso's centre pitched down to the ground
+                                    // range_m ahead; > 0 = level rays this high above the ground, range_m long
   bool heading_frame = false;       // tilt inputs and the balance reflex measure lean and CoM velocity
                                     // along and across the torso's heading (false: the world's x, y)
+  // Steering reflex (issue 12; 0 = off): turns the robot toward the next waypoint and away from
+  // what the range rays see, by the hips' rotation (docs/MODEL.md "Steering reflex"). The turn
+  // asked for is steer_gain x the heading error + avoid_gain x the rays' weighted proximity,
+  // clamped to steer_max_deg; the swing hip turns the foot by it, the stance hip the body.
+  double steer_gain = 0.0;          // rad of hip rotation per rad of heading error (needs heading_inputs)
+  double avoid_gain = 0.0;          // rad of hip rotation per unit of ray proximity (needs range_rays)
+  double steer_max_deg = 10.0;      // deg: the largest turn per step the reflex asks for
 
   // The keys of [controller], in the order of the TOML files.
   static void keys(KeyTable<ControllerConfig>& t) {
@@ -302,9 +311,19 @@ struct ControllerConfig {
            &ControllerConfig::range_fov_deg);
     t.real(kModelLater, "controller.range_m", "m", 0.5, 50, "how far ahead a range ray meets the ground",
            &ControllerConfig::range_m);
+    t.real(kModelLater, "controller.range_height_m", "m", 0, 5,
+           "level range rays this high above the ground (0: from the torso, pitched to the ground)",
+           &ControllerConfig::range_height_m);
     t.boolean(kModelLater, "controller.heading_frame",
               "tilt inputs and reflex in the torso's heading frame, not the world's (for courses)",
               &ControllerConfig::heading_frame);
+    t.real(kModelLater, "controller.steer_gain", "rad/rad", 0, 10,
+           "steering reflex: hip rotation toward the next waypoint per rad of heading error (0: off)",
+           &ControllerConfig::steer_gain);
+    t.real(kModelLater, "controller.avoid_gain", "rad", 0, 10,
+           "steering reflex: hip rotation away from what the range rays see (0: off)", &ControllerConfig::avoid_gain);
+    t.real(kModelLater, "controller.steer_max_deg", "deg", 0.1, 60, "steering reflex: largest turn per step",
+           &ControllerConfig::steer_max_deg);
   }
 };
 

@@ -1,5 +1,5 @@
 // Which controller a configuration asks for, composed from the implementations (the Elman
-// network, the balance reflex around it). A new controller type is a new file with its class
+// network, the balance and steering reflexes around it). A new controller type is a new file with its class
 // and a case here.
 #include "controller.hpp"
 
@@ -16,6 +16,7 @@ std::unique_ptr<Controller> make_controller(const RobotSpec& spec, const Control
                                             std::span<const double> genes, double control_period) {
   std::unique_ptr<Controller> c = make_elman_controller(spec, cc, genes, control_period);
   if (reflex_active(cc)) c = with_balance_reflex(std::move(c), spec, cc);
+  if (steering_active(cc)) c = with_steering_reflex(std::move(c), spec, cc);
   return c;
 }
 

@@ -34,6 +34,23 @@ class Controller {
   virtual std::span<const double> outputs() const = 0;
 };
 
+// A low-level controller under another (a reflex): the inner controller's genes, topology and
+// outputs are its own; act() runs the inner one first (act_inner), then adds to its targets.
+class ReflexAround : public Controller {
+ public:
+  explicit ReflexAround(std::unique_ptr<Controller> inner) : inner_(std::move(inner)) {}
+  int gene_count() const override { return inner_->gene_count(); }
+  std::string topology() const override { return inner_->topology(); }
+  void reset() override { inner_->reset(); }
+  std::span<const double> outputs() const override { return inner_->outputs(); }
+
+ protected:
+  void act_inner(const Observation& obs, std::span<double> targets) { inner_->act(obs, targets); }
+
+ private:
+  std::unique_ptr<Controller> inner_;
+};
+
 // What the configured controller needs of a genome: its gene count and topology name (the
 // name a genome file records, e.g. "elman-i18-h20-o14"). Everything that sizes or checks a
 // genome asks this, not a particular controller.
@@ -64,5 +81,14 @@ inline bool reflex_active(const ControllerConfig& cc) {
 // centre of mass's velocity. Gains as in ControllerConfig (posture_kp, posture_kd, step_kv).
 std::unique_ptr<Controller> with_balance_reflex(std::unique_ptr<Controller> inner, const RobotSpec& spec,
                                                 const ControllerConfig& cc);
+
+// Whether the configuration has a steering reflex.
+inline bool steering_active(const ControllerConfig& cc) { return cc.steer_gain != 0 || cc.avoid_gain != 0; }
+// The steering reflex around another controller (docs/MODEL.md "Steering reflex"): after the
+// inner controller, turns toward the next waypoint (the goal_sin/goal_cos inputs) and away from
+// obstacles (the ray inputs) by the hips' rotation: a swing hip turns its foot by the turn asked
+// for, a stance hip the body over its foot.
+std::unique_ptr<Controller> with_steering_reflex(std::unique_ptr<Controller> inner, const RobotSpec& spec,
+                                                 const ControllerConfig& cc);
 
 }  // namespace gaitevo

@@ -9,10 +9,10 @@
 namespace gaitevo {
 namespace {
 
-class BalanceReflex final : public Controller {
+class BalanceReflex final : public ReflexAround {
  public:
   BalanceReflex(std::unique_ptr<Controller> inner, const RobotSpec& spec, const ControllerConfig& cc)
-      : inner_(std::move(inner)), spec_(spec), kp_(cc.posture_kp), kd_(cc.posture_kd), kv_(cc.step_kv), heading_frame_(cc.heading_frame) {
+      : ReflexAround(std::move(inner)), spec_(spec), kp_(cc.posture_kp), kd_(cc.posture_kd), kv_(cc.step_kv), heading_frame_(cc.heading_frame) {
     for (int side = 0; side < 2; ++side) {
       flex_[std::size_t(side)] = find_axis(spec, AxisRole::HipFlexion, side);
       abd_[std::size_t(side)] = find_axis(spec, AxisRole::HipAbduction, side);
@@ -21,13 +21,8 @@ class BalanceReflex final : public Controller {
     }
   }
 
-  int gene_count() const override { return inner_->gene_count(); }
-  std::string topology() const override { return inner_->topology(); }
-  void reset() override { inner_->reset(); }
-  std::span<const double> outputs() const override { return inner_->outputs(); }
-
   void act(const Observation& obs, std::span<double> targets) override {
-    inner_->act(obs, targets);
+    act_inner(obs, targets);
     // The torso's lean and its rates (as the tilt and gyro inputs); the CoM velocity in the
     // world frame.
     const State& s = obs.state;
@@ -67,7 +62,6 @@ class BalanceReflex final : public Controller {
     t = std::clamp(t + d, a.min_rad, a.max_rad);
   }
 
-  std::unique_ptr<Controller> inner_;
   const RobotSpec& spec_;
   double kp_, kd_, kv_;
   bool heading_frame_ = false;

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include "elman.hpp"
 
 #include <cmath>
@@ -35,6 +36,20 @@ ElmanNet::ElmanNet(const ElmanTopology& t, std::span<const double> genes, double
     for (int c = 0; c < t.hidden; ++c) w_out_(r, c) = w();
   for (int r = 0; r < t.outputs; ++r) b_o_(r) = w();
   reset();
+}
+
+std::vector<double> lesion_inputs(std::span<const double> genes, const ElmanTopology& t,
+                                  const std::vector<std::string>& names, const std::vector<std::string>& lesioned) {
+  if (int(genes.size()) != t.gene_count() || int(names.size()) != t.inputs)
+    throw std::invalid_argument("genes or input names do not fit " + t.fingerprint());
+  std::vector<double> out(genes.begin(), genes.end());
+  for (const std::string& name : lesioned) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) throw std::invalid_argument("no input named '" + name + "'");
+    const int c = int(it - names.begin());
+    for (int r = 0; r < t.hidden; ++r) out[std::size_t(r * t.inputs + c)] = 0.5;
+  }
+  return out;
 }
 
 std::vector<double> transfer_inputs(std::span<const double> genes, const ElmanTopology& from,

@@ -54,6 +54,12 @@ class ElmanNet {
   Eigen::VectorXd context_, hidden_, output_;
 };
 
+// The genes with every input weight of the inputs `lesioned` set to gene 0.5 (weight 0): the
+// network ignores those inputs (`gaitevo courses --lesion`, the sensor ablation). Throws
+// std::invalid_argument for a name that is not among `names`.
+std::vector<double> lesion_inputs(std::span<const double> genes, const ElmanTopology& t,
+                                  const std::vector<std::string>& names, const std::vector<std::string>& lesioned);
+
 // The genes of a network with the inputs `to_names` from those of one with `from_names`, the
 // same hidden and output layers (`gaitevo evolve --init-genome`): input weights of inputs both
 // have are copied, an input only the new network has gets gene 0.5 (weight 0: it starts

@@ -120,15 +120,22 @@ std::vector<SensorSpec> make_sensor_table(const RobotSpec& spec, const Controlle
   return t;
 }
 
+std::vector<double> range_ray_angles(const ControllerConfig& cc) {
+  const int n = cc.range_rays;
+  const double fov = cc.range_fov_deg * std::numbers::pi / 180.0;
+  std::vector<double> angles;
+  for (int k = 0; k < n; ++k) angles.push_back(n == 1 ? 0.0 : fov * (double(k) / double(n - 1) - 0.5));
+  return angles;
+}
+
 RangeFinder::RangeFinder(const RobotSpec& spec, const WorldSpec& scene, const ControllerConfig& cc)
     : torso_(std::size_t(spec.torso)) {
-  const int n = cc.range_rays;
-  if (n <= 0) return;
-  const double fov = cc.range_fov_deg * std::numbers::pi / 180.0;
-  for (int k = 0; k < n; ++k) angles_.push_back(n == 1 ? 0.0 : fov * (double(k) / double(n - 1) - 0.5));
+  angles_ = range_ray_angles(cc);
+  if (angles_.empty()) return;
   const double h = spec.bodies[torso_].pos[2];
-  pitch_ = std::atan2(h, cc.range_m);
-  length_ = std::hypot(h, cc.range_m);
+  height_ = cc.range_height_m;
+  pitch_ = height_ > 0 ? 0.0 : std::atan2(h, cc.range_m);
+  length_ = height_ > 0 ? cc.range_m : std::hypot(h, cc.range_m);
   for (const StaticGeom& g : scene.geoms) {
     if (g.shape != StaticShape::Box || g.role != "obstacle") continue;
     const double w = g.quat[0], x = g.quat[1], y = g.quat[2], z = g.quat[3];
@@ -170,7 +177,8 @@ void RangeFinder::scan(State& s) const {
   for (std::size_t k = 0; k < angles_.size(); ++k) {
     const std::array<double, 3> dir{c * std::cos(yaw + angles_[k]), c * std::sin(yaw + angles_[k]), z};
     double t = length_;
-    for (const Box& b : boxes_) t = std::min(t, hit(b, torso.pos, dir));
+    const std::array<double, 3> origin{torso.pos[0], torso.pos[1], height_ > 0 ? height_ : torso.pos[2]};
+    for (const Box& b : boxes_) t = std::min(t, hit(b, origin, dir));
     if (t < length_) s.ranges[k] = 1.0 - 2.0 * t / length_;
   }
 }

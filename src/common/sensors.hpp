@@ -48,8 +48,14 @@ std::vector<SensorSpec> make_sensor_table(const RobotSpec& spec, const Controlle
 // torso's centre, turned with its heading only, spread evenly over range_fov_deg (ray 0 the
 // rightmost), each pitched down to meet flat ground range_m ahead of a torso at its start
 // height. They see the scene's obstacles, not the ground, and fill s.ranges: 1 - 2 t / L for
-// the nearest hit at t along a ray of length L, -1 for none. Engine-neutral: boxes of the
-// WorldSpec, intersected analytically.
+// the nearest hit at t along a ray of length L, -1 for none. With range_height_m > 0 the rays
+// are level instead, that high above the (flat) ground under the torso, range_m long: they see
+// what stands taller than that height. Engine-neutral: boxes of the WorldSpec, intersected
+// analytically.
+// The rays' directions about vertical from the torso's heading (rad, + to the left), ray 0
+// first (the rightmost); empty when controller.range_rays = 0.
+std::vector<double> range_ray_angles(const ControllerConfig& cc);
+
 class RangeFinder {
  public:
   RangeFinder(const RobotSpec& spec, const WorldSpec& scene, const ControllerConfig& cc);
@@ -67,6 +73,7 @@ class RangeFinder {
   std::vector<Box> boxes_;
   std::vector<double> angles_;   // rad, about vertical from the torso's heading
   double pitch_ = 0, length_ = 0;
+  double height_ = 0;  // m above the ground of level rays; 0: from the torso, pitched down
   std::size_t torso_ = 0;
 };
 

@@ -89,9 +89,18 @@ TEST(Config, TomlRoundTripsBitForBit) {
 
 // Each key, changed alone to the next value its range allows, reads back bit for bit, is the
 // only key that differs, and moves the fingerprint exactly when its rule puts it in the model.
+// A key that only has a meaning with another set (a steering gain and the sensors it steers
+// by) is changed on a default that has the other set.
+Config default_for(const std::string& key) {
+  Config c;
+  if (key == "controller.steer_gain") c.controller.heading_inputs = true;
+  if (key == "controller.avoid_gain") c.controller.range_rays = 1;
+  return c;
+}
+
 TEST(Config, EveryKeyChangedAloneRoundTrips) {
-  const Config def;
   for (const KeyInfo& k : config_keys()) {
+    const Config def = default_for(k.key);
     Config c = def;
     ASSERT_TRUE(change_key(c, k)) << k.key << ": no neighbouring value is valid";
     const Config d = parse_config(to_toml(c), "test");

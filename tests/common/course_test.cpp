@@ -439,3 +439,110 @@ TEST(Course, ACourseOnASlopeIsRefused) {
     EXPECT_NE(std::string(e.what()).find("world.course"), std::string::npos) << e.what();
   }
 }
+
+namespace {
+// The torso's heading (deg) at the end of a 3-s trial of a genome that only stands, on a
+// course whose first waypoint is 8 m away at `bearing_deg`, with the steering reflex's gain.
+double heading_after_standing(double bearing_deg, double steer_gain) {
+  Config cfg;
+  cfg.controller.output_mapping = "rest";
+  cfg.controller.posture_kp = 2.0;
+  cfg.controller.posture_kd = 0.3;
+  cfg.controller.heading_inputs = true;
+  cfg.controller.heading_frame = true;
+  cfg.controller.steer_gain = steer_gain;
+  cfg.controller.steer_max_deg = 20;
+  cfg.trial.duration = 3.0;
+  const double b = bearing_deg * kDeg;
+  cfg.world.course = "course-1; start 0 0 0; waypoints " + std::to_string(8 * std::cos(b)) + " " +
+                     std::to_string(8 * std::sin(b)) + "; obstacles";
+  const RobotSpec spec = make_robot_spec(cfg);
+  const Genes still(std::size_t(topology_for(spec).gene_count()), 0.5);
+  TrialRecording rec;
+  rec.want_io = true;
+  const TrialResult r = run_trial(spec, still, cfg, &rec);
+  EXPECT_FALSE(r.fell);
+  return rec.io.empty() ? 0.0 : yaw_of(rec.io.back().torso_rot) / kDeg;
+}
+}  // namespace
+
+// The steering reflex turns the body toward the waypoint over the stance feet: a robot that
+// only stands faces a waypoint on its left after a few seconds, and one on its right; without
+// the reflex it keeps facing forward.
+TEST(Course, TheSteeringReflexTurnsTowardTheWaypointEitherWay) {
+  // Standing still, the robot's heading drifts by a degree or two in 3 s.
+  const double drift = heading_after_standing(90, 0.0);
+  EXPECT_NEAR(drift, 0.0, 3.0);
+  EXPECT_EQ(heading_after_standing(-90, 0.0), drift);
+  EXPECT_GT(heading_after_standing(90, 1.0), drift + 10.0);
+  EXPECT_LT(heading_after_standing(-90, 1.0), drift - 10.0);
+}
+
+// The range rays turn it away from an obstacle ahead on its right, toward the left.
+TEST(Course, TheAvoidanceReflexTurnsAwayFromWhatTheRaysSee) {
+  Config cfg;
+  cfg.controller.output_mapping = "rest";
+  cfg.controller.posture_kp = 2.0;
+  cfg.controller.posture_kd = 0.3;
+  cfg.controller.range_rays = 5;
+  cfg.controller.avoid_gain = 1.0;
+  cfg.controller.steer_max_deg = 20;
+  cfg.trial.duration = 3.0;
+  const RobotSpec spec = make_robot_spec(cfg);
+  const Genes still(std::size_t(topology_for(spec).gene_count()), 0.5);
+  auto heading = [&](const std::string& course) {
+    cfg.world.course = course;
+    TrialRecording rec;
+    rec.want_io = true;
+    run_trial(spec, still, cfg, &rec);
+    return rec.io.empty() ? 0.0 : yaw_of(rec.io.back().torso_rot) / kDeg;
+  };
+  const double clear = heading("course-1; start 0 0 0; waypoints 8 0; obstacles");
+  EXPECT_GT(heading("course-1; start 0 0 0; waypoints 8 0; obstacles 2.5 -1.0 0 0.4 1.0 1.0"), clear + 5.0);
+  EXPECT_LT(heading("course-1; start 0 0 0; waypoints 8 0; obstacles 2.5 1.0 0 0.4 1.0 1.0"), clear - 5.0);
+}
+
+// Each steering gain needs the sensors it steers by, and says so.
+TEST(Course, SteeringWithoutItsSensorsIsRefusedWithTheKeyNamed) {
+  auto error_of = [](const Config& c) {
+    try {
+      validate(c);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  Config cfg;
+  cfg.controller.steer_gain = 0.5;
+  EXPECT_NE(error_of(cfg).find("controller.steer_gain"), std::string::npos) << error_of(cfg);
+  EXPECT_NE(error_of(cfg).find("controller.heading_inputs"), std::string::npos) << error_of(cfg);
+  cfg.controller.heading_inputs = true;
+  EXPECT_EQ(error_of(cfg), "");
+  cfg.controller.avoid_gain = 1;
+  EXPECT_NE(error_of(cfg).find("controller.avoid_gain"), std::string::npos) << error_of(cfg);
+  EXPECT_NE(error_of(cfg).find("controller.range_rays"), std::string::npos) << error_of(cfg);
+}
+
+// Level rays (range_height_m > 0) see a tall obstacle close ahead that the pitched rays pass
+// over, at its distance (1 - 2 t / L), and not a low one under their height.
+TEST(Course, LevelRaysSeeTallObstaclesCloseAheadAndNotLowOnes) {
+  Config cfg;
+  cfg.controller.range_rays = 1;
+  const RobotSpec spec = make_robot_spec(cfg);
+  State s;
+  s.bodies.resize(spec.bodies.size());
+  s.bodies[std::size_t(spec.torso)].pos = spec.bodies[std::size_t(spec.torso)].pos;
+  auto reading = [&](double height_m, const CourseObstacle& o) {
+    cfg.controller.range_height_m = height_m;
+    Course c;
+    c.waypoints = {{10, 0}};
+    c.obstacles = {o};
+    const RangeFinder rays(spec, make_world_spec(cfg, c), cfg.controller);
+    rays.scan(s);
+    return s.ranges.at(0);
+  };
+  const CourseObstacle tall_near{1.7, 0.0, 0, 0.4, 0.6, 0.8};  // front face 1.5 m ahead
+  EXPECT_EQ(reading(0.0, tall_near), -1.0) << "the pitched ray passes over it";
+  EXPECT_NEAR(reading(0.3, tall_near), 1.0 - 2.0 * 1.5 / 4.0, 1e-9);
+  EXPECT_EQ(reading(0.3, CourseObstacle{1.7, 0.0, 0, 0.4, 0.6, 0.05}), -1.0) << "a low one is under the ray";
+}

@@ -109,3 +109,25 @@ TEST(Elman, TransferredGenesKeepTheOutputsAndIgnoreNewInputs) {
   EXPECT_THROW(transfer_inputs(g, from, {"a", "b"}, ElmanTopology{3, 4, 2}, {"a", "b", "c"}), std::invalid_argument);
   EXPECT_THROW(transfer_inputs(g, from, {"a"}, to, {"a", "b", "c"}), std::invalid_argument);
 }
+
+// A lesioned input no longer reaches the outputs, whatever it reads; the others still do.
+TEST(Elman, ALesionedInputIsIgnoredAndTheOthersAreNot) {
+  const ElmanTopology t{3, 4, 2};
+  std::vector<double> g(std::size_t(t.gene_count()));
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = 0.1 + 0.8 * double((i * 7) % 11) / 10.0;
+  const std::vector<std::string> names{"a", "b", "c"};
+  const std::vector<double> lesioned = lesion_inputs(g, t, names, {"b"});
+  auto outputs = [&](const std::vector<double>& genes, double b_value, double c_value) {
+    ElmanNet net(t, genes, 2.0, 1.0);
+    Eigen::VectorXd x(3), y;
+    for (int k = 0; k < 4; ++k) {
+      x << 0.2 * k - 0.3, b_value, c_value;
+      y = net.step(x);
+    }
+    return y;
+  };
+  EXPECT_EQ(outputs(lesioned, -1.0, 0.2), outputs(lesioned, 0.9, 0.2));
+  EXPECT_NE(outputs(lesioned, 0.9, 0.2), outputs(lesioned, 0.9, -0.7));
+  EXPECT_NE(outputs(g, -1.0, 0.2), outputs(g, 0.9, 0.2));
+  EXPECT_THROW(lesion_inputs(g, t, names, {"d"}), std::invalid_argument);
+}

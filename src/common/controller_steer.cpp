@@ -1,0 +1,90 @@
+// The steering reflex (controller.steer_gain, avoid_gain, steer_max_deg): a fixed low-level
+// controller under the evolved one that turns the robot by its hips' rotation (docs/MODEL.md
+// "Steering reflex"). It reads only network inputs (the heading and ray rows of the sensor
+// table), so what it knows is what the network could know.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "controller.hpp"
+
+namespace gaitevo {
+namespace {
+
+int input_index(const RobotSpec& spec, const std::string& name) {
+  const auto it = std::find(spec.input_names.begin(), spec.input_names.end(), name);
+  return it == spec.input_names.end() ? -1 : int(it - spec.input_names.begin());
+}
+
+class SteeringReflex final : public ReflexAround {
+ public:
+  SteeringReflex(std::unique_ptr<Controller> inner, const RobotSpec& spec, const ControllerConfig& cc)
+      : ReflexAround(std::move(inner)), spec_(spec), k_heading_(cc.steer_gain), k_avoid_(cc.avoid_gain),
+        max_turn_(cc.steer_max_deg * std::numbers::pi / 180.0), goal_sin_(input_index(spec, "goal_sin")),
+        goal_cos_(input_index(spec, "goal_cos")) {
+    for (int side = 0; side < 2; ++side) {
+      rot_[std::size_t(side)] = find_axis(spec, AxisRole::HipRotation, side);
+      if (rot_[std::size_t(side)] < 0) throw std::logic_error("steering reflex: the robot needs both hips' rotation axes");
+    }
+    if (k_heading_ != 0 && (goal_sin_ < 0 || goal_cos_ < 0))
+      throw std::logic_error("steering reflex: controller.steer_gain needs the goal_sin and goal_cos inputs");
+    const std::vector<double> angles = range_ray_angles(cc);
+    for (std::size_t k = 0; k < angles.size(); ++k) {
+      const int i = input_index(spec, "ray_" + std::to_string(k));
+      if (i < 0) throw std::logic_error("steering reflex: controller.avoid_gain needs the ray inputs");
+      rays_.push_back({i, angles[k]});
+    }
+  }
+
+  void act(const Observation& obs, std::span<double> targets) override {
+    act_inner(obs, targets);
+    const double turn = std::clamp(turn_asked(obs.inputs), -max_turn_, max_turn_);
+    const bool on_ground[2] = {obs.state.touch.left, obs.state.touch.right};
+    for (std::size_t side = 0; side < 2; ++side) {
+      // The foot's yaw relative to the pelvis (+ to the left): a swing foot points into the
+      // turn, a stance foot stays put while the pelvis turns over it (the foot relatively the
+      // other way). Anatomical hip rotation is + toes outward: + left for the left leg.
+      const double foot_yaw = on_ground[side] ? -turn : turn;
+      const double outward = side == 0 ? foot_yaw : -foot_yaw;
+      const AxisSpec& a = spec_.axes[std::size_t(rot_[side])];
+      double& t = targets[std::size_t(rot_[side])];
+      t = std::clamp(t + outward, a.min_rad, a.max_rad);
+    }
+  }
+
+ private:
+  // rad, + to the left: toward the waypoint, away from the nearer side's obstacles.
+  double turn_asked(const Eigen::VectorXd& in) const {
+    const double heading_error = goal_sin_ >= 0 ? std::atan2(in[goal_sin_], in[goal_cos_]) : 0.0;
+    double away = 0.0;
+    for (const Ray& r : rays_) {
+      // Proximity 0 (nothing within the ray) to 1 (at the torso); an obstacle on the right
+      // (angle < 0) turns left. A ray straight ahead turns toward the waypoint's side.
+      const double proximity = (in[r.input] + 1.0) / 2.0;
+      const double side = r.angle < 0 ? 1.0 : r.angle > 0 ? -1.0 : (heading_error >= 0 ? 1.0 : -1.0);
+      away += proximity * side * std::cos(r.angle);
+    }
+    return k_heading_ * heading_error + k_avoid_ * away;
+  }
+
+  struct Ray {
+    int input;     // index in the inputs
+    double angle;  // rad from the heading, + left
+  };
+  const RobotSpec& spec_;
+  double k_heading_, k_avoid_, max_turn_;
+  int goal_sin_, goal_cos_;
+  std::vector<Ray> rays_;
+  std::array<int, 2> rot_{-1, -1};  // hip rotation axes per side
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> with_steering_reflex(std::unique_ptr<Controller> inner, const RobotSpec& spec,
+                                                 const ControllerConfig& cc) {
+  return std::make_unique<SteeringReflex>(std::move(inner), spec, cc);
+}
+
+}  // namespace gaitevo
