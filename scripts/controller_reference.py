@@ -2,7 +2,8 @@
 """The evolved controller outside gaitevo: a numpy reference of `gaitevo export --controller`'s
 JSON (issue 15). Runs the Elman network (mirrored or not) and the output low-pass over the
 recorded inputs of the file's "trace", then the output mapping, the balance reflex (from the
-recorded torso rotation, angular velocity, CoM velocity and contacts) and the servo law (from
+recorded torso rotation, angular velocity, CoM velocity and contacts), the steering reflex
+(from the recorded goal and ray inputs and contacts) and the servo law (from
 the recorded joint angles), and compares outputs, targets and servo speeds with the recorded ones.
 It also recomputes every input it can from the recorded state (contacts, hinge angles, hip
 rates, heading, torso tilt and its rates, the clock) by the file's input definitions and

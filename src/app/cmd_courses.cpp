@@ -26,26 +26,44 @@ struct CoursesOptions {
   std::vector<std::string> lesion;  // --lesion: inputs (or groups) the network is made to ignore
 };
 
-// The input names a --lesion value stands for: a group (heading, rays, foot_angles) or one
-// input's name.
-std::vector<std::string> lesioned_inputs(const std::vector<std::string>& values, const std::vector<std::string>& names) {
+// The inputs a --lesion value stands for: a group (heading, rays, foot_angles) or one input's
+// name, with its mirror counterpart (the mirrored network's copies share one weight column per
+// input, each reading the other side's counterpart: ignoring ray_0 means ignoring ray_4 too).
+std::vector<std::string> lesioned_inputs(const std::vector<std::string>& values, const RobotSpec& spec) {
   std::vector<std::string> out;
+  auto add = [&](const std::string& n) {
+    if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
+  };
   for (const std::string& v : values) {
-    auto add_if = [&](auto pred) {
-      for (const std::string& n : names)
-        if (pred(n)) out.push_back(n);
-    };
-    if (v == "heading") add_if([](const std::string& n) { return n == "goal_sin" || n == "goal_cos"; });
-    else if (v == "rays") add_if([](const std::string& n) { return n.rfind("ray_", 0) == 0; });
-    else if (v == "foot_angles") add_if([](const std::string& n) { return n.find("_foot_") != std::string::npos; });
-    else if (std::find(names.begin(), names.end(), v) != names.end()) out.push_back(v);
-    else {
+    std::size_t matched = 0;
+    for (const SensorSpec& s : spec.sensors) {
+      const std::string& n = s.name;
+      const bool in = v == "heading"       ? n == "goal_sin" || n == "goal_cos"
+                      : v == "rays"        ? n.rfind("ray_", 0) == 0
+                      : v == "foot_angles" ? n.find("_foot_") != std::string::npos
+                                           : n == v;
+      if (!in) continue;
+      ++matched;
+      add(n);
+      add(s.mirror_name);
+    }
+    if (matched == 0) {
       std::string valid;
-      for (const std::string& n : names) valid += (valid.empty() ? "" : ", ") + n;
-      throw ConfigError("--lesion " + v + ": not an input of this genome; valid: heading, rays, foot_angles or one of " + valid);
+      for (const std::string& n : spec.input_names) valid += (valid.empty() ? "" : ", ") + n;
+      throw ConfigError("--lesion " + v + ": this genome has no such input; valid: heading, rays, foot_angles (each "
+                        "when the genome has them) or one of " + valid);
     }
   }
   return out;
+}
+
+// The lesion reaches the steering reflex too (it reads the same inputs): without the heading
+// inputs it does not steer to the waypoint, without a ray it does not avoid.
+void lesion_steering(ControllerConfig& cc, const std::vector<std::string>& lesioned) {
+  for (const std::string& n : lesioned) {
+    if (n == "goal_sin" || n == "goal_cos") cc.steer_gain = 0.0;
+    if (n.rfind("ray_", 0) == 0) cc.avoid_gain = 0.0;
+  }
 }
 
 // The configuration of course `seed`: a generated course (unless the configuration names a
@@ -76,7 +94,7 @@ nlohmann::ordered_json row(std::uint64_t seed, const TrialResult& r) {
 
 std::string table(const nlohmann::ordered_json& j) {
   std::string out = "course_seed  reached  completed  progress_m  length_m  heading_err  speed  fell_at\n";
-  char line[160];
+  char line[200];
   for (const auto& c : j["courses"]) {
     std::snprintf(line, sizeof line, "%-11s  %3d/%-3d  %-9s  %10.2f  %8.2f  %11.1f  %5.2f  %s\n",
                   std::to_string(c["course_seed"].get<std::uint64_t>()).c_str(), c["reached"].get<int>(),
@@ -85,20 +103,28 @@ std::string table(const nlohmann::ordered_json& j) {
                   c["fell"].get<bool>() ? format_g(c["time_s"].get<double>(), 4).c_str() : "-");
     out += line;
   }
-  std::snprintf(line, sizeof line,
-                "completed %d/%d (%.1f%%) within %s s, fell %d; heading error %.1f deg, speed %.2f m/s (medians); "
-                "heading step (all waypoints, no fall, <= 10 deg, >= 0.5 m/s) %d/%d\n",
+  std::snprintf(line, sizeof line, "completed %d/%d (%.1f%%) within %s s, fell %d; heading error %.1f deg, speed %.2f m/s (medians)",
                 j["completed"].get<int>(), j["count"].get<int>(), 100.0 * j["completed_share"].get<double>(),
                 format_shortest(j["duration_s"].get<double>()).c_str(), j["fell"].get<int>(),
-                j["median_heading_error_deg"].get<double>(), j["median_speed_mps"].get<double>(),
-                j["heading_step_passed"].get<int>(), j["count"].get<int>());
-  return out + line;
+                j["median_heading_error_deg"].get<double>(), j["median_speed_mps"].get<double>());
+  out += line;
+  if (j.contains("heading_step_passed")) {
+    std::snprintf(line, sizeof line, "; heading step (every waypoint, no fall, <= 10 deg, >= 0.5 m/s) %d/%d",
+                  j["heading_step_passed"].get<int>(), j["count"].get<int>());
+    out += line;
+  }
+  return out + "\n";
 }
 
 // Issue 12's heading step on one course: every waypoint reached, no fall, heading error at
 // most 10 deg, at least 0.5 m/s of progress.
 bool passes_heading_step(const TrialResult& r, double speed_mps) {
   return r.course.completed && !r.fell && r.course.heading_error_deg <= 10.0 && speed_mps >= 0.5;
+}
+
+// Whether the courses are the heading step's: generated, without obstacles.
+bool heading_courses(const Config& c) {
+  return (c.world.course == "none" || c.world.course == "random") && c.world.course_obstacles == 0;
 }
 
 double median(std::vector<double> v) {
@@ -111,8 +137,9 @@ double median(std::vector<double> v) {
 int run_courses(const CoursesOptions& o) {
   auto [genome, cfg] = genome_and_config(o.genome_path, o.config);
   const RobotSpec spec = make_robot_spec(cfg);
-  const std::vector<std::string> lesioned = lesioned_inputs(o.lesion, spec.input_names);
+  const std::vector<std::string> lesioned = lesioned_inputs(o.lesion, spec);
   if (!lesioned.empty()) genome.genes = lesion_inputs(genome.genes, topology_for(spec), spec.input_names, lesioned);
+  lesion_steering(cfg.controller, lesioned);
   nlohmann::ordered_json j;
   j["genome"] = o.genome_path;
   j["lesioned_inputs"] = lesioned;
@@ -137,7 +164,7 @@ int run_courses(const CoursesOptions& o) {
   j["completed"] = completed;
   j["completed_share"] = o.count > 0 ? double(completed) / double(o.count) : 0.0;
   j["fell"] = fell;
-  j["heading_step_passed"] = heading_step;
+  if (heading_courses(cfg)) j["heading_step_passed"] = heading_step;
   j["median_heading_error_deg"] = median(heading);
   j["median_speed_mps"] = median(speed);
   if (o.json) std::cout << j.dump() << std::endl;

@@ -2,7 +2,8 @@
 // --mjcf FILE writes MuJoCo's MJCF (mjcf.hpp: the mapping, the actuators in network-output
 // order, a "stand" keyframe), for a configuration (--config, --set) or a genome's own
 // (--genome); --controller FILE the genome's controller as named JSON (weights, mirroring,
-// low-pass, mapping, reflex, servo law, time steps), with --trace-s a recorded trace.
+// low-pass, mapping, balance and steering reflexes, servo law, time steps), with --trace-s a
+// recorded trace.
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -125,7 +126,7 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
                    {"rule", "after the balance reflex: turn = clamp(steer_gain e + avoid_gain sum_k p_k side_k "
                             "cos(a_k), -max, max), e = atan2(goal_sin, goal_cos) (0 without the goal inputs), "
                             "p_k = (ray_k + 1) / 2, side_k = +1 for a_k < 0, -1 for a_k > 0, sign(e) (+1 at 0) "
-                            "for a_k = 0, a_k = ray_angles_rad[k]; each side's hip rotation target += s (foot on "
+                            "for a_k = 0, a_k = ray_angles_rad[k], max = steer_max_deg in rad; each side's hip rotation target += s (foot on "
                             "the ground ? -turn : turn), s = +1 left, -1 right, clamped to the axis's range "
                             "(controller_steer.cpp; docs/MODEL.md)"}};
   j["servo"] = {{"gain_per_s", cfg.robot.servo_gain}, {"max_joint_speed_rad_s", cfg.robot.max_joint_speed},
@@ -150,11 +151,11 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
     using Step = TrialRecording::ControlStep;
     j["trace"] = {
         {"what", "per control step of the genome's nominal trial (no perturbations): the inputs the controller "
-                 "read; its outputs (after the low-pass, before the mapping and the reflex); what the reflex "
-                 "read (the torso's row-major rotation and angular velocity, the CoM velocity, world frame; "
+                 "read; its outputs (after the low-pass, before the mapping and the reflexes); what the balance "
+                 "reflex read (the torso's row-major rotation and angular velocity, the CoM velocity, world frame; "
                  "the feet's contacts, left and right); the time; the joint angles and rates the sensors "
                  "and the servo law read; the targets "
-                 "after the mapping and the reflex; the servo speeds commanded"},
+                 "after the mapping and both reflexes; the servo speeds commanded"},
         {"inputs", column([](const Step& c) { return c.inputs; })},
         {"outputs", column([](const Step& c) { return c.outputs; })},
         {"torso_rot", column([](const Step& c) { return c.torso_rot; })},

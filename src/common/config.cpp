@@ -414,6 +414,9 @@ void validate(const Config& c) {
   if (c.controller.avoid_gain > 0 && c.controller.range_rays == 0)
     fail("controller.avoid_gain", format_shortest(c.controller.avoid_gain) +
                                       " steers by the range rays: set controller.range_rays >= 1, or 0 for no avoidance");
+  if (c.controller.range_height_m > 0 && c.controller.range_rays == 0)
+    fail("controller.range_height_m", format_shortest(c.controller.range_height_m) +
+                                          " m sets the height of range rays, but there are none: set controller.range_rays >= 1, or 0 here");
   if (c.fitness.measure == "course" && c.world.course == "none")
     fail("fitness.measure", "\"course\" needs a course: set world.course to \"random\" or a course file");
   if (c.ga.selection == "tournament" && c.ga.tournament_size > c.ga.population)

@@ -264,7 +264,8 @@ struct ControllerConfig {
   // clamped to steer_max_deg; the swing hip turns the foot by it, the stance hip the body.
   double steer_gain = 0.0;          // rad of hip rotation per rad of heading error (needs heading_inputs)
   double avoid_gain = 0.0;          // rad of hip rotation per unit of ray proximity (needs range_rays)
-  double steer_max_deg = 10.0;      // deg: the largest turn per step the reflex asks for
+  double steer_max_deg = 10.0;      // deg: the largest hip-rotation offset the reflex adds (the joint's
+                                    // range, robot.hip_rotation, clamps the sum)
 
   // The keys of [controller], in the order of the TOML files.
   static void keys(KeyTable<ControllerConfig>& t) {
@@ -309,7 +310,8 @@ struct ControllerConfig {
               &ControllerConfig::range_rays);
     t.real(kModelLater, "controller.range_fov_deg", "deg", 0, 180, "horizontal spread of the range rays",
            &ControllerConfig::range_fov_deg);
-    t.real(kModelLater, "controller.range_m", "m", 0.5, 50, "how far ahead a range ray meets the ground",
+    t.real(kModelLater, "controller.range_m", "m", 0.5, 50,
+           "how far ahead a pitched range ray meets the ground (level rays: their length)",
            &ControllerConfig::range_m);
     t.real(kModelLater, "controller.range_height_m", "m", 0, 5,
            "level range rays this high above the ground (0: from the torso, pitched to the ground)",
@@ -322,7 +324,8 @@ struct ControllerConfig {
            &ControllerConfig::steer_gain);
     t.real(kModelLater, "controller.avoid_gain", "rad", 0, 10,
            "steering reflex: hip rotation away from what the range rays see (0: off)", &ControllerConfig::avoid_gain);
-    t.real(kModelLater, "controller.steer_max_deg", "deg", 0.1, 60, "steering reflex: largest turn per step",
+    t.real(kModelLater, "controller.steer_max_deg", "deg", 0.1, 60,
+           "steering reflex: largest hip-rotation offset it adds at a control step (the joint's range still clamps)",
            &ControllerConfig::steer_max_deg);
   }
 };

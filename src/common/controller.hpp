@@ -1,7 +1,7 @@
 #pragma once
 // The controller stage: one interface for whatever turns observations into joint targets.
-// The Elman network (plain or mirrored, with its output filter and mapping) and the balance
-// reflex are implementations; make_controller composes them from the configuration. A new
+// The Elman network (plain or mirrored, with its output filter and mapping), the balance
+// reflex and the steering reflex are implementations; make_controller composes them from the configuration. A new
 // controller (coupled oscillators, a CPG) is a new implementation, not a branch in the trial.
 #include <memory>
 #include <span>

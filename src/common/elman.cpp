@@ -1,6 +1,6 @@
-#include <algorithm>
 #include "elman.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 

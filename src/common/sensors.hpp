@@ -44,6 +44,10 @@ struct SensorSpec {
 // foot contacts, hinge angles, hip rates, heading, then the optional groups.
 std::vector<SensorSpec> make_sensor_table(const RobotSpec& spec, const ControllerConfig& cc);
 
+// The rays' directions about vertical from the torso's heading (rad, + to the left), ray 0
+// first (the rightmost); empty when controller.range_rays = 0.
+std::vector<double> range_ray_angles(const ControllerConfig& cc);
+
 // The range sensors (controller.range_rays, docs/MODEL.md "Course sensors"): rays from the
 // torso's centre, turned with its heading only, spread evenly over range_fov_deg (ray 0 the
 // rightmost), each pitched down to meet flat ground range_m ahead of a torso at its start
@@ -52,10 +56,6 @@ std::vector<SensorSpec> make_sensor_table(const RobotSpec& spec, const Controlle
 // are level instead, that high above the (flat) ground under the torso, range_m long: they see
 // what stands taller than that height. Engine-neutral: boxes of the WorldSpec, intersected
 // analytically.
-// The rays' directions about vertical from the torso's heading (rad, + to the left), ray 0
-// first (the rightmost); empty when controller.range_rays = 0.
-std::vector<double> range_ray_angles(const ControllerConfig& cc);
-
 class RangeFinder {
  public:
   RangeFinder(const RobotSpec& spec, const WorldSpec& scene, const ControllerConfig& cc);

@@ -39,7 +39,7 @@ struct TrialRecording {
     double time = 0.0;             // s since the start
     std::vector<double> angles;    // rad, per axis: what the servo law reads
     std::vector<double> rates;     // rad/s, per axis: what the rate inputs read
-    std::vector<double> targets;   // rad, per axis: after the mapping and the reflex
+    std::vector<double> targets;   // rad, per axis: after the mapping and both reflexes
     std::vector<double> speeds;    // rad/s, per axis: the servo command of this step
   };
   std::vector<ControlStep> io;

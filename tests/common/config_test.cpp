@@ -94,7 +94,7 @@ TEST(Config, TomlRoundTripsBitForBit) {
 Config default_for(const std::string& key) {
   Config c;
   if (key == "controller.steer_gain") c.controller.heading_inputs = true;
-  if (key == "controller.avoid_gain") c.controller.range_rays = 1;
+  if (key == "controller.avoid_gain" || key == "controller.range_height_m") c.controller.range_rays = 1;
   return c;
 }
 

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "conditions.hpp"
+#include "controller.hpp"
 #include "course.hpp"
 #include "errors.hpp"
 #include "genome.hpp"
@@ -545,4 +546,44 @@ TEST(Course, LevelRaysSeeTallObstaclesCloseAheadAndNotLowOnes) {
   EXPECT_EQ(reading(0.0, tall_near), -1.0) << "the pitched ray passes over it";
   EXPECT_NEAR(reading(0.3, tall_near), 1.0 - 2.0 * 1.5 / 4.0, 1e-9);
   EXPECT_EQ(reading(0.3, CourseObstacle{1.7, 0.0, 0, 0.4, 0.6, 0.05}), -1.0) << "a low one is under the ray";
+}
+
+// The rule per foot, at one control step: with the waypoint 0.3 rad to the left, a swing foot
+// turns into the turn (the left hip outward, the right hip inward) and a stance hip turns the
+// pelvis over its foot the same way (the left hip inward, the right hip outward); capped at
+// steer_max_deg; the other axes untouched.
+TEST(Course, TheSteeringRuleTurnsASwingFootIntoTheTurnAndAStanceHipTheOtherWay) {
+  Config cfg;
+  cfg.controller.output_mapping = "rest";
+  cfg.controller.heading_inputs = true;
+  cfg.controller.steer_gain = 1.0;
+  cfg.controller.steer_max_deg = 60;
+  const RobotSpec spec = make_robot_spec(cfg);
+  const Genes still(std::size_t(topology_for(spec).gene_count()), 0.5);
+  const int l_rot = find_axis(spec, AxisRole::HipRotation, 0), r_rot = find_axis(spec, AxisRole::HipRotation, 1);
+  auto targets_with = [&](bool left_down, bool right_down, double max_deg) {
+    cfg.controller.steer_max_deg = max_deg;
+    const auto c = make_controller(spec, cfg.controller, still, cfg.trial.control_dt);
+    State s = at(0, 0, 0);
+    s.angle.assign(spec.axes.size(), 0.0);
+    s.rate.assign(spec.axes.size(), 0.0);
+    s.touch.left = left_down;
+    s.touch.right = right_down;
+    s.goal = {10 * std::cos(0.3), 10 * std::sin(0.3)};
+    Eigen::VectorXd in(Eigen::Index(spec.sensors.size()));
+    read_sensors(spec.sensors, s, in);
+    std::vector<double> t(spec.axes.size(), 0.0);
+    c->act(Observation{s, in}, t);
+    return t;
+  };
+  const std::vector<double> left_swing = targets_with(false, true, 60);
+  EXPECT_NEAR(left_swing[std::size_t(l_rot)], 0.3, 1e-9) << "swing foot into the turn: left hip outward";
+  EXPECT_NEAR(left_swing[std::size_t(r_rot)], 0.3, 1e-9) << "stance pelvis over the right foot: right hip outward";
+  const std::vector<double> right_swing = targets_with(true, false, 60);
+  EXPECT_NEAR(right_swing[std::size_t(l_rot)], -0.3, 1e-9);
+  EXPECT_NEAR(right_swing[std::size_t(r_rot)], -0.3, 1e-9);
+  const std::vector<double> capped = targets_with(false, true, 10);
+  EXPECT_NEAR(capped[std::size_t(l_rot)], 10 * kDeg, 1e-9);
+  for (std::size_t a = 0; a < spec.axes.size(); ++a)
+    if (int(a) != l_rot && int(a) != r_rot) EXPECT_EQ(left_swing[a], 0.0) << spec.axes[a].name;
 }

@@ -10,7 +10,7 @@ endif()
 
 # The controller outside gaitevo (issue 15): `gaitevo export --controller` with a recorded
 # trace, replayed by the numpy reference (scripts/controller_reference.py) to 1e-12 through the
-# network, the mapping, the balance reflex and the servo law; mirrored with the output low-pass
+# network, the mapping, the balance and steering reflexes and the servo law; mirrored with the output low-pass
 # on and without it, and with the reflex in the heading frame and the range mapping.
 find_program(GAITEVO_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 execute_process(COMMAND ${GAITEVO_SYSTEM_PYTHON} -c "import numpy" RESULT_VARIABLE GAITEVO_NUMPY_RC
