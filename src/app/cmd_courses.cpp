@@ -66,17 +66,6 @@ void lesion_steering(ControllerConfig& cc, const std::vector<std::string>& lesio
   }
 }
 
-// The configuration of course `seed`: a generated course (unless the configuration names a
-// course file), one plain trial of the given length.
-Config course_config(Config c, std::uint64_t seed, double duration_s) {
-  if (c.world.course == "none" || c.world.course == "random") c.world.course = "random";
-  c.world.course_seed = seed;
-  c.trial.duration = duration_s;
-  c.randomize.trials = 0;
-  validate(c);
-  return c;
-}
-
 nlohmann::ordered_json row(std::uint64_t seed, const TrialResult& r) {
   const double time = r.fell ? r.fall_time_s : r.time_s;
   return {{"course_seed", seed},
@@ -151,7 +140,7 @@ int run_courses(const CoursesOptions& o) {
   std::vector<double> heading, speed;
   for (int k = 0; k < o.count; ++k) {
     const std::uint64_t seed = o.first_seed + std::uint64_t(k);
-    const Config c = course_config(cfg, seed, o.duration_s);
+    const Config c = course_check_config(cfg, seed, o.duration_s);
     const TrialResult r = run_trial(make_robot_spec(c), genome.genes, c);
     rows.push_back(row(seed, r));
     completed += r.course.completed ? 1 : 0;

@@ -295,6 +295,15 @@ Course generate_course(const WorldConfig& wc) {
   return c;
 }
 
+Config course_check_config(Config c, std::uint64_t seed, double duration_s) {
+  if (c.world.course == "none" || c.world.course == "random") c.world.course = "random";
+  c.world.course_seed = seed;
+  c.trial.duration = duration_s;
+  c.randomize.trials = 0;
+  validate(c);
+  return c;
+}
+
 Course course_of(const WorldConfig& wc) {
   if (wc.course == "none") return {};
   if (wc.course == "random") return generate_course(wc);

@@ -44,6 +44,11 @@ inline constexpr std::uint64_t kHeldOutCourseSeed = 1000000;
 // The prefix of a course's canonical text: a world.course value that is an embedded course.
 inline constexpr std::string_view kCourseTextPrefix = "course-1;";
 
+// The configuration of one held-out check (`gaitevo courses`, the champions' regression test):
+// the generated course of `seed` (unless the configuration names a course file), one plain
+// trial of duration_s, no randomised trials. Validated.
+Config course_check_config(Config c, std::uint64_t seed, double duration_s);
+
 // The course a configuration asks for (empty for "none"). A pure function of world.*.
 Course course_of(const WorldConfig& wc);
 // The generated course of world.course = "random" (docs/MODEL.md, "Courses").

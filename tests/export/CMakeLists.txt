@@ -38,6 +38,21 @@ foreach(case IN ITEMS plain lowpass heading)
                    --tolerance 1e-12)
   set_tests_properties(export.controller.${case}.numpy PROPERTIES DEPENDS export.controller.${case}.write)
 endforeach()
+# The steering reflex (a course champion with the goal and ray inputs), on a course with a
+# tall box ahead on the right so that the waypoint and the rays both turn it.
+add_test(NAME export.controller.steering.write
+         COMMAND $<TARGET_FILE:gaitevo> export --controller ${E}/steering.json --trace-s 4
+                 --genome ${PROJECT_SOURCE_DIR}/results/course-heading-seed2.genome
+                 --set controller.avoid_gain=1 --set controller.range_height_m=0.3
+                 "--set=world.course=\"course-1; start 0 0 0; waypoints 8 1; obstacles 2.5 -1.0 0 0.4 1.0 1.0\"")
+add_test(NAME export.controller.steering.numpy
+         COMMAND ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${E}/steering.json
+                 --tolerance 1e-12)
+set_tests_properties(export.controller.steering.numpy PROPERTIES DEPENDS export.controller.steering.write)
+# The reference must notice a wrong steering gain (the rule is exercised, not skipped).
+add_test(NAME export.controller.steering.tampered
+         COMMAND sh -c "${GAITEVO_SYSTEM_PYTHON} -c \"import json; c = json.load(open('${E}/steering.json')); c['steering']['avoid_gain'] *= 1.1; json.dump(c, open('${E}/steering-tampered.json', 'w'))\" || exit 2; ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${E}/steering-tampered.json; test $? -eq 1")
+set_tests_properties(export.controller.steering.tampered PROPERTIES DEPENDS export.controller.steering.write)
 # A file without a trace is refused by the reference (exit 2), not passed.
 add_test(NAME export.controller.notrace
          COMMAND ${CMAKE_COMMAND} -E env sh -c

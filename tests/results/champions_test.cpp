@@ -14,6 +14,7 @@
 
 #include "battery.hpp"
 #include "config.hpp"
+#include "course.hpp"
 #include "evaluator.hpp"
 #include "fsutil.hpp"
 #include "genome.hpp"
@@ -103,4 +104,32 @@ TEST(Champions, RobustOnesStayUpSixtySecondsAndPassNinetyPercent) {
     const auto recorded = nlohmann::ordered_json::parse(read_file(battery_cache_path(f.string(), "ode")));
     EXPECT_GE(recorded["pass_rate"].get<double>(), 0.9) << f;
   }
+}
+
+// Each course champion with a committed held-out check (FILE.courses.json: the `gaitevo
+// courses --json` it printed and the --set overrides it ran under) walks those courses as
+// recorded: course by course the same waypoints reached, completion, fall and progress.
+TEST(Champions, WalkTheirHeldOutCoursesAsRecorded) {
+  int checked = 0;
+  for (const fs::path& f : champions()) {
+    fs::path cache = f;
+    cache.replace_extension(".courses.json");
+    if (!fs::exists(cache)) continue;
+    const nlohmann::ordered_json recorded = nlohmann::ordered_json::parse(read_file(cache.string()));
+    const GenomeFile g = read_genome_file(f.string());
+    Config cfg = parse_config(*g.config_toml, f.string());
+    for (const auto& s : recorded["overrides"]) apply_override(cfg, s.get<std::string>());
+    const auto& check = recorded["courses"];
+    for (const auto& row : check["courses"]) {
+      const std::uint64_t seed = row["course_seed"].get<std::uint64_t>();
+      const Config c = course_check_config(cfg, seed, check["duration_s"].get<double>());
+      const TrialResult r = run_trial(make_robot_spec(c), g.genes, c);
+      EXPECT_EQ(r.course.reached, row["reached"].get<int>()) << f << " course " << seed;
+      EXPECT_EQ(r.course.completed, row["completed"].get<bool>()) << f << " course " << seed;
+      EXPECT_EQ(r.fell, row["fell"].get<bool>()) << f << " course " << seed;
+      EXPECT_EQ(r.course.progress_m, row["progress_m"].get<double>()) << f << " course " << seed;
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 1);
 }
