@@ -265,8 +265,10 @@ async function openPage(context, { freezeAnimation }) {
     // No animation frame ever runs: whatever the canvas shows was drawn during load.
     await page.addInitScript(() => { window.requestAnimationFrame = () => 0; });
   }
+  // Generous: on a loaded machine (two evolutions and the test suite on two cores) a first
+  // load took over 30 s; the ctest TIMEOUT (300 s) still bounds the test.
   await page.goto(pathToFileURL(reportPath).href, { waitUntil: 'load' });
-  await page.waitForFunction(() => window.gaitevoReport && window.gaitevoReport.ready, null, { timeout: 30000 });
+  await page.waitForFunction(() => window.gaitevoReport && window.gaitevoReport.ready, null, { timeout: 120000 });
   return { page, consoleErrors };
 }
 
