@@ -29,6 +29,14 @@ struct CoursesOptions {
 // The inputs a --lesion value stands for: a group (heading, rays, foot_angles) or one input's
 // name, with its mirror counterpart (the mirrored network's copies share one weight column per
 // input, each reading the other side's counterpart: ignoring ray_0 means ignoring ray_4 too).
+// Whether input `name` is `value`: a group's member or the input itself.
+bool lesion_covers(const std::string& value, const std::string& name) {
+  if (value == "heading") return name == "goal_sin" || name == "goal_cos";
+  if (value == "rays") return name.rfind("ray_", 0) == 0;
+  if (value == "foot_angles") return name.find("_foot_") != std::string::npos;
+  return name == value;
+}
+
 std::vector<std::string> lesioned_inputs(const std::vector<std::string>& values, const RobotSpec& spec) {
   std::vector<std::string> out;
   auto add = [&](const std::string& n) {
@@ -38,11 +46,7 @@ std::vector<std::string> lesioned_inputs(const std::vector<std::string>& values,
     std::size_t matched = 0;
     for (const SensorSpec& s : spec.sensors) {
       const std::string& n = s.name;
-      const bool in = v == "heading"       ? n == "goal_sin" || n == "goal_cos"
-                      : v == "rays"        ? n.rfind("ray_", 0) == 0
-                      : v == "foot_angles" ? n.find("_foot_") != std::string::npos
-                                           : n == v;
-      if (!in) continue;
+      if (!lesion_covers(v, n)) continue;
       ++matched;
       add(n);
       add(s.mirror_name);
@@ -61,8 +65,8 @@ std::vector<std::string> lesioned_inputs(const std::vector<std::string>& values,
 // inputs it does not steer to the waypoint, without a ray it does not avoid.
 void lesion_steering(ControllerConfig& cc, const std::vector<std::string>& lesioned) {
   for (const std::string& n : lesioned) {
-    if (n == "goal_sin" || n == "goal_cos") cc.steer_gain = 0.0;
-    if (n.rfind("ray_", 0) == 0) cc.avoid_gain = 0.0;
+    if (lesion_covers("heading", n)) cc.steer_gain = 0.0;
+    if (lesion_covers("rays", n)) cc.avoid_gain = 0.0;
   }
 }
 

@@ -3,6 +3,7 @@
 // The Elman network (plain or mirrored, with its output filter and mapping), the balance
 // reflex and the steering reflex are implementations; make_controller composes them from the configuration. A new
 // controller (coupled oscillators, a CPG) is a new implementation, not a branch in the trial.
+#include <algorithm>
 #include <memory>
 #include <span>
 #include <string>
@@ -35,10 +36,11 @@ class Controller {
 };
 
 // A low-level controller under another (a reflex): the inner controller's genes, topology and
-// outputs are its own; act() runs the inner one first (act_inner), then adds to its targets.
+// outputs are its own; act() runs the inner one first (act_inner), then adds to its targets
+// (nudge: within each axis's range).
 class ReflexAround : public Controller {
  public:
-  explicit ReflexAround(std::unique_ptr<Controller> inner) : inner_(std::move(inner)) {}
+  ReflexAround(std::unique_ptr<Controller> inner, const RobotSpec& spec) : inner_(std::move(inner)), spec_(spec) {}
   int gene_count() const override { return inner_->gene_count(); }
   std::string topology() const override { return inner_->topology(); }
   void reset() override { inner_->reset(); }
@@ -46,9 +48,17 @@ class ReflexAround : public Controller {
 
  protected:
   void act_inner(const Observation& obs, std::span<double> targets) { inner_->act(obs, targets); }
+  // targets[axis] += d, clamped to the axis's range.
+  void nudge(std::span<double> targets, int axis, double d) const {
+    const AxisSpec& a = spec_.axes[std::size_t(axis)];
+    double& t = targets[std::size_t(axis)];
+    t = std::clamp(t + d, a.min_rad, a.max_rad);
+  }
+  const RobotSpec& spec() const { return spec_; }
 
  private:
   std::unique_ptr<Controller> inner_;
+  const RobotSpec& spec_;
 };
 
 // What the configured controller needs of a genome: its gene count and topology name (the

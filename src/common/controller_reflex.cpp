@@ -12,7 +12,7 @@ namespace {
 class BalanceReflex final : public ReflexAround {
  public:
   BalanceReflex(std::unique_ptr<Controller> inner, const RobotSpec& spec, const ControllerConfig& cc)
-      : ReflexAround(std::move(inner)), spec_(spec), kp_(cc.posture_kp), kd_(cc.posture_kd), kv_(cc.step_kv), heading_frame_(cc.heading_frame) {
+      : ReflexAround(std::move(inner), spec), kp_(cc.posture_kp), kd_(cc.posture_kd), kv_(cc.step_kv), heading_frame_(cc.heading_frame) {
     for (int side = 0; side < 2; ++side) {
       flex_[std::size_t(side)] = find_axis(spec, AxisRole::HipFlexion, side);
       abd_[std::size_t(side)] = find_axis(spec, AxisRole::HipAbduction, side);
@@ -26,7 +26,7 @@ class BalanceReflex final : public ReflexAround {
     // The torso's lean and its rates (as the tilt and gyro inputs); the CoM velocity in the
     // world frame.
     const State& s = obs.state;
-    const BodyState& torso = s.bodies[std::size_t(spec_.torso)];
+    const BodyState& torso = s.bodies[std::size_t(spec().torso)];
     const double pitch = heading_frame_ ? heading_pitch_of(torso.rot) : pitch_of(torso.rot);
     const double roll = heading_frame_ ? heading_roll_of(torso.rot) : roll_of(torso.rot);
     // The CoM velocity along and across the torso's heading (controller.heading_frame), or
@@ -56,13 +56,6 @@ class BalanceReflex final : public ReflexAround {
   }
 
  private:
-  void nudge(std::span<double> targets, int axis, double d) const {
-    const AxisSpec& a = spec_.axes[std::size_t(axis)];
-    double& t = targets[std::size_t(axis)];
-    t = std::clamp(t + d, a.min_rad, a.max_rad);
-  }
-
-  const RobotSpec& spec_;
   double kp_, kd_, kv_;
   bool heading_frame_ = false;
   std::array<int, 2> flex_{-1, -1}, abd_{-1, -1};  // hip axes per side

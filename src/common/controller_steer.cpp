@@ -21,7 +21,7 @@ int input_index(const RobotSpec& spec, const std::string& name) {
 class SteeringReflex final : public ReflexAround {
  public:
   SteeringReflex(std::unique_ptr<Controller> inner, const RobotSpec& spec, const ControllerConfig& cc)
-      : ReflexAround(std::move(inner)), spec_(spec), k_heading_(cc.steer_gain), k_avoid_(cc.avoid_gain),
+      : ReflexAround(std::move(inner), spec), k_heading_(cc.steer_gain), k_avoid_(cc.avoid_gain),
         max_turn_(cc.steer_max_deg * std::numbers::pi / 180.0), goal_sin_(input_index(spec, "goal_sin")),
         goal_cos_(input_index(spec, "goal_cos")) {
     for (int side = 0; side < 2; ++side) {
@@ -47,10 +47,7 @@ class SteeringReflex final : public ReflexAround {
       // turn, a stance foot stays put while the pelvis turns over it (the foot relatively the
       // other way). Anatomical hip rotation is + toes outward: + left for the left leg.
       const double foot_yaw = on_ground[side] ? -turn : turn;
-      const double outward = side == 0 ? foot_yaw : -foot_yaw;
-      const AxisSpec& a = spec_.axes[std::size_t(rot_[side])];
-      double& t = targets[std::size_t(rot_[side])];
-      t = std::clamp(t + outward, a.min_rad, a.max_rad);
+      nudge(targets, rot_[side], side == 0 ? foot_yaw : -foot_yaw);
     }
   }
 
@@ -73,7 +70,6 @@ class SteeringReflex final : public ReflexAround {
     int input;     // index in the inputs
     double angle;  // rad from the heading, + left
   };
-  const RobotSpec& spec_;
   double k_heading_, k_avoid_, max_turn_;
   int goal_sin_, goal_cos_;
   std::vector<Ray> rays_;

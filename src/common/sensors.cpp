@@ -174,10 +174,10 @@ void RangeFinder::scan(State& s) const {
   s.ranges.assign(angles_.size(), -1.0);
   const BodyState& torso = s.bodies[torso_];
   const double yaw = yaw_of(torso.rot), c = std::cos(pitch_), z = -std::sin(pitch_);
+  const std::array<double, 3> origin{torso.pos[0], torso.pos[1], height_ > 0 ? height_ : torso.pos[2]};
   for (std::size_t k = 0; k < angles_.size(); ++k) {
     const std::array<double, 3> dir{c * std::cos(yaw + angles_[k]), c * std::sin(yaw + angles_[k]), z};
     double t = length_;
-    const std::array<double, 3> origin{torso.pos[0], torso.pos[1], height_ > 0 ? height_ : torso.pos[2]};
     for (const Box& b : boxes_) t = std::min(t, hit(b, origin, dir));
     if (t < length_) s.ranges[k] = 1.0 - 2.0 * t / length_;
   }

@@ -442,28 +442,44 @@ TEST(Course, ACourseOnASlopeIsRefused) {
 }
 
 namespace {
-// The torso's heading (deg) at the end of a 3-s trial of a genome that only stands, on a
-// course whose first waypoint is 8 m away at `bearing_deg`, with the steering reflex's gain.
-double heading_after_standing(double bearing_deg, double steer_gain) {
+// A 3-s trial of a genome that only stands (rest mapping, zero weights) under the balance
+// reflex, with the steering reflex capped at 20 deg; the caller sets its gains and sensors.
+Config standing_with_reflexes() {
   Config cfg;
   cfg.controller.output_mapping = "rest";
   cfg.controller.posture_kp = 2.0;
   cfg.controller.posture_kd = 0.3;
-  cfg.controller.heading_inputs = true;
-  cfg.controller.heading_frame = true;
-  cfg.controller.steer_gain = steer_gain;
   cfg.controller.steer_max_deg = 20;
   cfg.trial.duration = 3.0;
-  const double b = bearing_deg * kDeg;
-  cfg.world.course = "course-1; start 0 0 0; waypoints " + std::to_string(8 * std::cos(b)) + " " +
-                     std::to_string(8 * std::sin(b)) + "; obstacles";
+  return cfg;
+}
+
+// The torso's heading (deg) at the end of cfg's trial of the standing genome; the result, for
+// its fall, in *result when given.
+double final_heading_deg(const Config& cfg, TrialResult* result = nullptr) {
   const RobotSpec spec = make_robot_spec(cfg);
   const Genes still(std::size_t(topology_for(spec).gene_count()), 0.5);
   TrialRecording rec;
   rec.want_io = true;
   const TrialResult r = run_trial(spec, still, cfg, &rec);
-  EXPECT_FALSE(r.fell);
+  if (result) *result = r;
   return rec.io.empty() ? 0.0 : yaw_of(rec.io.back().torso_rot) / kDeg;
+}
+
+// The torso's heading (deg) at the end of a 3-s trial of a genome that only stands, on a
+// course whose first waypoint is 8 m away at `bearing_deg`, with the steering reflex's gain.
+double heading_after_standing(double bearing_deg, double steer_gain) {
+  Config cfg = standing_with_reflexes();
+  cfg.controller.heading_inputs = true;
+  cfg.controller.heading_frame = true;
+  cfg.controller.steer_gain = steer_gain;
+  const double b = bearing_deg * kDeg;
+  cfg.world.course = "course-1; start 0 0 0; waypoints " + std::to_string(8 * std::cos(b)) + " " +
+                     std::to_string(8 * std::sin(b)) + "; obstacles";
+  TrialResult r;
+  const double heading = final_heading_deg(cfg, &r);
+  EXPECT_FALSE(r.fell);
+  return heading;
 }
 }  // namespace
 
@@ -481,22 +497,12 @@ TEST(Course, TheSteeringReflexTurnsTowardTheWaypointEitherWay) {
 
 // The range rays turn it away from an obstacle ahead on its right, toward the left.
 TEST(Course, TheAvoidanceReflexTurnsAwayFromWhatTheRaysSee) {
-  Config cfg;
-  cfg.controller.output_mapping = "rest";
-  cfg.controller.posture_kp = 2.0;
-  cfg.controller.posture_kd = 0.3;
+  Config cfg = standing_with_reflexes();
   cfg.controller.range_rays = 5;
   cfg.controller.avoid_gain = 1.0;
-  cfg.controller.steer_max_deg = 20;
-  cfg.trial.duration = 3.0;
-  const RobotSpec spec = make_robot_spec(cfg);
-  const Genes still(std::size_t(topology_for(spec).gene_count()), 0.5);
   auto heading = [&](const std::string& course) {
     cfg.world.course = course;
-    TrialRecording rec;
-    rec.want_io = true;
-    run_trial(spec, still, cfg, &rec);
-    return rec.io.empty() ? 0.0 : yaw_of(rec.io.back().torso_rot) / kDeg;
+    return final_heading_deg(cfg);
   };
   const double clear = heading("course-1; start 0 0 0; waypoints 8 0; obstacles");
   EXPECT_GT(heading("course-1; start 0 0 0; waypoints 8 0; obstacles 2.5 -1.0 0 0.4 1.0 1.0"), clear + 5.0);
@@ -584,6 +590,9 @@ TEST(Course, TheSteeringRuleTurnsASwingFootIntoTheTurnAndAStanceHipTheOtherWay) 
   EXPECT_NEAR(right_swing[std::size_t(r_rot)], -0.3, 1e-9);
   const std::vector<double> capped = targets_with(false, true, 10);
   EXPECT_NEAR(capped[std::size_t(l_rot)], 10 * kDeg, 1e-9);
-  for (std::size_t a = 0; a < spec.axes.size(); ++a)
-    if (int(a) != l_rot && int(a) != r_rot) EXPECT_EQ(left_swing[a], 0.0) << spec.axes[a].name;
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    if (int(a) != l_rot && int(a) != r_rot) {
+      EXPECT_EQ(left_swing[a], 0.0) << spec.axes[a].name;
+    }
+  }
 }
