@@ -156,6 +156,9 @@ class Steering:
         if not self.active:
             return
         self.kh, self.ka, self.max = r["steer_gain"], r["avoid_gain"], math.radians(r["steer_max_deg"])
+        rate = r.get("steer_rate_deg_s", 0.0)
+        self.step = math.radians(rate) * c["time_steps"]["control_dt_s"] if rate > 0 else math.inf
+        self.turn = 0.0
         names = [d["name"] for d in c["inputs"]]
         self.goal = (names.index("goal_sin"), names.index("goal_cos")) if "goal_sin" in names else None
         self.rays = [(names.index("ray_%d" % k), a) for k, a in enumerate(r["ray_angles_rad"])]
@@ -171,7 +174,9 @@ class Steering:
         for i, a in self.rays:
             side = 1.0 if a < 0 else -1.0 if a > 0 else (1.0 if e >= 0 else -1.0)
             away += (x[i] + 1.0) / 2.0 * side * math.cos(a)
-        turn = min(max(self.kh * e + self.ka * away, -self.max), self.max)
+        asked = min(max(self.kh * e + self.ka * away, -self.max), self.max)
+        self.turn += min(max(asked - self.turn, -self.step), self.step)
+        turn = self.turn
         for side in (0, 1):
             foot_yaw = -turn if touch[side] else turn
             k = self.rot[side]

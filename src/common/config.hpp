@@ -266,6 +266,7 @@ struct ControllerConfig {
   double avoid_gain = 0.0;          // rad of hip rotation per unit of ray proximity (needs range_rays)
   double steer_max_deg = 10.0;      // deg: the largest hip-rotation offset the reflex adds (the joint's
                                     // range, robot.hip_rotation, clamps the sum)
+  double steer_rate_deg_s = 0.0;    // deg/s: the turn changes by at most this per second (0: at once)
 
   // The keys of [controller], in the order of the TOML files.
   static void keys(KeyTable<ControllerConfig>& t) {
@@ -327,6 +328,9 @@ struct ControllerConfig {
     t.real(kModelLater, "controller.steer_max_deg", "deg", 0.1, 60,
            "steering reflex: largest hip-rotation offset it adds at a control step (the joint's range still clamps)",
            &ControllerConfig::steer_max_deg);
+    t.real(kModelLater, "controller.steer_rate_deg_s", "deg/s", 0, 10000,
+           "steering reflex: the turn it adds changes by at most this per second (0: no limit)",
+           &ControllerConfig::steer_rate_deg_s);
   }
 };
 

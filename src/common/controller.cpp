@@ -16,7 +16,7 @@ std::unique_ptr<Controller> make_controller(const RobotSpec& spec, const Control
                                             std::span<const double> genes, double control_period) {
   std::unique_ptr<Controller> c = make_elman_controller(spec, cc, genes, control_period);
   if (reflex_active(cc)) c = with_balance_reflex(std::move(c), spec, cc);
-  if (steering_active(cc)) c = with_steering_reflex(std::move(c), spec, cc);
+  if (steering_active(cc)) c = with_steering_reflex(std::move(c), spec, cc, control_period);
   return c;
 }
 

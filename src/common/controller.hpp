@@ -97,8 +97,9 @@ inline bool steering_active(const ControllerConfig& cc) { return cc.steer_gain !
 // The steering reflex around another controller (docs/MODEL.md "Steering reflex"): after the
 // inner controller, turns toward the next waypoint (the goal_sin/goal_cos inputs) and away from
 // obstacles (the ray inputs) by the hips' rotation: a swing hip turns its foot by the turn asked
-// for, a stance hip the body over its foot.
+// for, a stance hip the body over its foot. With controller.steer_rate_deg_s the turn moves
+// toward the one asked for by at most that rate (control_period: s between two act() calls).
 std::unique_ptr<Controller> with_steering_reflex(std::unique_ptr<Controller> inner, const RobotSpec& spec,
-                                                 const ControllerConfig& cc);
+                                                 const ControllerConfig& cc, double control_period);
 
 }  // namespace gaitevo

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -20,9 +21,13 @@ int input_index(const RobotSpec& spec, const std::string& name) {
 
 class SteeringReflex final : public ReflexAround {
  public:
-  SteeringReflex(std::unique_ptr<Controller> inner, const RobotSpec& spec, const ControllerConfig& cc)
+  SteeringReflex(std::unique_ptr<Controller> inner, const RobotSpec& spec, const ControllerConfig& cc,
+                 double control_period)
       : ReflexAround(std::move(inner), spec), k_heading_(cc.steer_gain), k_avoid_(cc.avoid_gain),
-        max_turn_(cc.steer_max_deg * std::numbers::pi / 180.0), goal_sin_(input_index(spec, "goal_sin")),
+        max_turn_(cc.steer_max_deg * std::numbers::pi / 180.0),
+        max_step_(cc.steer_rate_deg_s > 0 ? cc.steer_rate_deg_s * std::numbers::pi / 180.0 * control_period
+                                          : std::numeric_limits<double>::infinity()),
+        goal_sin_(input_index(spec, "goal_sin")),
         goal_cos_(input_index(spec, "goal_cos")) {
     for (int side = 0; side < 2; ++side) {
       rot_[std::size_t(side)] = find_axis(spec, AxisRole::HipRotation, side);
@@ -38,9 +43,17 @@ class SteeringReflex final : public ReflexAround {
     }
   }
 
+  void reset() override {
+    ReflexAround::reset();
+    turn_ = 0.0;
+  }
+
   void act(const Observation& obs, std::span<double> targets) override {
     act_inner(obs, targets);
-    const double turn = std::clamp(turn_asked(obs.inputs), -max_turn_, max_turn_);
+    // The turn asked for, capped, reached at most max_step_ per control step from the last one.
+    const double asked = std::clamp(turn_asked(obs.inputs), -max_turn_, max_turn_);
+    turn_ += std::clamp(asked - turn_, -max_step_, max_step_);
+    const double turn = turn_;
     const bool on_ground[2] = {obs.state.touch.left, obs.state.touch.right};
     for (std::size_t side = 0; side < 2; ++side) {
       // The foot's yaw relative to the pelvis (+ to the left): a swing foot points into the
@@ -71,6 +84,8 @@ class SteeringReflex final : public ReflexAround {
     double angle;  // rad from the heading, + left
   };
   double k_heading_, k_avoid_, max_turn_;
+  double max_step_;     // rad per control step (infinite: no rate limit)
+  double turn_ = 0.0;   // rad: the turn applied at the last control step (0 at reset)
   int goal_sin_, goal_cos_;
   std::vector<Ray> rays_;
   std::array<int, 2> rot_{-1, -1};  // hip rotation axes per side
@@ -79,8 +94,8 @@ class SteeringReflex final : public ReflexAround {
 }  // namespace
 
 std::unique_ptr<Controller> with_steering_reflex(std::unique_ptr<Controller> inner, const RobotSpec& spec,
-                                                 const ControllerConfig& cc) {
-  return std::make_unique<SteeringReflex>(std::move(inner), spec, cc);
+                                                 const ControllerConfig& cc, double control_period) {
+  return std::make_unique<SteeringReflex>(std::move(inner), spec, cc, control_period);
 }
 
 }  // namespace gaitevo

@@ -554,28 +554,43 @@ TEST(Course, LevelRaysSeeTallObstaclesCloseAheadAndNotLowOnes) {
   EXPECT_EQ(reading(0.3, CourseObstacle{1.7, 0.0, 0, 0.4, 0.6, 0.05}), -1.0) << "a low one is under the ray";
 }
 
-// The rule per foot, at one control step: with the waypoint 0.3 rad to the left, a swing foot
-// turns into the turn (the left hip outward, the right hip inward) and a stance hip turns the
-// pelvis over its foot the same way (the left hip inward, the right hip outward); capped at
-// steer_max_deg; the other axes untouched.
-TEST(Course, TheSteeringRuleTurnsASwingFootIntoTheTurnAndAStanceHipTheOtherWay) {
+namespace {
+
+// A heading-input robot whose steering reflex turns by the heading error itself (gain 1,
+// cap 60 deg), and a state with its left foot in the air and the waypoint 0.3 rad to the left.
+Config steering_by_heading_config() {
   Config cfg;
   cfg.controller.output_mapping = "rest";
   cfg.controller.heading_inputs = true;
   cfg.controller.steer_gain = 1.0;
   cfg.controller.steer_max_deg = 60;
+  return cfg;
+}
+State waypoint_to_the_left(const RobotSpec& spec, bool left_down, bool right_down) {
+  State s = at(0, 0, 0);
+  s.angle.assign(spec.axes.size(), 0.0);
+  s.rate.assign(spec.axes.size(), 0.0);
+  s.touch.left = left_down;
+  s.touch.right = right_down;
+  s.goal = {10 * std::cos(0.3), 10 * std::sin(0.3)};
+  return s;
+}
+
+}  // namespace
+
+// The rule per foot, at one control step: with the waypoint 0.3 rad to the left, a swing foot
+// turns into the turn (the left hip outward, the right hip inward) and a stance hip turns the
+// pelvis over its foot the same way (the left hip inward, the right hip outward); capped at
+// steer_max_deg; the other axes untouched.
+TEST(Course, TheSteeringRuleTurnsASwingFootIntoTheTurnAndAStanceHipTheOtherWay) {
+  Config cfg = steering_by_heading_config();
   const RobotSpec spec = make_robot_spec(cfg);
   const Genes still(std::size_t(topology_for(spec).gene_count()), 0.5);
   const int l_rot = find_axis(spec, AxisRole::HipRotation, 0), r_rot = find_axis(spec, AxisRole::HipRotation, 1);
   auto targets_with = [&](bool left_down, bool right_down, double max_deg) {
     cfg.controller.steer_max_deg = max_deg;
     const auto c = make_controller(spec, cfg.controller, still, cfg.trial.control_dt);
-    State s = at(0, 0, 0);
-    s.angle.assign(spec.axes.size(), 0.0);
-    s.rate.assign(spec.axes.size(), 0.0);
-    s.touch.left = left_down;
-    s.touch.right = right_down;
-    s.goal = {10 * std::cos(0.3), 10 * std::sin(0.3)};
+    const State s = waypoint_to_the_left(spec, left_down, right_down);
     Eigen::VectorXd in(Eigen::Index(spec.sensors.size()));
     read_sensors(spec.sensors, s, in);
     std::vector<double> t(spec.axes.size(), 0.0);
@@ -595,4 +610,38 @@ TEST(Course, TheSteeringRuleTurnsASwingFootIntoTheTurnAndAStanceHipTheOtherWay) 
       EXPECT_EQ(left_swing[a], 0.0) << spec.axes[a].name;
     }
   }
+}
+
+// controller.steer_rate_deg_s: the turn applied grows toward the one asked for by rate x
+// control_dt per control step, from 0, holds there once reached, and starts from 0 again after
+// reset (a new trial); at rate 0 it is reached in the first step.
+TEST(Course, TheSteeringRateLimitRampsTheTurnAtItsRateAndRestartsAtReset) {
+  Config cfg = steering_by_heading_config();
+  const RobotSpec spec = make_robot_spec(cfg);
+  const Genes still(std::size_t(topology_for(spec).gene_count()), 0.5);
+  const int l_rot = find_axis(spec, AxisRole::HipRotation, 0);
+  const State s = waypoint_to_the_left(spec, false, true);  // asks for a turn of 0.3 rad
+  Eigen::VectorXd in(Eigen::Index(spec.sensors.size()));
+  read_sensors(spec.sensors, s, in);
+  auto left_hip_over = [&](Controller& c, int steps) {
+    std::vector<double> turns;
+    for (int k = 0; k < steps; ++k) {
+      std::vector<double> t(spec.axes.size(), 0.0);
+      c.act(Observation{s, in}, t);
+      turns.push_back(t[std::size_t(l_rot)]);
+    }
+    return turns;
+  };
+  cfg.controller.steer_rate_deg_s = 45;
+  const double step = 45 * kDeg * cfg.trial.control_dt;
+  const int ramp = int(std::ceil(0.3 / step));
+  const auto c = make_controller(spec, cfg.controller, still, cfg.trial.control_dt);
+  const std::vector<double> turns = left_hip_over(*c, ramp + 5);
+  for (int k = 0; k < ramp - 1; ++k) EXPECT_NEAR(turns[std::size_t(k)], (k + 1) * step, 1e-9) << "step " << k;
+  for (int k = ramp; k < ramp + 5; ++k) EXPECT_NEAR(turns[std::size_t(k)], 0.3, 1e-9) << "held at step " << k;
+  c->reset();
+  EXPECT_NEAR(left_hip_over(*c, 1)[0], step, 1e-9) << "a new trial starts from no turn";
+  cfg.controller.steer_rate_deg_s = 0;
+  const auto unlimited = make_controller(spec, cfg.controller, still, cfg.trial.control_dt);
+  EXPECT_NEAR(left_hip_over(*unlimited, 1)[0], 0.3, 1e-9);
 }

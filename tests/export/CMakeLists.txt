@@ -53,6 +53,20 @@ set_tests_properties(export.controller.steering.numpy PROPERTIES DEPENDS export.
 add_test(NAME export.controller.steering.tampered
          COMMAND sh -c "${GAITEVO_SYSTEM_PYTHON} -c \"import json; c = json.load(open('${E}/steering.json')); c['steering']['avoid_gain'] *= 1.1; json.dump(c, open('${E}/steering-tampered.json', 'w'))\" || exit 2; ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${E}/steering-tampered.json; test $? -eq 1")
 set_tests_properties(export.controller.steering.tampered PROPERTIES DEPENDS export.controller.steering.write)
+# The same with the turn's rate limit (controller.steer_rate_deg_s), and a 1.5x wrong rate caught.
+add_test(NAME export.controller.steering_rate.write
+         COMMAND $<TARGET_FILE:gaitevo> export --controller ${E}/steering-rate.json --trace-s 4
+                 --genome ${PROJECT_SOURCE_DIR}/results/course-heading-seed2.genome
+                 --set controller.avoid_gain=1 --set controller.range_height_m=0.3
+                 --set controller.steer_rate_deg_s=20
+                 "--set=world.course=\"course-1; start 0 0 0; waypoints 8 1; obstacles 2.5 -1.0 0 0.4 1.0 1.0\"")
+add_test(NAME export.controller.steering_rate.numpy
+         COMMAND ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${E}/steering-rate.json
+                 --tolerance 1e-12)
+set_tests_properties(export.controller.steering_rate.numpy PROPERTIES DEPENDS export.controller.steering_rate.write)
+add_test(NAME export.controller.steering_rate.tampered
+         COMMAND sh -c "${GAITEVO_SYSTEM_PYTHON} -c \"import json; c = json.load(open('${E}/steering-rate.json')); c['steering']['steer_rate_deg_s'] *= 1.5; json.dump(c, open('${E}/steering-rate-tampered.json', 'w'))\" || exit 2; ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${E}/steering-rate-tampered.json; test $? -eq 1")
+set_tests_properties(export.controller.steering_rate.tampered PROPERTIES DEPENDS export.controller.steering_rate.write)
 # A file without a trace is refused by the reference (exit 2), not passed.
 add_test(NAME export.controller.notrace
          COMMAND ${CMAKE_COMMAND} -E env sh -c
