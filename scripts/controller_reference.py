@@ -175,7 +175,7 @@ class Steering:
             side = 1.0 if a < 0 else -1.0 if a > 0 else (1.0 if e >= 0 else -1.0)
             away += (x[i] + 1.0) / 2.0 * side * math.cos(a)
         asked = min(max(self.kh * e + self.ka * away, -self.max), self.max)
-        self.turn += min(max(asked - self.turn, -self.step), self.step)
+        self.turn = asked if math.isinf(self.step) else self.turn + min(max(asked - self.turn, -self.step), self.step)
         turn = self.turn
         for side in (0, 1):
             foot_yaw = -turn if touch[side] else turn

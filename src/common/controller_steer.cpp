@@ -52,7 +52,8 @@ class SteeringReflex final : public ReflexAround {
     act_inner(obs, targets);
     // The turn asked for, capped, reached at most max_step_ per control step from the last one.
     const double asked = std::clamp(turn_asked(obs.inputs), -max_turn_, max_turn_);
-    turn_ += std::clamp(asked - turn_, -max_step_, max_step_);
+    // Without a limit the turn is the one asked for, bit for bit (t + (a - t) need not be a).
+    turn_ = std::isinf(max_step_) ? asked : turn_ + std::clamp(asked - turn_, -max_step_, max_step_);
     const double turn = turn_;
     const bool on_ground[2] = {obs.state.touch.left, obs.state.touch.right};
     for (std::size_t side = 0; side < 2; ++side) {

@@ -566,13 +566,13 @@ Config steering_by_heading_config() {
   cfg.controller.steer_max_deg = 60;
   return cfg;
 }
-State waypoint_to_the_left(const RobotSpec& spec, bool left_down, bool right_down) {
+State waypoint_to_the_left(const RobotSpec& spec, bool left_down, bool right_down, double angle_rad = 0.3) {
   State s = at(0, 0, 0);
   s.angle.assign(spec.axes.size(), 0.0);
   s.rate.assign(spec.axes.size(), 0.0);
   s.touch.left = left_down;
   s.touch.right = right_down;
-  s.goal = {10 * std::cos(0.3), 10 * std::sin(0.3)};
+  s.goal = {10 * std::cos(angle_rad), 10 * std::sin(angle_rad)};
   return s;
 }
 
@@ -641,7 +641,17 @@ TEST(Course, TheSteeringRateLimitRampsTheTurnAtItsRateAndRestartsAtReset) {
   for (int k = ramp; k < ramp + 5; ++k) EXPECT_NEAR(turns[std::size_t(k)], 0.3, 1e-9) << "held at step " << k;
   c->reset();
   EXPECT_NEAR(left_hip_over(*c, 1)[0], step, 1e-9) << "a new trial starts from no turn";
+  // At rate 0 every step's turn is the one asked for at that step, bit for bit (the genomes
+  // evolved before the limit existed reproduce their trials): the same targets as a fresh
+  // controller's first step, for a goal that moves from step to step.
   cfg.controller.steer_rate_deg_s = 0;
   const auto unlimited = make_controller(spec, cfg.controller, still, cfg.trial.control_dt);
-  EXPECT_NEAR(left_hip_over(*unlimited, 1)[0], 0.3, 1e-9);
+  for (double angle : {0.3, 0.1234567, -0.2, 0.05, 0.3}) {
+    const State moved = waypoint_to_the_left(spec, false, true, angle);
+    read_sensors(spec.sensors, moved, in);
+    std::vector<double> t(spec.axes.size(), 0.0), fresh(spec.axes.size(), 0.0);
+    unlimited->act(Observation{moved, in}, t);
+    make_controller(spec, cfg.controller, still, cfg.trial.control_dt)->act(Observation{moved, in}, fresh);
+    EXPECT_EQ(t[std::size_t(l_rot)], fresh[std::size_t(l_rot)]) << "goal at " << angle << " rad";
+  }
 }
