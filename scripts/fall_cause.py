@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Why a trial ended in a fall, from its trajectory (gaitevo eval --trajectory T.json).
 
-Prints, for the last frame: the fall time, the torso's tilt (deg) and height as a fraction of
-its start height (the tilt and height criteria of docs/MODEL.md, "Fall"), and the smallest gap
-between the surface of a body that is not a foot (capsules and spheres: limbs and head) and a
-course obstacle. A gap of about 0 with the torso upright and at height is a body touching an
+Prints, for the frame at the fall (the one nearest fall_time_s, so a trajectory run on past
+the fall with trial.stop_on_fall = false reads the same): the fall time, the torso's tilt (deg)
+and height as a fraction of its start height (the tilt and height criteria of docs/MODEL.md,
+"Fall"), and the smallest gap between the surface of a limb or the head (the capsules and
+spheres; the feet may touch obstacles, and the torso, a box, is not measured) and a course
+obstacle (boxes). A gap of about 0 with the torso upright and at height is a body touching an
 obstacle (a fall whatever trial.fall_on_body_contact says); tilt above trial.fall_tilt_deg or
 height below trial.fall_height_fraction is a loss of balance. Used for docs/RESULTS.md
 ("Courses": why the obstacle champions fall). Standard library only.
@@ -26,21 +28,20 @@ def rotate(q, v):
 
 
 def box_distance(p, box):
-    """Distance from point p to a box turned about the vertical (0 inside)."""
-    w, _, _, z = box["quat"]
-    yaw = 2 * math.atan2(z, w)
-    dx, dy, dz = (p[i] - box["pos"][i] for i in range(3))
-    local = (math.cos(yaw) * dx + math.sin(yaw) * dy, -math.sin(yaw) * dx + math.cos(yaw) * dy, dz)
+    """Distance from point p to a box (0 inside): p taken into the box's frame."""
+    w, x, y, z = box["quat"]
+    local = rotate([w, -x, -y, -z], [p[i] - box["pos"][i] for i in range(3)])
     out = [max(abs(c) - s / 2, 0.0) for c, s in zip(local, box["size"])]
     return math.sqrt(sum(c * c for c in out))
 
 
 def nearest_obstacle(body, pose, obstacles):
-    """(gap in m, obstacle) for a capsule or sphere body: its axis sampled at 11 points."""
+    """(gap in m, obstacle) for a capsule or sphere body: its axis sampled at 41 points (a
+    capsule's gap to a box corner is overstated by under 0.2 mm at 0.5 m of axis)."""
     radius = body["size"][0]
     length = body["size"][1] if body["shape"] == "capsule" else 0.0
     axis = rotate(pose[3:], [0, 0, 1])
-    points = [[pose[i] + axis[i] * length * (k / 10 - 0.5) for i in range(3)] for k in range(11)]
+    points = [[pose[i] + axis[i] * length * (k / 40 - 0.5) for i in range(3)] for k in range(41)]
     return min(((min(box_distance(p, o) for p in points) - radius, o) for o in obstacles),
                key=lambda t: t[0], default=(math.inf, None))
 
@@ -55,17 +56,17 @@ def main():
     if not t["fell"]:
         print("no fall in %.2f s" % t["duration_s"])
         return
-    first, last = t["frames"][0]["poses"], t["frames"][-1]["poses"]
+    at_fall = min(t["frames"], key=lambda f: abs(f["t"] - t["fall_time_s"]))["poses"]
     torso = t["torso"]
-    up = rotate(last[torso][3:], [0, 0, 1])
+    up = rotate(at_fall[torso][3:], [0, 0, 1])
     tilt = math.degrees(math.acos(max(-1.0, min(1.0, up[2]))))
-    height = last[torso][2] / first[torso][2]
-    obstacles = [g for g in t["world"]["geoms"] if g.get("role") == "obstacle"]
+    height = at_fall[torso][2] / t["bodies"][torso]["start_pos"][2]
+    obstacles = [g for g in t["world"]["geoms"] if g.get("role") == "obstacle" and g.get("type") == "box"]
     gap, name, box = math.inf, "-", None
     for k, body in enumerate(t["bodies"]):
         if body["is_foot"] or body["shape"] not in ("capsule", "sphere"):
             continue
-        g, o = nearest_obstacle(body, last[k], obstacles)
+        g, o = nearest_obstacle(body, at_fall[k], obstacles)
         if g < gap:
             gap, name, box = g, body["name"], o
     print("fall at %.2f s: torso tilt %.1f deg, height %.2f of its start; nearest obstacle to a limb or the "

@@ -129,7 +129,7 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
                             "p_k = (ray_k + 1) / 2, side_k = +1 for a_k < 0, -1 for a_k > 0, sign(e) (+1 at 0) "
                             "for a_k = 0, a_k = ray_angles_rad[k], max = steer_max_deg in rad; with steer_rate_deg_s > 0 the turn applied "
                             "moves from the last step's (0 at the start) toward this one by at most steer_rate_deg_s x "
-                            "control_dt_s (in rad); each side's hip rotation target += s (foot on "
+                            "the control period control_dt_s (in rad); each side's hip rotation target += s (foot on "
                             "the ground ? -turn : turn), s = +1 left, -1 right, clamped to the axis's range "
                             "(controller_steer.cpp; docs/MODEL.md)"}};
   j["servo"] = {{"gain_per_s", cfg.robot.servo_gain}, {"max_joint_speed_rad_s", cfg.robot.max_joint_speed},

@@ -261,7 +261,8 @@ struct ControllerConfig {
   // Steering reflex (issue 12; 0 = off): turns the robot toward the next waypoint and away from
   // what the range rays see, by the hips' rotation (docs/MODEL.md "Steering reflex"). The turn
   // asked for is steer_gain x the heading error + avoid_gain x the rays' weighted proximity,
-  // clamped to steer_max_deg; the swing hip turns the foot by it, the stance hip the body.
+  // clamped to steer_max_deg and, with steer_rate_deg_s, reached at that rate; the swing hip
+  // turns the foot by it, the stance hip the body.
   double steer_gain = 0.0;          // rad of hip rotation per rad of heading error (needs heading_inputs)
   double avoid_gain = 0.0;          // rad of hip rotation per unit of ray proximity (needs range_rays)
   double steer_max_deg = 10.0;      // deg: the largest hip-rotation offset the reflex adds (the joint's

@@ -1,4 +1,4 @@
-// The steering reflex (controller.steer_gain, avoid_gain, steer_max_deg): a fixed low-level
+// The steering reflex (controller.steer_gain, avoid_gain, steer_max_deg, steer_rate_deg_s): a fixed low-level
 // controller under the evolved one that turns the robot by its hips' rotation (docs/MODEL.md
 // "Steering reflex"). It reads only network inputs (the heading and ray rows of the sensor
 // table), so what it knows is what the network could know.

@@ -525,6 +525,10 @@ TEST(Course, SteeringWithoutItsSensorsIsRefusedWithTheKeyNamed) {
   EXPECT_NE(error_of(cfg).find("controller.heading_inputs"), std::string::npos) << error_of(cfg);
   cfg.controller.heading_inputs = true;
   EXPECT_EQ(error_of(cfg), "");
+  Config rate_alone;
+  rate_alone.controller.steer_rate_deg_s = 30;
+  EXPECT_NE(error_of(rate_alone).find("controller.steer_rate_deg_s"), std::string::npos) << error_of(rate_alone);
+  EXPECT_NE(error_of(rate_alone).find("controller.steer_gain"), std::string::npos) << error_of(rate_alone);
   cfg.controller.avoid_gain = 1;
   EXPECT_NE(error_of(cfg).find("controller.avoid_gain"), std::string::npos) << error_of(cfg);
   EXPECT_NE(error_of(cfg).find("controller.range_rays"), std::string::npos) << error_of(cfg);
@@ -557,7 +561,8 @@ TEST(Course, LevelRaysSeeTallObstaclesCloseAheadAndNotLowOnes) {
 namespace {
 
 // A heading-input robot whose steering reflex turns by the heading error itself (gain 1,
-// cap 60 deg), and a state with its left foot in the air and the waypoint 0.3 rad to the left.
+// cap 60 deg), and a standing state with the given feet down and the waypoint at angle_rad
+// (+ left; 0.3 rad by default).
 Config steering_by_heading_config() {
   Config cfg;
   cfg.controller.output_mapping = "rest";
@@ -566,7 +571,7 @@ Config steering_by_heading_config() {
   cfg.controller.steer_max_deg = 60;
   return cfg;
 }
-State waypoint_to_the_left(const RobotSpec& spec, bool left_down, bool right_down, double angle_rad = 0.3) {
+State waypoint_at(const RobotSpec& spec, bool left_down, bool right_down, double angle_rad = 0.3) {
   State s = at(0, 0, 0);
   s.angle.assign(spec.axes.size(), 0.0);
   s.rate.assign(spec.axes.size(), 0.0);
@@ -590,7 +595,7 @@ TEST(Course, TheSteeringRuleTurnsASwingFootIntoTheTurnAndAStanceHipTheOtherWay) 
   auto targets_with = [&](bool left_down, bool right_down, double max_deg) {
     cfg.controller.steer_max_deg = max_deg;
     const auto c = make_controller(spec, cfg.controller, still, cfg.trial.control_dt);
-    const State s = waypoint_to_the_left(spec, left_down, right_down);
+    const State s = waypoint_at(spec, left_down, right_down);
     Eigen::VectorXd in(Eigen::Index(spec.sensors.size()));
     read_sensors(spec.sensors, s, in);
     std::vector<double> t(spec.axes.size(), 0.0);
@@ -612,46 +617,56 @@ TEST(Course, TheSteeringRuleTurnsASwingFootIntoTheTurnAndAStanceHipTheOtherWay) 
   }
 }
 
-// controller.steer_rate_deg_s: the turn applied grows toward the one asked for by rate x
-// control_dt per control step, from 0, holds there once reached, and starts from 0 again after
-// reset (a new trial); at rate 0 it is reached in the first step.
-TEST(Course, TheSteeringRateLimitRampsTheTurnAtItsRateAndRestartsAtReset) {
-  Config cfg = steering_by_heading_config();
-  const RobotSpec spec = make_robot_spec(cfg);
-  const Genes still(std::size_t(topology_for(spec).gene_count()), 0.5);
-  const int l_rot = find_axis(spec, AxisRole::HipRotation, 0);
-  const State s = waypoint_to_the_left(spec, false, true);  // asks for a turn of 0.3 rad
+namespace {
+
+// The left hip's rotation target over `steps` control steps of c, from state s.
+std::vector<double> left_hip_targets(Controller& c, const RobotSpec& spec, const State& s, int steps) {
   Eigen::VectorXd in(Eigen::Index(spec.sensors.size()));
   read_sensors(spec.sensors, s, in);
-  auto left_hip_over = [&](Controller& c, int steps) {
-    std::vector<double> turns;
-    for (int k = 0; k < steps; ++k) {
-      std::vector<double> t(spec.axes.size(), 0.0);
-      c.act(Observation{s, in}, t);
-      turns.push_back(t[std::size_t(l_rot)]);
-    }
-    return turns;
-  };
+  const int l_rot = find_axis(spec, AxisRole::HipRotation, 0);
+  std::vector<double> turns;
+  for (int k = 0; k < steps; ++k) {
+    std::vector<double> t(spec.axes.size(), 0.0);
+    c.act(Observation{s, in}, t);
+    turns.push_back(t[std::size_t(l_rot)]);
+  }
+  return turns;
+}
+
+}  // namespace
+
+// controller.steer_rate_deg_s: the turn applied grows toward the one asked for (0.3 rad) by
+// rate x control_dt per control step, from 0, holds there once reached, and starts from 0
+// again after reset (a new trial).
+TEST(Course, TheSteeringRateLimitRampsTheTurnAtItsRateAndRestartsAtReset) {
+  Config cfg = steering_by_heading_config();
   cfg.controller.steer_rate_deg_s = 45;
+  const RobotSpec spec = make_robot_spec(cfg);
+  const Genes still(std::size_t(topology_for(spec).gene_count()), 0.5);
+  const State s = waypoint_at(spec, false, true);
   const double step = 45 * kDeg * cfg.trial.control_dt;
   const int ramp = int(std::ceil(0.3 / step));
   const auto c = make_controller(spec, cfg.controller, still, cfg.trial.control_dt);
-  const std::vector<double> turns = left_hip_over(*c, ramp + 5);
+  const std::vector<double> turns = left_hip_targets(*c, spec, s, ramp + 5);
   for (int k = 0; k < ramp - 1; ++k) EXPECT_NEAR(turns[std::size_t(k)], (k + 1) * step, 1e-9) << "step " << k;
-  for (int k = ramp; k < ramp + 5; ++k) EXPECT_NEAR(turns[std::size_t(k)], 0.3, 1e-9) << "held at step " << k;
+  EXPECT_GT(turns[std::size_t(ramp - 1)], (ramp - 1) * step) << "the last step of the ramp reaches 0.3 rad";
+  for (int k = ramp - 1; k < ramp + 5; ++k) EXPECT_NEAR(turns[std::size_t(k)], 0.3, 1e-9) << "held at step " << k;
   c->reset();
-  EXPECT_NEAR(left_hip_over(*c, 1)[0], step, 1e-9) << "a new trial starts from no turn";
-  // At rate 0 every step's turn is the one asked for at that step, bit for bit (the genomes
-  // evolved before the limit existed reproduce their trials): the same targets as a fresh
-  // controller's first step, for a goal that moves from step to step.
-  cfg.controller.steer_rate_deg_s = 0;
+  EXPECT_NEAR(left_hip_targets(*c, spec, s, 1)[0], step, 1e-9) << "a new trial starts from no turn";
+}
+
+// At steer_rate_deg_s 0 (the default) every step's turn is the one asked for at that step, bit
+// for bit, so genomes evolved before the limit existed reproduce their trials: the same target
+// as a fresh controller's first step, for a goal that moves from step to step.
+TEST(Course, WithoutARateLimitEachStepTurnsExactlyAsAsked) {
+  const Config cfg = steering_by_heading_config();
+  const RobotSpec spec = make_robot_spec(cfg);
+  const Genes still(std::size_t(topology_for(spec).gene_count()), 0.5);
   const auto unlimited = make_controller(spec, cfg.controller, still, cfg.trial.control_dt);
   for (double angle : {0.3, 0.1234567, -0.2, 0.05, 0.3}) {
-    const State moved = waypoint_to_the_left(spec, false, true, angle);
-    read_sensors(spec.sensors, moved, in);
-    std::vector<double> t(spec.axes.size(), 0.0), fresh(spec.axes.size(), 0.0);
-    unlimited->act(Observation{moved, in}, t);
-    make_controller(spec, cfg.controller, still, cfg.trial.control_dt)->act(Observation{moved, in}, fresh);
-    EXPECT_EQ(t[std::size_t(l_rot)], fresh[std::size_t(l_rot)]) << "goal at " << angle << " rad";
+    const State s = waypoint_at(spec, false, true, angle);
+    const auto fresh = make_controller(spec, cfg.controller, still, cfg.trial.control_dt);
+    EXPECT_EQ(left_hip_targets(*unlimited, spec, s, 1)[0], left_hip_targets(*fresh, spec, s, 1)[0])
+        << "goal at " << angle << " rad";
   }
 }

@@ -7,10 +7,16 @@ gaitevo_add_test(champions_test champions_test.cpp LIBS gaitevo_master)
 # results/course-seed6.genome's left shank touches a 0.7-m box at 4.34 s with the torso upright
 # (docs/RESULTS.md, "Courses"); a genome file is refused as not a trajectory.
 find_program(GAITEVO_RESULTS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-set(F ${CMAKE_CURRENT_BINARY_DIR}/fall_cause)
-add_test(NAME results.fall_cause.obstacle
-         COMMAND sh -c "mkdir -p ${F} && $<TARGET_FILE:gaitevo> eval --genome ${PROJECT_SOURCE_DIR}/results/course-seed6.genome --set world.course_seed=1000003 --set randomize.trials=0 --duration 60 --trajectory ${F}/t.json > /dev/null || exit 2; ${GAITEVO_RESULTS_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/fall_cause.py ${F}/t.json")
-set_tests_properties(results.fall_cause.obstacle PROPERTIES
-                     PASS_REGULAR_EXPRESSION "fall at 4.34 s: torso tilt 1.[0-9] deg, height 0.99 of its start; nearest obstacle to a limb or the head: -?0.0[01] m \\(l_shank, a box 0.70 m tall\\)")
-add_test(NAME results.fall_cause.refuses_other_files
-         COMMAND sh -c "${GAITEVO_RESULTS_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/fall_cause.py ${PROJECT_SOURCE_DIR}/results/flat-seed1.genome; test $? -eq 1")
+if(GAITEVO_RESULTS_PYTHON)
+  set(F ${CMAKE_CURRENT_BINARY_DIR}/fall_cause)
+  add_test(NAME results.fall_cause.obstacle
+           COMMAND sh -c "mkdir -p ${F} && $<TARGET_FILE:gaitevo> eval --genome ${PROJECT_SOURCE_DIR}/results/course-seed6.genome --set world.course_seed=1000003 --set randomize.trials=0 --duration 60 --trajectory ${F}/t.json > /dev/null && ${GAITEVO_RESULTS_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/fall_cause.py ${F}/t.json")
+  set_tests_properties(results.fall_cause.obstacle PROPERTIES PASS_REGULAR_EXPRESSION
+                       "fall at 4\\.34 s: torso tilt 1\\.[0-9] deg, height 0\\.99 of its start; nearest obstacle to a limb or the head: -?0\\.0[01] m \\(l_shank, a box 0\\.70 m tall\\)")
+  add_test(NAME results.fall_cause.refuses_other_files
+           COMMAND ${GAITEVO_RESULTS_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/fall_cause.py ${PROJECT_SOURCE_DIR}/results/flat-seed1.genome)
+  set_tests_properties(results.fall_cause.refuses_other_files PROPERTIES
+                       PASS_REGULAR_EXPRESSION "not a gaitevo trajectory")
+else()
+  message(STATUS "python3 not found: the fall_cause.py tests are skipped")
+endif()
