@@ -14,6 +14,10 @@ function(gaitevo_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
+# The system python3 (not a venv's) for the tests that run the project's scripts: the export
+# checks (they also need numpy) and the fall-cause check.
+find_program(GAITEVO_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+
 file(GLOB GAITEVO_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir IN LISTS GAITEVO_TEST_DIRS)
   if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)

@@ -54,13 +54,12 @@ class SteeringReflex final : public ReflexAround {
     const double asked = std::clamp(turn_asked(obs.inputs), -max_turn_, max_turn_);
     // Without a limit the turn is the one asked for, bit for bit (t + (a - t) need not be a).
     turn_ = std::isinf(max_step_) ? asked : turn_ + std::clamp(asked - turn_, -max_step_, max_step_);
-    const double turn = turn_;
     const bool on_ground[2] = {obs.state.touch.left, obs.state.touch.right};
     for (std::size_t side = 0; side < 2; ++side) {
       // The foot's yaw relative to the pelvis (+ to the left): a swing foot points into the
       // turn, a stance foot stays put while the pelvis turns over it (the foot relatively the
       // other way). Anatomical hip rotation is + toes outward: + left for the left leg.
-      const double foot_yaw = on_ground[side] ? -turn : turn;
+      const double foot_yaw = on_ground[side] ? -turn_ : turn_;
       nudge(targets, rot_[side], side == 0 ? foot_yaw : -foot_yaw);
     }
   }

@@ -581,6 +581,27 @@ State waypoint_at(const RobotSpec& spec, bool left_down, bool right_down, double
   return s;
 }
 
+// Every axis's target at each of `steps` control steps of c, from state s.
+std::vector<std::vector<double>> targets_over(Controller& c, const RobotSpec& spec, const State& s, int steps) {
+  Eigen::VectorXd in(Eigen::Index(spec.sensors.size()));
+  read_sensors(spec.sensors, s, in);
+  std::vector<std::vector<double>> out;
+  for (int k = 0; k < steps; ++k) {
+    std::vector<double> t(spec.axes.size(), 0.0);
+    c.act(Observation{s, in}, t);
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+// The left hip's rotation target at each of `steps` control steps of c, from state s.
+std::vector<double> left_hip_targets(Controller& c, const RobotSpec& spec, const State& s, int steps) {
+  const int l_rot = find_axis(spec, AxisRole::HipRotation, 0);
+  std::vector<double> turns;
+  for (const std::vector<double>& t : targets_over(c, spec, s, steps)) turns.push_back(t[std::size_t(l_rot)]);
+  return turns;
+}
+
 }  // namespace
 
 // The rule per foot, at one control step: with the waypoint 0.3 rad to the left, a swing foot
@@ -595,12 +616,7 @@ TEST(Course, TheSteeringRuleTurnsASwingFootIntoTheTurnAndAStanceHipTheOtherWay) 
   auto targets_with = [&](bool left_down, bool right_down, double max_deg) {
     cfg.controller.steer_max_deg = max_deg;
     const auto c = make_controller(spec, cfg.controller, still, cfg.trial.control_dt);
-    const State s = waypoint_at(spec, left_down, right_down);
-    Eigen::VectorXd in(Eigen::Index(spec.sensors.size()));
-    read_sensors(spec.sensors, s, in);
-    std::vector<double> t(spec.axes.size(), 0.0);
-    c->act(Observation{s, in}, t);
-    return t;
+    return targets_over(*c, spec, waypoint_at(spec, left_down, right_down), 1)[0];
   };
   const std::vector<double> left_swing = targets_with(false, true, 60);
   EXPECT_NEAR(left_swing[std::size_t(l_rot)], 0.3, 1e-9) << "swing foot into the turn: left hip outward";
@@ -616,24 +632,6 @@ TEST(Course, TheSteeringRuleTurnsASwingFootIntoTheTurnAndAStanceHipTheOtherWay) 
     }
   }
 }
-
-namespace {
-
-// The left hip's rotation target over `steps` control steps of c, from state s.
-std::vector<double> left_hip_targets(Controller& c, const RobotSpec& spec, const State& s, int steps) {
-  Eigen::VectorXd in(Eigen::Index(spec.sensors.size()));
-  read_sensors(spec.sensors, s, in);
-  const int l_rot = find_axis(spec, AxisRole::HipRotation, 0);
-  std::vector<double> turns;
-  for (int k = 0; k < steps; ++k) {
-    std::vector<double> t(spec.axes.size(), 0.0);
-    c.act(Observation{s, in}, t);
-    turns.push_back(t[std::size_t(l_rot)]);
-  }
-  return turns;
-}
-
-}  // namespace
 
 // controller.steer_rate_deg_s: the turn applied grows toward the one asked for (0.3 rad) by
 // rate x control_dt per control step, from 0, holds there once reached, and starts from 0

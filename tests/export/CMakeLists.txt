@@ -12,7 +12,6 @@ endif()
 # trace, replayed by the numpy reference (scripts/controller_reference.py) to 1e-12 through the
 # network, the mapping, the balance and steering reflexes and the servo law; mirrored with the output low-pass
 # on and without it, and with the reflex in the heading frame and the range mapping.
-find_program(GAITEVO_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 execute_process(COMMAND ${GAITEVO_SYSTEM_PYTHON} -c "import numpy" RESULT_VARIABLE GAITEVO_NUMPY_RC
                 OUTPUT_QUIET ERROR_QUIET)
 if(NOT GAITEVO_SYSTEM_PYTHON OR NOT GAITEVO_NUMPY_RC EQUAL 0)
