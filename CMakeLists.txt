@@ -10,6 +10,7 @@ option(GAITEVO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(GAITEVO_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; implies GAITEVO_SANITIZE)" OFF)
 option(GAITEVO_WERROR "Treat warnings as errors" OFF)
 option(GAITEVO_VIEWER "Build the HTML report template (needs node/npm)" ON)
+option(GAITEVO_UNITY_BUILD "Compile the gaitevo executable's subcommands as two unity batches (faster clean builds)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -1,5 +1,7 @@
 #include "cli_common.hpp"
 
+#include <algorithm>
+
 #include "controller.hpp"
 #include "errors.hpp"
 #include "robot.hpp"
@@ -42,6 +44,13 @@ std::pair<GenomeFile, Config> genome_and_config(const std::string& genome_path, 
   validate(cfg);
   check_genome_fits(genome, controller_layout(make_robot_spec(cfg)), genome_path);
   return {genome, cfg};
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 }  // namespace gaitevo::cli

@@ -14,12 +14,6 @@
 namespace gaitevo::cli {
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 struct BenchOptions {
   ConfigOptions config;
   int trials = 8;

@@ -120,13 +120,6 @@ bool heading_courses(const Config& c) {
   return (c.world.course == "none" || c.world.course == "random") && c.world.course_obstacles == 0;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 int run_courses(const CoursesOptions& o) {
   auto [genome, cfg] = genome_and_config(o.genome_path, o.config);
   const RobotSpec spec = make_robot_spec(cfg);

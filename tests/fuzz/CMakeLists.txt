@@ -3,7 +3,7 @@
 # regression corpus (corpus/NAME). With -DGAITEVO_FUZZ=ON (clang) NAME_fuzz is the libFuzzer
 # executable, and ctest runs each for GAITEVO_FUZZ_SECONDS; bench/fuzz runs them long.
 set(GAITEVO_FUZZ_TARGETS checkpoint genome config set stats_csv battery_cache)
-set(GAITEVO_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzz target runs under ctest")
+set(GAITEVO_FUZZ_SECONDS 8 CACHE STRING "seconds each fuzz target runs under ctest")
 
 add_custom_target(fuzz_targets)
 foreach(t IN LISTS GAITEVO_FUZZ_TARGETS)

@@ -1,7 +1,7 @@
 # Regression guard for the committed champions (results/*.genome): fingerprints, fitness bit
 # for bit, the walking criterion for those listed in results/WALKING, and the robustness battery
 # of those with a FILE.robustness.json.
-gaitevo_add_test(champions_test champions_test.cpp LIBS gaitevo_master)
+gaitevo_add_test(champions_test champions_test.cpp LIBS gaitevo_master COST 100)
 
 # scripts/fall_cause.py names why a course champion falls: on held-out course 1000008,
 # results/course-seed6.genome's left thigh touches a 1.07-m box at 4.58 s with the torso upright
