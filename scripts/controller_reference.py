@@ -159,6 +159,9 @@ class Steering:
         rate = r.get("steer_rate_deg_s", 0.0)
         self.step = math.radians(rate) * c["time_steps"]["control_dt_s"] if rate > 0 else math.inf
         self.turn = 0.0
+        tau = r.get("steer_yield_s", 0.0)
+        self.decay = math.exp(-c["time_steps"]["control_dt_s"] / tau) if tau > 0 else None
+        self.seen = [0.0, 0.0]  # left, right
         names = [d["name"] for d in c["inputs"]]
         self.goal = (names.index("goal_sin"), names.index("goal_cos")) if "goal_sin" in names else None
         self.rays = [(names.index("ray_%d" % k), a) for k, a in enumerate(r["ray_angles_rad"])]
@@ -170,11 +173,21 @@ class Steering:
         if not self.active:
             return t
         e = math.atan2(x[self.goal[0]], x[self.goal[1]]) if self.goal else 0.0
+        if self.decay is not None:
+            now = [0.0, 0.0]
+            for i, a in self.rays:
+                if a != 0:
+                    side = 0 if a > 0 else 1
+                    now[side] = max(now[side], (x[i] + 1.0) / 2.0)
+            self.seen = [max(self.seen[s] * self.decay, now[s]) for s in (0, 1)]
+        toward = self.kh * e
+        if self.decay is not None:
+            toward *= 1.0 - self.seen[0 if toward > 0 else 1]
         away = 0.0
         for i, a in self.rays:
             side = 1.0 if a < 0 else -1.0 if a > 0 else (1.0 if e >= 0 else -1.0)
             away += (x[i] + 1.0) / 2.0 * side * math.cos(a)
-        asked = min(max(self.kh * e + self.ka * away, -self.max), self.max)
+        asked = min(max(toward + self.ka * away, -self.max), self.max)
         self.turn = asked if math.isinf(self.step) else self.turn + min(max(asked - self.turn, -self.step), self.step)
         turn = self.turn
         for side in (0, 1):

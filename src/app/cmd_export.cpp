@@ -122,10 +122,13 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
   for (double a : range_ray_angles(cc)) rays.push_back(a);
   j["steering"] = {{"steer_gain", cc.steer_gain}, {"avoid_gain", cc.avoid_gain},
                    {"steer_max_deg", cc.steer_max_deg}, {"steer_rate_deg_s", cc.steer_rate_deg_s},
-                   {"ray_angles_rad", rays},
+                   {"steer_yield_s", cc.steer_yield_s}, {"ray_angles_rad", rays},
                    {"active", steering_active(cc)},
-                   {"rule", "after the balance reflex: turn = clamp(steer_gain e + avoid_gain sum_k p_k side_k "
+                   {"rule", "after the balance reflex: turn = clamp(y steer_gain e + avoid_gain sum_k p_k side_k "
                             "cos(a_k), -max, max), e = atan2(goal_sin, goal_cos) (0 without the goal inputs), "
+                            "y = 1 - m_L if steer_gain e > 0 else 1 - m_R with steer_yield_s > 0 (else 1), where each "
+                            "step first m_S = max(m_S exp(-control_dt_s / steer_yield_s), max of p_k over the side's "
+                            "rays: a_k > 0 left, a_k < 0 right), m_S = 0 at the start; "
                             "p_k = (ray_k + 1) / 2, side_k = +1 for a_k < 0, -1 for a_k > 0, sign(e) (+1 at 0) "
                             "for a_k = 0, a_k = ray_angles_rad[k], max = steer_max_deg in rad; with steer_rate_deg_s > 0 the turn applied "
                             "moves from the last step's (0 at the start) toward this one by at most steer_rate_deg_s x "

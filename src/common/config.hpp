@@ -268,6 +268,9 @@ struct ControllerConfig {
   double steer_max_deg = 10.0;      // deg: the largest hip-rotation offset the reflex adds (the joint's
                                     // range, robot.hip_rotation, clamps the sum)
   double steer_rate_deg_s = 0.0;    // deg/s: the turn changes by at most this per second (0: at once)
+  double steer_yield_s = 0.0;       // s: the heading term does not turn toward a side where a ray saw an
+                                    // obstacle: scaled by 1 - that side's proximity, remembered with this
+                                    // time constant (0: off)
 
   // The keys of [controller], in the order of the TOML files.
   static void keys(KeyTable<ControllerConfig>& t) {
@@ -332,6 +335,10 @@ struct ControllerConfig {
     t.real(kModelLater, "controller.steer_rate_deg_s", "deg/s", 0, 10000,
            "steering reflex: the turn it adds changes by at most this per second (0: no limit)",
            &ControllerConfig::steer_rate_deg_s);
+    t.real(kModelLater, "controller.steer_yield_s", "s", 0, 60,
+           "steering reflex: the turn toward the waypoint yields to the side where the rays saw an obstacle, "
+           "remembered this long (0: off)",
+           &ControllerConfig::steer_yield_s);
   }
 };
 

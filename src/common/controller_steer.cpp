@@ -1,4 +1,5 @@
-// The steering reflex (controller.steer_gain, avoid_gain, steer_max_deg, steer_rate_deg_s): a fixed low-level
+// The steering reflex (controller.steer_gain, avoid_gain, steer_max_deg, steer_rate_deg_s,
+// steer_yield_s): a fixed low-level
 // controller under the evolved one that turns the robot by its hips' rotation (docs/MODEL.md
 // "Steering reflex"). It reads only network inputs (the heading and ray rows of the sensor
 // table), so what it knows is what the network could know.
@@ -27,6 +28,7 @@ class SteeringReflex final : public ReflexAround {
         max_turn_(cc.steer_max_deg * std::numbers::pi / 180.0),
         max_step_(cc.steer_rate_deg_s > 0 ? cc.steer_rate_deg_s * std::numbers::pi / 180.0 * control_period
                                           : std::numeric_limits<double>::infinity()),
+        yield_(cc.steer_yield_s > 0), yield_decay_(yield_ ? std::exp(-control_period / cc.steer_yield_s) : 0.0),
         goal_sin_(input_index(spec, "goal_sin")),
         goal_cos_(input_index(spec, "goal_cos")) {
     for (int side = 0; side < 2; ++side) {
@@ -46,10 +48,12 @@ class SteeringReflex final : public ReflexAround {
   void reset() override {
     ReflexAround::reset();
     turn_ = 0.0;
+    seen_ = {0.0, 0.0};
   }
 
   void act(const Observation& obs, std::span<double> targets) override {
     act_inner(obs, targets);
+    if (yield_) remember_sides(obs.inputs);
     // The turn asked for, capped, reached at most max_step_ per control step from the last one.
     const double asked = std::clamp(turn_asked(obs.inputs), -max_turn_, max_turn_);
     // Without a limit the turn is the one asked for, bit for bit (t + (a - t) need not be a).
@@ -76,7 +80,21 @@ class SteeringReflex final : public ReflexAround {
       const double side = r.angle < 0 ? 1.0 : r.angle > 0 ? -1.0 : (heading_error >= 0 ? 1.0 : -1.0);
       away += proximity * side * std::cos(r.angle);
     }
-    return k_heading_ * heading_error + k_avoid_ * away;
+    double toward = k_heading_ * heading_error;
+    // Yielding: no turn back toward a side where an obstacle was seen lately (the box being passed).
+    if (yield_) toward *= 1.0 - seen_[toward > 0 ? 0 : 1];
+    return toward + k_avoid_ * away;
+  }
+
+  // seen_[side] = max(its last value x the decay, the side's largest ray proximity now).
+  void remember_sides(const Eigen::VectorXd& in) {
+    std::array<double, 2> now{0.0, 0.0};
+    for (const Ray& r : rays_) {
+      if (r.angle == 0) continue;
+      double& p = now[r.angle > 0 ? 0 : 1];
+      p = std::max(p, (in[r.input] + 1.0) / 2.0);
+    }
+    for (std::size_t side = 0; side < 2; ++side) seen_[side] = std::max(seen_[side] * yield_decay_, now[side]);
   }
 
   struct Ray {
@@ -85,6 +103,9 @@ class SteeringReflex final : public ReflexAround {
   };
   double k_heading_, k_avoid_, max_turn_;
   double max_step_;     // rad per control step (infinite: no rate limit)
+  bool yield_;          // controller.steer_yield_s > 0
+  double yield_decay_;  // the side memory's factor per control step, exp(-control period / steer_yield_s)
+  std::array<double, 2> seen_{0.0, 0.0};  // left, right: the decaying largest ray proximity (0 at reset)
   double turn_ = 0.0;   // rad: the turn applied at the last control step (0 at reset)
   int goal_sin_, goal_cos_;
   std::vector<Ray> rays_;

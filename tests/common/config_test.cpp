@@ -94,10 +94,11 @@ TEST(Config, TomlRoundTripsBitForBit) {
 Config default_for(const std::string& key) {
   Config c;
   if (key == "controller.steer_gain") c.controller.heading_inputs = true;
-  if (key == "controller.steer_rate_deg_s") {
+  if (key == "controller.steer_rate_deg_s" || key == "controller.steer_yield_s") {
     c.controller.heading_inputs = true;
     c.controller.steer_gain = 0.5;
   }
+  if (key == "controller.steer_yield_s") c.controller.range_rays = 1;
   if (key == "controller.avoid_gain" || key == "controller.range_height_m") c.controller.range_rays = 1;
   return c;
 }

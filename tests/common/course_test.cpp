@@ -529,6 +529,12 @@ TEST(Course, SteeringWithoutItsSensorsIsRefusedWithTheKeyNamed) {
   rate_alone.controller.steer_rate_deg_s = 30;
   EXPECT_NE(error_of(rate_alone).find("controller.steer_rate_deg_s"), std::string::npos) << error_of(rate_alone);
   EXPECT_NE(error_of(rate_alone).find("controller.steer_gain"), std::string::npos) << error_of(rate_alone);
+  Config yield_without_rays;
+  yield_without_rays.controller.heading_inputs = true;
+  yield_without_rays.controller.steer_gain = 0.5;
+  yield_without_rays.controller.steer_yield_s = 1;
+  EXPECT_NE(error_of(yield_without_rays).find("controller.steer_yield_s"), std::string::npos);
+  EXPECT_NE(error_of(yield_without_rays).find("controller.range_rays"), std::string::npos);
   cfg.controller.avoid_gain = 1;
   EXPECT_NE(error_of(cfg).find("controller.avoid_gain"), std::string::npos) << error_of(cfg);
   EXPECT_NE(error_of(cfg).find("controller.range_rays"), std::string::npos) << error_of(cfg);
@@ -667,4 +673,32 @@ TEST(Course, WithoutARateLimitEachStepTurnsExactlyAsAsked) {
     EXPECT_EQ(left_hip_targets(*unlimited, spec, s, 1)[0], left_hip_targets(*fresh, spec, s, 1)[0])
         << "goal at " << angle << " rad";
   }
+}
+
+// controller.steer_yield_s: with the waypoint 0.3 rad to the left and the left ray seeing an
+// obstacle at proximity 0.75, the turn toward the waypoint is 0.3 x (1 - 0.75); once the ray
+// sees nothing the yield fades as exp(-t / steer_yield_s); a turn to the right (the waypoint
+// there) does not yield to the left side; reset forgets what was seen.
+TEST(Course, TheTurnTowardTheWaypointYieldsToTheSideWhereAnObstacleWasSeen) {
+  Config cfg = steering_by_heading_config();
+  cfg.controller.range_rays = 3;  // -60 (right), 0, +60 deg (left)
+  cfg.controller.steer_yield_s = 0.5;
+  validate(cfg);
+  const RobotSpec spec = make_robot_spec(cfg);
+  const Genes still(std::size_t(topology_for(spec).gene_count()), 0.5);
+  const auto c = make_controller(spec, cfg.controller, still, cfg.trial.control_dt);
+  State seen = waypoint_at(spec, false, true);
+  seen.ranges = {-1.0, -1.0, 2 * 0.75 - 1.0};
+  State clear = seen;
+  clear.ranges = {-1.0, -1.0, -1.0};
+  EXPECT_NEAR(left_hip_targets(*c, spec, seen, 1)[0], 0.3 * 0.25, 1e-12) << "the left side blocks the turn left";
+  const double decay = std::exp(-cfg.trial.control_dt / 0.5);
+  const std::vector<double> fading = left_hip_targets(*c, spec, clear, 20);
+  for (std::size_t k = 0; k < fading.size(); ++k)
+    EXPECT_NEAR(fading[k], 0.3 * (1.0 - 0.75 * std::pow(decay, double(k + 1))), 1e-12) << "step " << k;
+  State right_goal = waypoint_at(spec, false, true, -0.3);
+  right_goal.ranges = seen.ranges;
+  EXPECT_NEAR(left_hip_targets(*c, spec, right_goal, 1)[0], -0.3, 1e-12) << "no yield away from the seen side";
+  c->reset();
+  EXPECT_NEAR(left_hip_targets(*c, spec, clear, 1)[0], 0.3, 1e-12) << "a new trial has seen nothing";
 }

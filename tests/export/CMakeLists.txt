@@ -37,35 +37,35 @@ foreach(case IN ITEMS plain lowpass heading)
                    --tolerance 1e-12)
   set_tests_properties(export.controller.${case}.numpy PROPERTIES DEPENDS export.controller.${case}.write)
 endforeach()
-# The steering reflex (a course champion with the goal and ray inputs), on a course with a
-# tall box ahead on the right so that the waypoint and the rays both turn it.
-add_test(NAME export.controller.steering.write
-         COMMAND $<TARGET_FILE:gaitevo> export --controller ${E}/steering.json --trace-s 4
-                 --genome ${PROJECT_SOURCE_DIR}/results/course-heading-seed2.genome
-                 --set controller.avoid_gain=1 --set controller.range_height_m=0.3
-                 "--set=world.course=\"course-1; start 0 0 0; waypoints 8 1; obstacles 2.5 -1.0 0 0.4 1.0 1.0\"")
-add_test(NAME export.controller.steering.numpy
-         COMMAND ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${E}/steering.json
-                 --tolerance 1e-12)
-set_tests_properties(export.controller.steering.numpy PROPERTIES DEPENDS export.controller.steering.write)
-# The reference must notice a wrong steering gain (the rule is exercised, not skipped).
-add_test(NAME export.controller.steering.tampered
-         COMMAND sh -c "${GAITEVO_SYSTEM_PYTHON} -c \"import json; c = json.load(open('${E}/steering.json')); c['steering']['avoid_gain'] *= 1.1; json.dump(c, open('${E}/steering-tampered.json', 'w'))\" || exit 2; ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${E}/steering-tampered.json; test $? -eq 1")
-set_tests_properties(export.controller.steering.tampered PROPERTIES DEPENDS export.controller.steering.write)
-# The same with the turn's rate limit (controller.steer_rate_deg_s), and a 1.5x wrong rate caught.
-add_test(NAME export.controller.steering_rate.write
-         COMMAND $<TARGET_FILE:gaitevo> export --controller ${E}/steering-rate.json --trace-s 4
-                 --genome ${PROJECT_SOURCE_DIR}/results/course-heading-seed2.genome
-                 --set controller.avoid_gain=1 --set controller.range_height_m=0.3
-                 --set controller.steer_rate_deg_s=20
-                 "--set=world.course=\"course-1; start 0 0 0; waypoints 8 1; obstacles 2.5 -1.0 0 0.4 1.0 1.0\"")
-add_test(NAME export.controller.steering_rate.numpy
-         COMMAND ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${E}/steering-rate.json
-                 --tolerance 1e-12)
-set_tests_properties(export.controller.steering_rate.numpy PROPERTIES DEPENDS export.controller.steering_rate.write)
-add_test(NAME export.controller.steering_rate.tampered
-         COMMAND sh -c "${GAITEVO_SYSTEM_PYTHON} -c \"import json; c = json.load(open('${E}/steering-rate.json')); c['steering']['steer_rate_deg_s'] *= 1.5; json.dump(c, open('${E}/steering-rate-tampered.json', 'w'))\" || exit 2; ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${E}/steering-rate-tampered.json; test $? -eq 1")
-set_tests_properties(export.controller.steering_rate.tampered PROPERTIES DEPENDS export.controller.steering_rate.write)
+# The steering reflex (a course champion with the goal and ray inputs) on a course with one
+# tall box, so that the waypoint and the rays both turn it: export_steering_case(NAME COURSE
+# TAMPER_KEY FACTOR SETS...) writes the file, replays it to 1e-12, and checks that the
+# reference notices the steering block's TAMPER_KEY multiplied by FACTOR (exit 1): the rule is
+# exercised, not skipped.
+function(export_steering_case name course key factor)
+  set(f ${E}/${name}.json)
+  add_test(NAME export.controller.${name}.write
+           COMMAND $<TARGET_FILE:gaitevo> export --controller ${f} --trace-s 4
+                   --genome ${PROJECT_SOURCE_DIR}/results/course-heading-seed2.genome
+                   --set controller.avoid_gain=1 --set controller.range_height_m=0.3 ${ARGN}
+                   "--set=world.course=\"${course}\"")
+  add_test(NAME export.controller.${name}.numpy
+           COMMAND ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${f}
+                   --tolerance 1e-12)
+  add_test(NAME export.controller.${name}.tampered
+           COMMAND sh -c "${GAITEVO_SYSTEM_PYTHON} -c \"import json; c = json.load(open('${f}')); c['steering']['${key}'] *= ${factor}; json.dump(c, open('${E}/${name}-tampered.json', 'w'))\" || exit 2; ${GAITEVO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/controller_reference.py ${E}/${name}-tampered.json; test $? -eq 1")
+  set_tests_properties(export.controller.${name}.numpy export.controller.${name}.tampered
+                       PROPERTIES DEPENDS export.controller.${name}.write)
+endfunction()
+# The box ahead on the right.
+set(right_box "course-1; start 0 0 0; waypoints 8 1; obstacles 2.5 -1.0 0 0.4 1.0 1.0")
+export_steering_case(steering "${right_box}" avoid_gain 1.1)
+# With the turn's rate limit (controller.steer_rate_deg_s).
+export_steering_case(steering_rate "${right_box}" steer_rate_deg_s 1.5 --set controller.steer_rate_deg_s=20)
+# With the yield to the side where the rays saw the box (controller.steer_yield_s): the box
+# on the left of a waypoint to the left.
+export_steering_case(steering_yield "course-1; start 0 0 0; waypoints 8 2; obstacles 2.5 1.0 0 0.4 1.0 1.0"
+                     steer_yield_s 4 --set controller.steer_yield_s=0.5)
 # A file without a trace is refused by the reference (exit 2), not passed.
 add_test(NAME export.controller.notrace
          COMMAND ${CMAKE_COMMAND} -E env sh -c

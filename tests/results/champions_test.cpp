@@ -70,25 +70,44 @@ TEST(Champions, ReproduceTheirFitnessAndTheClaimedOnesWalk) {
   EXPECT_TRUE(claimed.empty()) << "results/WALKING lists files that do not exist: " << *claimed.begin();
 }
 
-// Each champion with a committed battery (FILE.robustness.json) passes it as recorded: the
-// battery run again under the current code gives the same JSON, condition by condition.
-TEST(Champions, PassTheRobustnessBatteryAtTheirRecordedRate) {
-  int checked = 0;
-  for (const fs::path& f : champions()) {
-    const std::string cache = battery_cache_path(f.string(), "ode");
-    if (!fs::exists(cache)) continue;
-    const GenomeFile g = read_genome_file(f.string());
-    const Config cfg = parse_config(*g.config_toml, f.string());
-    InProcessEvaluator evaluator(cfg);
-    const nlohmann::ordered_json now = run_battery(evaluator, cfg, g.genes);
-    const nlohmann::ordered_json recorded = nlohmann::ordered_json::parse(read_file(cache));
-    EXPECT_EQ(now["key"], recorded["key"]) << f << ": the cache is for another genome or configuration";
-    EXPECT_EQ(now["passed"], recorded["passed"]) << f;
-    EXPECT_EQ(now.dump(), recorded.dump()) << f;
-    ++checked;
-  }
-  EXPECT_GE(checked, 6);
+namespace {
+
+// The champions with a committed battery (FILE.robustness.json).
+std::vector<fs::path> with_battery() {
+  std::vector<fs::path> out;
+  for (const fs::path& f : champions())
+    if (fs::exists(battery_cache_path(f.string(), "ode"))) out.push_back(f);
+  return out;
 }
+
+}  // namespace
+
+TEST(Champions, AtLeastSixHaveACommittedBattery) { EXPECT_GE(with_battery().size(), 6u); }
+
+// Each champion with a committed battery passes it as recorded: the battery run again under
+// the current code gives the same JSON, condition by condition. One test per champion, so
+// that ctest spreads them over the cores.
+class ChampionBattery : public testing::TestWithParam<fs::path> {};
+
+TEST_P(ChampionBattery, PassesItAsRecorded) {
+  const fs::path& f = GetParam();
+  const GenomeFile g = read_genome_file(f.string());
+  const Config cfg = parse_config(*g.config_toml, f.string());
+  InProcessEvaluator evaluator(cfg);
+  const nlohmann::ordered_json now = run_battery(evaluator, cfg, g.genes);
+  const nlohmann::ordered_json recorded =
+      nlohmann::ordered_json::parse(read_file(battery_cache_path(f.string(), "ode")));
+  EXPECT_EQ(now["key"], recorded["key"]) << f << ": the cache is for another genome or configuration";
+  EXPECT_EQ(now["passed"], recorded["passed"]) << f;
+  EXPECT_EQ(now.dump(), recorded.dump()) << f;
+}
+
+INSTANTIATE_TEST_SUITE_P(Champions, ChampionBattery, testing::ValuesIn(with_battery()),
+                         [](const testing::TestParamInfo<fs::path>& info) {
+                           std::string name = info.param.stem().string();
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
 
 // The robust champions (results/robust-seed*.genome, issue 11) meet its other two targets as
 // well: 60 s on flat ground without a fall (`eval --duration 60` of the plain trial), and at

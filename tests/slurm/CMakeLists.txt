@@ -1,8 +1,8 @@
 # The Slurm job scripts (jobs/*.sbatch) on a real single-node cluster started on localhost
 # by cluster.sh. The fixture slurm_cluster starts it before the first test and stops it
 # after the last, whether the tests pass or not (and its watchdog stops it if ctest dies).
-# Without root, slurm-wlm or munge the tests are skipped. Serialised by one resource lock;
-# PROCESSORS 2 keeps ctest -j2 from running other tests beside the two-rank runs.
+# Without root, slurm-wlm or munge the tests are skipped. Serialised by one resource lock; a
+# one-rank test may run beside them (the two-node test, with two slurmd, takes both cores).
 set(slurm_dir ${CMAKE_CURRENT_SOURCE_DIR})
 set(slurm_state ${CMAKE_CURRENT_BINARY_DIR}/cluster.env)
 set(slurm_work ${CMAKE_CURRENT_BINARY_DIR}/work)
@@ -40,4 +40,3 @@ set_tests_properties(${slurm_tests} PROPERTIES FIXTURES_REQUIRED slurm_cluster T
 set_tests_properties(${slurm_baseline_tests} PROPERTIES FIXTURES_REQUIRED "slurm_cluster;slurm_baseline")
 set_tests_properties(slurm.cluster_start slurm.cluster_stop slurm.baseline ${slurm_tests}
   PROPERTIES RESOURCE_LOCK slurm SKIP_RETURN_CODE 77 LABELS slurm)
-set_tests_properties(slurm.baseline ${slurm_tests} PROPERTIES PROCESSORS 2)
