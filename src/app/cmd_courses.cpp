@@ -62,11 +62,13 @@ std::vector<std::string> lesioned_inputs(const std::vector<std::string>& values,
 }
 
 // The lesion reaches the steering reflex too (it reads the same inputs): without the heading
-// inputs it does not steer to the waypoint, without a ray it does not avoid.
+// inputs it does not steer to the waypoint, without a ray it does not avoid, and without either
+// its turn toward the waypoint does not yield to what the rays saw.
 void lesion_steering(ControllerConfig& cc, const std::vector<std::string>& lesioned) {
   for (const std::string& n : lesioned) {
     if (lesion_covers("heading", n)) cc.steer_gain = 0.0;
     if (lesion_covers("rays", n)) cc.avoid_gain = 0.0;
+    if (lesion_covers("heading", n) || lesion_covers("rays", n)) cc.steer_yield_s = 0.0;
   }
 }
 

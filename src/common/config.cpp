@@ -418,10 +418,12 @@ void validate(const Config& c) {
     fail("controller.steer_rate_deg_s", format_shortest(c.controller.steer_rate_deg_s) +
                                             " deg/s limits the steering reflex's turn, but the reflex is off: set "
                                             "controller.steer_gain or controller.avoid_gain > 0, or 0 here");
-  if (c.controller.steer_yield_s > 0 && (c.controller.steer_gain == 0 || c.controller.range_rays == 0))
+  if (c.controller.steer_yield_s > 0 &&
+      (c.controller.steer_gain == 0 || c.controller.range_rays < 2 || c.controller.range_fov_deg == 0))
     fail("controller.steer_yield_s", format_shortest(c.controller.steer_yield_s) +
-                                         " s makes the turn toward the waypoint yield to what the rays saw: it needs "
-                                         "controller.steer_gain > 0 and controller.range_rays >= 1, or 0 here");
+                                         " s makes the turn toward the waypoint yield to what the rays on either side "
+                                         "saw: it needs controller.steer_gain > 0, controller.range_rays >= 2 and "
+                                         "controller.range_fov_deg > 0, or 0 here");
   if (c.controller.range_height_m > 0 && c.controller.range_rays == 0)
     fail("controller.range_height_m", format_shortest(c.controller.range_height_m) +
                                           " m sets the height of range rays, but there are none: set controller.range_rays >= 1, or 0 here");

@@ -232,3 +232,25 @@ TEST(Cli, CoursesRunsTheHeldOutSeedsLikeEval) {
   EXPECT_EQ(refused.exit_code, 3) << refused.err;
   EXPECT_NE(refused.err.find("input 19 is goal_sin"), std::string::npos) << refused.err;
 }
+
+// `courses --lesion` reaches the steering reflex: a genome whose reflex steers by the heading
+// and yields to the rays runs without either (the yield goes with them: without the heading
+// inputs it is not refused as a yield without a steer_gain).
+TEST(Cli, CoursesLesionTurnsOffTheReflexPartsThatReadTheInputs) {
+  Config cfg;
+  cfg.controller.output_mapping = "rest";
+  cfg.controller.heading_inputs = true;
+  cfg.controller.range_rays = 3;
+  cfg.controller.steer_gain = 0.5;
+  cfg.controller.steer_yield_s = 0.5;
+  cfg.trial.duration = 2;
+  GenomeFile g = test::genome_written_with(cfg, 9);
+  g.inputs = make_robot_spec(cfg).input_names;
+  const std::string dir = test::temp_dir();
+  write_genome_file(dir + "/g.genome", g);
+  const std::string courses = "courses --genome " + dir + "/g.genome --count 1 --duration 2 --json";
+  for (const char* lesion : {"heading", "rays"}) {
+    auto r = run_gaitevo(courses + " --lesion " + lesion);
+    EXPECT_EQ(r.exit_code, 0) << lesion << ": " << r.err;
+  }
+}

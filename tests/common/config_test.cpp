@@ -98,7 +98,7 @@ Config default_for(const std::string& key) {
     c.controller.heading_inputs = true;
     c.controller.steer_gain = 0.5;
   }
-  if (key == "controller.steer_yield_s") c.controller.range_rays = 1;
+  if (key == "controller.steer_yield_s") c.controller.range_rays = 2;
   if (key == "controller.avoid_gain" || key == "controller.range_height_m") c.controller.range_rays = 1;
   return c;
 }
@@ -122,9 +122,10 @@ TEST(Config, EveryKeyChangedTogetherRoundTrips) {
   Config c;
   std::size_t changed = 0;
   for (const KeyInfo& k : config_keys()) changed += change_key(c, k);
-  // All but three: randomize.trials (above), and world.course and perturb.start_pitch_deg
-  // (both refused on world.slope_deg's slope).
-  EXPECT_GE(changed + 3, config_keys().size());
+  // All but four: randomize.trials (above), world.course and perturb.start_pitch_deg (both
+  // refused on world.slope_deg's slope), and controller.steer_yield_s (it needs two rays; the
+  // loop gives controller.range_rays 1).
+  EXPECT_GE(changed + 4, config_keys().size());
   const Config d = parse_config(to_toml(c), "test");
   EXPECT_EQ(to_toml(d), to_toml(c));
   EXPECT_EQ(model_toml(d), model_toml(c));

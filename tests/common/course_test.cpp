@@ -535,6 +535,10 @@ TEST(Course, SteeringWithoutItsSensorsIsRefusedWithTheKeyNamed) {
   yield_without_rays.controller.steer_yield_s = 1;
   EXPECT_NE(error_of(yield_without_rays).find("controller.steer_yield_s"), std::string::npos);
   EXPECT_NE(error_of(yield_without_rays).find("controller.range_rays"), std::string::npos);
+  yield_without_rays.controller.range_rays = 1;  // straight ahead: on neither side
+  EXPECT_NE(error_of(yield_without_rays).find("controller.steer_yield_s"), std::string::npos);
+  yield_without_rays.controller.range_rays = 2;
+  EXPECT_EQ(error_of(yield_without_rays), "");
   cfg.controller.avoid_gain = 1;
   EXPECT_NE(error_of(cfg).find("controller.avoid_gain"), std::string::npos) << error_of(cfg);
   EXPECT_NE(error_of(cfg).find("controller.range_rays"), std::string::npos) << error_of(cfg);

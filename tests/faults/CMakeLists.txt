@@ -10,3 +10,8 @@ foreach(t IN LISTS GAITEVO_FAULT_TESTS)
   set_tests_properties(faults.${t} PROPERTIES TIMEOUT 600 RESOURCE_LOCK gaitevo_mpi COST 100
                        SKIP_RETURN_CODE 77 LABELS "faults;sanitize_tree")
 endforeach()
+# The report's failpoint cases alone, in the main tree (the sanitizer tree has no template).
+add_test(NAME faults.failpoints_report
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/failpoints_test.sh $<TARGET_FILE:gaitevo> report)
+set_tests_properties(faults.failpoints_report PROPERTIES TIMEOUT 300 RESOURCE_LOCK gaitevo_mpi COST 50
+                     SKIP_RETURN_CODE 77 LABELS "faults;release_tree")

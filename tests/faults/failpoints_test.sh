@@ -4,8 +4,11 @@
 # timing.csv, run.toml, report), killed (SIGKILL right after the step) or failed (EIO; for
 # the write also a short write ending in ENOSPC). Each time: the documented exit code, a
 # message naming the file, every checkpoint on disk valid, and `--resume` without the fault
-# byte-identical to an undisturbed run.
+# byte-identical to an undisturbed run. A second argument "report" runs the report's cases
+# alone (the main tree's share: the sanitizer tree builds no report template); exit 77 (skip)
+# when there is no template then.
 BIN=$1
+ONLY=${2:-}
 source "$(dirname "$0")/../mpi/lib.sh"
 
 GENS=4
@@ -22,7 +25,13 @@ visit() {
 }
 
 FILES=(checkpoint stats champion best timing run)
-[ -f "$(dirname "$BIN")/../share/gaitevo/report_template.html" ] && FILES+=(report)
+HAVE_REPORT=0
+[ -f "$(dirname "$BIN")/../share/gaitevo/report_template.html" ] && HAVE_REPORT=1
+[ $HAVE_REPORT = 0 ] || FILES+=(report)
+if [ "$ONLY" = report ]; then
+  [ $HAVE_REPORT = 1 ] || { echo "SKIP: no report template beside $BIN" >&2; exit 77; }
+  FILES=(report)
+fi
 cases=0
 for file in "${FILES[@]}"; do
   for step in write fsync rename dirsync; do
@@ -56,6 +65,11 @@ for file in "${FILES[@]}"; do
     done
   done
 done
+
+if [ "$ONLY" = report ]; then
+  echo "PASS: $cases failpoint cases of the report: exit codes, warnings, identical resumes"
+  exit 0
+fi
 
 note "two faults in one run: checkpoint rename fails in generation 2, the resume is killed after a stats fsync"
 d="$WORK/double"

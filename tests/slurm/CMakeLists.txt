@@ -1,8 +1,9 @@
 # The Slurm job scripts (jobs/*.sbatch) on a real single-node cluster started on localhost
 # by cluster.sh. The fixture slurm_cluster starts it before the first test and stops it
 # after the last, whether the tests pass or not (and its watchdog stops it if ctest dies).
-# Without root, slurm-wlm or munge the tests are skipped. Serialised by one resource lock; a
-# one-rank test may run beside them (the two-node test, with two slurmd, takes both cores).
+# Without root, slurm-wlm or munge the tests are skipped. Serialised by one resource lock, and
+# with the MPI tests by theirs (gaitevo_mpi), so a unit test may run beside them but no other
+# multi-rank run; the two-node test (two slurmd) takes both of ctest's slots.
 set(slurm_dir ${CMAKE_CURRENT_SOURCE_DIR})
 set(slurm_state ${CMAKE_CURRENT_BINARY_DIR}/cluster.env)
 set(slurm_work ${CMAKE_CURRENT_BINARY_DIR}/work)
@@ -34,9 +35,9 @@ add_test(NAME slurm.seeds_sbatch COMMAND bash ${slurm_dir}/seeds_sbatch_test.sh 
 # Two slurmd on this host (its own cluster, started and stopped by the test): a two-node job.
 add_test(NAME slurm.two_nodes COMMAND bash ${slurm_dir}/two_nodes_test.sh two_nodes ${slurm_args})
 set_tests_properties(slurm.two_nodes PROPERTIES FIXTURES_REQUIRED slurm_baseline TIMEOUT 400
-  RESOURCE_LOCK slurm SKIP_RETURN_CODE 77 LABELS slurm PROCESSORS 2)
+  RESOURCE_LOCK "slurm;gaitevo_mpi" SKIP_RETURN_CODE 77 LABELS slurm PROCESSORS 2)
 
 set_tests_properties(${slurm_tests} PROPERTIES FIXTURES_REQUIRED slurm_cluster TIMEOUT 240)
 set_tests_properties(${slurm_baseline_tests} PROPERTIES FIXTURES_REQUIRED "slurm_cluster;slurm_baseline")
 set_tests_properties(slurm.cluster_start slurm.cluster_stop slurm.baseline ${slurm_tests}
-  PROPERTIES RESOURCE_LOCK slurm SKIP_RETURN_CODE 77 LABELS slurm)
+  PROPERTIES RESOURCE_LOCK "slurm;gaitevo_mpi" SKIP_RETURN_CODE 77 LABELS slurm)
