@@ -147,6 +147,11 @@ class Reflex:
         return t
 
 
+def proximity(x, i):
+    """What ray input i reads as a proximity: 0 (nothing within its length) to 1 (at the torso)."""
+    return (x[i] + 1.0) / 2.0
+
+
 class Steering:
     """The steering reflex: nudges each side's hip rotation target toward the goal, away from rays."""
 
@@ -173,20 +178,19 @@ class Steering:
         if not self.active:
             return t
         e = math.atan2(x[self.goal[0]], x[self.goal[1]]) if self.goal else 0.0
+        toward = self.kh * e
         if self.decay is not None:
             now = [0.0, 0.0]
             for i, a in self.rays:
                 if a != 0:
                     side = 0 if a > 0 else 1
-                    now[side] = max(now[side], (x[i] + 1.0) / 2.0)
+                    now[side] = max(now[side], proximity(x, i))
             self.seen = [max(self.seen[s] * self.decay, now[s]) for s in (0, 1)]
-        toward = self.kh * e
-        if self.decay is not None:
             toward *= 1.0 - self.seen[0 if toward > 0 else 1]
         away = 0.0
         for i, a in self.rays:
             side = 1.0 if a < 0 else -1.0 if a > 0 else (1.0 if e >= 0 else -1.0)
-            away += (x[i] + 1.0) / 2.0 * side * math.cos(a)
+            away += proximity(x, i) * side * math.cos(a)
         asked = min(max(toward + self.ka * away, -self.max), self.max)
         self.turn = asked if math.isinf(self.step) else self.turn + min(max(asked - self.turn, -self.step), self.step)
         turn = self.turn

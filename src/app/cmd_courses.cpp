@@ -66,9 +66,10 @@ std::vector<std::string> lesioned_inputs(const std::vector<std::string>& values,
 // its turn toward the waypoint does not yield to what the rays saw.
 void lesion_steering(ControllerConfig& cc, const std::vector<std::string>& lesioned) {
   for (const std::string& n : lesioned) {
-    if (lesion_covers("heading", n)) cc.steer_gain = 0.0;
-    if (lesion_covers("rays", n)) cc.avoid_gain = 0.0;
-    if (lesion_covers("heading", n) || lesion_covers("rays", n)) cc.steer_yield_s = 0.0;
+    const bool heading = lesion_covers("heading", n), rays = lesion_covers("rays", n);
+    if (heading) cc.steer_gain = 0.0;
+    if (rays) cc.avoid_gain = 0.0;
+    if (heading || rays) cc.steer_yield_s = 0.0;
   }
 }
 

@@ -1,7 +1,6 @@
 // The steering reflex (controller.steer_gain, avoid_gain, steer_max_deg, steer_rate_deg_s,
-// steer_yield_s): a fixed low-level
-// controller under the evolved one that turns the robot by its hips' rotation (docs/MODEL.md
-// "Steering reflex"). It reads only network inputs (the heading and ray rows of the sensor
+// steer_yield_s): a fixed low-level controller under the evolved one that turns the robot by
+// its hips' rotation (docs/MODEL.md "Steering reflex"). It reads only network inputs (the heading and ray rows of the sensor
 // table), so what it knows is what the network could know.
 #include <algorithm>
 #include <array>
@@ -74,11 +73,10 @@ class SteeringReflex final : public ReflexAround {
     const double heading_error = goal_sin_ >= 0 ? std::atan2(in[goal_sin_], in[goal_cos_]) : 0.0;
     double away = 0.0;
     for (const Ray& r : rays_) {
-      // Proximity 0 (nothing within the ray) to 1 (at the torso); an obstacle on the right
-      // (angle < 0) turns left. A ray straight ahead turns toward the waypoint's side.
-      const double proximity = (in[r.input] + 1.0) / 2.0;
+      // An obstacle on the right (angle < 0) turns left. A ray straight ahead turns toward the
+      // waypoint's side.
       const double side = r.angle < 0 ? 1.0 : r.angle > 0 ? -1.0 : (heading_error >= 0 ? 1.0 : -1.0);
-      away += proximity * side * std::cos(r.angle);
+      away += proximity(in, r) * side * std::cos(r.angle);
     }
     double toward = k_heading_ * heading_error;
     // Yielding: no turn back toward a side where an obstacle was seen lately (the box being passed).
@@ -92,7 +90,7 @@ class SteeringReflex final : public ReflexAround {
     for (const Ray& r : rays_) {
       if (r.angle == 0) continue;
       double& p = now[r.angle > 0 ? 0 : 1];
-      p = std::max(p, (in[r.input] + 1.0) / 2.0);
+      p = std::max(p, proximity(in, r));
     }
     for (std::size_t side = 0; side < 2; ++side) seen_[side] = std::max(seen_[side] * yield_decay_, now[side]);
   }
@@ -101,6 +99,8 @@ class SteeringReflex final : public ReflexAround {
     int input;     // index in the inputs
     double angle;  // rad from the heading, + left
   };
+  // What ray r reads as a proximity: 0 (nothing within its length) to 1 (at the torso).
+  static double proximity(const Eigen::VectorXd& in, const Ray& r) { return (in[r.input] + 1.0) / 2.0; }
   double k_heading_, k_avoid_, max_turn_;
   double max_step_;     // rad per control step (infinite: no rate limit)
   bool yield_;          // controller.steer_yield_s > 0

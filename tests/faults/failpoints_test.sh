@@ -11,9 +11,6 @@ BIN=$1
 ONLY=${2:-}
 source "$(dirname "$0")/../mpi/lib.sh"
 
-GENS=4
-"$BIN" evolve --out "$WORK/ref" "${SMALL[@]}" --generations $GENS 2>/dev/null || fail "reference run"
-
 # The visit that fires, per file: one in generation 2 or 3 for the files of every generation
 # (run.toml is written once per session, the report once at the end here).
 visit() {
@@ -24,14 +21,18 @@ visit() {
   esac
 }
 
-FILES=(checkpoint stats champion best timing run)
 HAVE_REPORT=0
 [ -f "$(dirname "$BIN")/../share/gaitevo/report_template.html" ] && HAVE_REPORT=1
-[ $HAVE_REPORT = 0 ] || FILES+=(report)
 if [ "$ONLY" = report ]; then
   [ $HAVE_REPORT = 1 ] || { echo "SKIP: no report template beside $BIN" >&2; exit 77; }
   FILES=(report)
+else
+  FILES=(checkpoint stats champion best timing run)
+  [ $HAVE_REPORT = 0 ] || FILES+=(report)
 fi
+
+GENS=4
+"$BIN" evolve --out "$WORK/ref" "${SMALL[@]}" --generations $GENS 2>/dev/null || fail "reference run"
 cases=0
 for file in "${FILES[@]}"; do
   for step in write fsync rename dirsync; do
