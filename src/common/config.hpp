@@ -681,6 +681,9 @@ struct GaConfig {
                                     // paper's), "rank" (roulette on linear rank weights, the best
                                     // 2x the mean, the worst 0) or "tournament"
   int tournament_size = 2;          // "tournament": genomes drawn uniformly, the fittest is the parent
+  std::string randomize_selection = "same";  // parents from a randomised generation (randomize.
+                                    // trials > 0, from start_generation): "same" (ga.selection),
+                                    // "roulette", "rank" or "tournament"
   std::uint64_t seed = 1;           // seed of every random stream of the run
   bool overlap_validation = true;   // randomised runs: a generation's validation set runs in one
                                     // batch with the next generation's trials (the same bits; one
@@ -708,6 +711,9 @@ struct GaConfig {
              "parent selection (Table 2: roulette on scaled fitness)", &GaConfig::selection);
     t.integer(kSearch, "ga.tournament_size", "genomes", 1, 1000,
               "tournament selection: genomes per tournament", &GaConfig::tournament_size);
+    t.choice(kSearch, "ga.randomize_selection", {"same", "roulette", "rank", "tournament"},
+             "parent selection when breeding from a randomised generation (same: ga.selection)",
+             &GaConfig::randomize_selection);
     t.seed(kSearch, "ga.seed", "seed of every random stream of the run", &GaConfig::seed);
     t.boolean(kSearch, "ga.overlap_validation",
               "randomised runs: validate a generation in one batch with the next one's trials (same results)",

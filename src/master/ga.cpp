@@ -282,6 +282,12 @@ bool survived(const TrialResult& r) { return !r.fell && !r.diverged; }
 
 }  // namespace
 
+GaConfig GeneticAlgorithm::breeding_config(int parents_gen) const {
+  GaConfig ga = ga_;
+  if (ga.randomize_selection != "same" && randomised_generation(rz_, parents_gen)) ga.selection = ga.randomize_selection;
+  return ga;
+}
+
 GeneticAlgorithm::Bred GeneticAlgorithm::breed_next(int gen, const std::vector<Genes>& population,
                                                     const std::vector<TrialResult>& results,
                                                     const std::string& engine_text, int randomize_level) const {
@@ -297,7 +303,7 @@ GeneticAlgorithm::Bred GeneticAlgorithm::breed_next(int gen, const std::vector<G
   } else {
     std::vector<double> fitness(results.size());
     for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = results[i].fitness;
-    Offspring off = breed(ga_, population, fitness, engine);
+    Offspring off = breed(breeding_config(gen), population, fitness, engine);
     b.pop = std::move(off.genomes);
     for (int p : off.parent) expected_s.push_back(results[std::size_t(p)].time_s);
     first_new = static_cast<int>(off.elite_parent.size());

@@ -541,6 +541,29 @@ RandomizeConfig adaptive(int steps) {
   return rz;
 }
 
+// ga.randomize_selection breeds the children of randomised generations only: the run is the
+// same as with "same" until the first randomised generation has been bred from, then differs;
+// naming ga.selection's own scheme changes nothing.
+TEST(Ga, RandomisedPhaseSelectionStartsWithTheFirstRandomisedParents) {
+  const auto populations = [](const std::string& selection) {
+    RandomizeConfig rz = adaptive(4);  // randomised from generation 3
+    GaConfig ga = small_ga(6);
+    ga.randomize_selection = selection;
+    GeneticAlgorithm alg(ga, 6, rz);
+    ConditionEvaluator ev;
+    std::vector<std::vector<Genes>> pops;
+    for (int g = 0; g < 5; ++g) {
+      alg.step(ev);
+      pops.push_back(alg.state().population);
+    }
+    return pops;
+  };
+  const auto same = populations("same"), rank = populations("rank");
+  for (int g = 0; g < 3; ++g) EXPECT_EQ(same[std::size_t(g)], rank[std::size_t(g)]) << "generation " << g + 1;
+  EXPECT_NE(same[3], rank[3]);  // generation 4: bred from the randomised generation 3
+  EXPECT_EQ(same, populations("roulette"));
+}
+
 // Under randomize.schedule = "adaptive" the ranges widen one step per generation while the
 // elite survives, narrow when it falls, and never leave 0..ramp_generations: with conditions
 // too hard above level 4 the level climbs 1, 2, 3, 4, 5 and then stays between 4 and 5.

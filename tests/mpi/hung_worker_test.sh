@@ -30,17 +30,19 @@ run_with_stops() {
     kill -STOP "$v"
     pids="$pids $v"
   done
+  # Killed at exit if the test fails: a stopped rank left behind would hold ctest's output
+  # pipe, and the failure would show as a 300-s timeout.
+  BG_PIDS="$pid$pids"
   local t0
   t0=$(date +%s)
   if [ -n "$cont" ]; then
     sleep "$cont"
     for v in $pids; do kill -CONT "$v" 2>/dev/null || true; done
   fi
-  local rc=0
-  wait "$pid" || rc=$?
-  local s=$(( $(date +%s) - t0 ))
-  BG_PIDS=""
-  [ "$rc" -eq 76 ] || { cat "$WORK/$name.err"; fail "$name: exit $rc, expected 76 (finished with a hung rank)"; }
+  # Bounded, a little over the 90-s check below (a hang prints the ranks' states).
+  wait_job "$pid" 100 "$name"
+  local rc=$JOB_RC s=$(( $(date +%s) - t0 ))
+  [ "$rc" -eq 76 ] || { tail -n 30 "$WORK/$name.err"; echo "rows: $(rows "$WORK/$name")" >&2; fail "$name: exit $rc, expected 76 (finished with a hung rank)"; }
   # The rest of the run (at most 14 generations of 12 two-second trials on the ranks left)
   # plus one deadline per stop; far below the 300 s a stalled run would take.
   [ "$s" -lt 90 ] || fail "$name: the run took $s s after the stop"
@@ -50,11 +52,12 @@ run_with_stops() {
   [ "$(rows "$WORK/$name")" -eq $GENS ] || fail "$name: $(rows "$WORK/$name") generations, not $GENS"
   same_run "$WORK/ref" "$WORK/$name"
   no_temp_files "$WORK/$name" "$name"
-  # No rank is left behind.
+  # No rank is left behind (a zombie waiting for its new parent to reap it counts as gone).
   for v in $pids; do
-    for _ in $(seq 100); do kill -0 "$v" 2>/dev/null || break; sleep 0.1; done
-    ! kill -0 "$v" 2>/dev/null || fail "$name: stopped rank $v still exists after the job ended"
+    for _ in $(seq 100); do alive "$v" || break; sleep 0.1; done
+    ! alive "$v" || fail "$name: stopped rank $v still exists after the job ended (state $(awk '{print $3}' "/proc/$v/stat" 2>/dev/null))"
   done
+  BG_PIDS=""
   echo "   $name: exit 76 after $s s, files identical to the undisturbed run" >&2
 }
 

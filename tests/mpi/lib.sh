@@ -106,6 +106,40 @@ rank_pid() {
   return 1
 }
 
+# Waits for the background job PID (mpirun) to end, at most LIMIT_S seconds, and stores its
+# exit code in JOB_RC: wait_job PID LIMIT_S WHAT. A job still running at the limit is a hang:
+# its process tree (state, kernel wait channel) and the run folder's progress are printed
+# before it is killed, so that a rare hang can be told from a slow machine.
+wait_job() {
+  local pid=$1 limit=$2 what=$3
+  (
+    # (the sleep is killed with the watchdog: left behind, it would hold ctest's output pipe)
+    local nap
+    trap 'kill "$nap" 2>/dev/null; exit 0' TERM
+    sleep "$limit" &
+    nap=$!
+    wait "$nap"
+    kill -0 "$pid" 2>/dev/null || exit 0
+    echo "--- $what: mpirun $pid still running after $limit s; its processes:" >&2
+    local p
+    for p in "$pid" $(pgrep -P "$pid") $(pgrep -P "$pid" | xargs -r -n1 pgrep -P); do
+      [ -r "/proc/$p/stat" ] || continue
+      echo "  pid $p state $(awk '{print $3}' "/proc/$p/stat") wchan $(cat "/proc/$p/wchan" 2>/dev/null)" \
+           "rank $(tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | sed -n 's/^OMPI_COMM_WORLD_RANK=//p')" \
+           "threads $(ls "/proc/$p/task" 2>/dev/null | wc -l): $(tr '\0' ' ' <"/proc/$p/cmdline" | cut -c1-100)" >&2
+    done
+    kill -9 $(pgrep -P "$pid") "$pid" 2>/dev/null || true
+  ) &
+  local watchdog=$!
+  JOB_RC=0
+  wait "$pid" || JOB_RC=$?
+  kill "$watchdog" 2>/dev/null || true
+  wait "$watchdog" 2>/dev/null || true
+}
+
+# Whether process PID exists and is not a zombie: alive PID
+alive() { [ -r "/proc/$1/stat" ] && [ "$(awk '{print $3}' "/proc/$1/stat" 2>/dev/null)" != Z ]; }
+
 # Waits (up to 30 s) until mpirun MPIRUN_PID has N rank children.
 wait_ranks() {
   local mp=$1 n=$2 t=0
