@@ -429,7 +429,7 @@ void validate(const Config& c) {
                                           " m sets the height of range rays, but there are none: set controller.range_rays >= 1, or 0 here");
   if (c.fitness.measure == "course" && c.world.course == "none")
     fail("fitness.measure", "\"course\" needs a course: set world.course to \"random\" or a course file");
-  if (c.ga.selection == "tournament" && c.ga.tournament_size > c.ga.population)
+  if ((c.ga.selection == "tournament" || c.ga.randomize_selection == "tournament") && c.ga.tournament_size > c.ga.population)
     fail("ga.tournament_size", std::to_string(c.ga.tournament_size) + " is above ga.population = " + std::to_string(c.ga.population));
   if (rz.trials > 0 && rz.push_impulse > 0 && rz.duration_min < 2.0)
     fail("randomize.duration_min", format_shortest(rz.duration_min) + " s leaves no time for a push (at least 2 s when randomize.push_impulse > 0)");

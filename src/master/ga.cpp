@@ -190,6 +190,8 @@ Offspring breed(const GaConfig& ga, const std::vector<Genes>& parents,
     out.parent.push_back(order[k]);
   }
   // 2 - Scaling of the parents' fitness for selection.
+  if (ga.selection != "roulette" && ga.selection != "rank" && ga.selection != "tournament")
+    throw std::logic_error("breed: no selection scheme \"" + ga.selection + "\"");
   const bool tournament = ga.selection == "tournament";
   const std::vector<double> w = ga.selection == "rank" ? rank_weights(fitness)
                                 : tournament          ? std::vector<double>{}

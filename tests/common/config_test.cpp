@@ -202,6 +202,12 @@ TEST(Config, CrossFieldRulesAreChecked) {
             std::string::npos);
   EXPECT_NE(error_of([] { parse_config("[robot]\nknee_min_deg = 50\nknee_max_deg = 10\n", "f"); }).find("knee"),
             std::string::npos);
+  // A tournament larger than the population, whichever phase selects by tournament.
+  for (const char* ga : {"selection = \"tournament\"", "randomize_selection = \"tournament\""})
+    EXPECT_NE(error_of([&] { parse_config(std::string("[ga]\npopulation = 10\ntournament_size = 11\n") + ga + "\n", "f"); })
+                  .find("ga.tournament_size: 11 is above ga.population = 10"),
+              std::string::npos)
+        << ga;
 }
 
 TEST(Config, DefaultsListingHasEveryKeyWithUnitAndRange) {

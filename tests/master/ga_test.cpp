@@ -562,6 +562,12 @@ TEST(Ga, RandomisedPhaseSelectionStartsWithTheFirstRandomisedParents) {
   for (int g = 0; g < 3; ++g) EXPECT_EQ(same[std::size_t(g)], rank[std::size_t(g)]) << "generation " << g + 1;
   EXPECT_NE(same[3], rank[3]);  // generation 4: bred from the randomised generation 3
   EXPECT_EQ(same, populations("roulette"));
+  // "same" is no scheme of breed's own: passed on by mistake, it is refused, not read as roulette.
+  GaConfig ga = small_ga();
+  ga.selection = "same";
+  Engine e(3);
+  const std::vector<Genes> parents = initial_population(ga.population, 4, e);
+  EXPECT_THROW(breed(ga, parents, std::vector<double>(parents.size(), 1.0), e), std::logic_error);
 }
 
 // Under randomize.schedule = "adaptive" the ranges widen one step per generation while the

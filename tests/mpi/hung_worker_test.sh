@@ -27,21 +27,25 @@ run_with_stops() {
   for r in $victims; do
     local v
     v=$(rank_pid "$pid" "$r") || fail "rank $r not found"
+    # Killed at exit if the test fails: no stopped rank is left on the machine.
+    BG_PIDS="$BG_PIDS $v"
     kill -STOP "$v"
     pids="$pids $v"
   done
-  # Killed at exit if the test fails: a stopped rank left behind would hold ctest's output
-  # pipe, and the failure would show as a 300-s timeout.
-  BG_PIDS="$pid$pids"
   local t0
   t0=$(date +%s)
   if [ -n "$cont" ]; then
     sleep "$cont"
     for v in $pids; do kill -CONT "$v" 2>/dev/null || true; done
   fi
-  # Bounded, a little over the 90-s check below (a hang prints the ranks' states).
-  wait_job "$pid" 100 "$name"
+  # Bounded, a little over the 90-s check below, and inside ctest's 300 s for the whole test
+  # (a hang prints the ranks' states).
+  local limit=$(( 285 - SECONDS ))
+  [ "$limit" -le 100 ] || limit=100
+  [ "$limit" -ge 5 ] || limit=5
+  wait_job "$pid" "$limit" "$name"
   local rc=$JOB_RC s=$(( $(date +%s) - t0 ))
+  BG_PIDS="$pids"  # mpirun is reaped
   [ "$rc" -eq 76 ] || { tail -n 30 "$WORK/$name.err"; echo "rows: $(rows "$WORK/$name")" >&2; fail "$name: exit $rc, expected 76 (finished with a hung rank)"; }
   # The rest of the run (at most 14 generations of 12 two-second trials on the ranks left)
   # plus one deadline per stop; far below the 300 s a stalled run would take.

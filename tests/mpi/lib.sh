@@ -12,9 +12,11 @@ SLOW=(--population 12 --set trial.duration=2 --set trial.stop_on_fall=false)
 WORK="$(mktemp -d "${TMPDIR:-/tmp}/gaitevo-test.XXXXXX")"
 cleanup() {
   local rc=$?
-  if [ -n "${BG_PIDS:-}" ]; then
-    for p in $BG_PIDS; do kill -9 "$p" 2>/dev/null || true; done
-  fi
+  # Only what is still ours (mpirun or gaitevo): a pid reaped earlier may have been reused.
+  local p
+  for p in ${BG_PIDS:-}; do
+    grep -qa -e gaitevo -e mpirun "/proc/$p/cmdline" 2>/dev/null && kill -9 "$p" 2>/dev/null || true
+  done
   if [ $rc -ne 0 ]; then
     echo "--- test failed (rc $rc); work folder kept: $WORK" >&2
   else
@@ -108,14 +110,14 @@ rank_pid() {
 
 # Waits for the background job PID (mpirun) to end, at most LIMIT_S seconds, and stores its
 # exit code in JOB_RC: wait_job PID LIMIT_S WHAT. A job still running at the limit is a hang:
-# its process tree (state, kernel wait channel) and the run folder's progress are printed
-# before it is killed, so that a rare hang can be told from a slow machine.
+# the state, kernel wait channel and rank of each of its processes are printed before it is
+# killed, so that a rare hang says which process waited for what.
 wait_job() {
   local pid=$1 limit=$2 what=$3
   (
     # (the sleep is killed with the watchdog: left behind, it would hold ctest's output pipe)
-    local nap
-    trap 'kill "$nap" 2>/dev/null; exit 0' TERM
+    local nap=""
+    trap '[ -z "$nap" ] || kill "$nap" 2>/dev/null; exit 0' TERM
     sleep "$limit" &
     nap=$!
     wait "$nap"
