@@ -589,6 +589,8 @@ struct RandomizeConfig {
   double advance_survival = 0.75;   // adaptive: the elite survived at least this share of its
                                     // trials: one step wider
   double retreat_survival = 0.25;   // adaptive: below this share: one step narrower
+  double advance_speed = 0.0;       // m/s: adaptive: a training trial counts as survived only
+                                    // at this speed or more (0: any speed; a stand is no walk)
   double mujoco_share = 0.0;        // chance that a drawn trial runs in MuJoCo (issue 15: the
                                     // engine as a randomised condition; 0: all in trial.engine)
 
@@ -652,6 +654,9 @@ struct RandomizeConfig {
     t.real(kConditionLater, "randomize.retreat_survival", "", 0, 1,
            "adaptive: elite survival share below which the ranges narrow one step",
            &RandomizeConfig::retreat_survival);
+    t.real(kConditionLater, "randomize.advance_speed", "m/s", 0, 10,
+           "adaptive: a training trial counts as survived only at this speed or more (0: any)",
+           &RandomizeConfig::advance_speed);
     t.real(kConditionLater, "randomize.mujoco_share", "", 0, 1,
            "chance that a drawn trial runs in MuJoCo (trial.engine = mujoco)", &RandomizeConfig::mujoco_share);
   }

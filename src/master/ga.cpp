@@ -334,7 +334,7 @@ GeneticAlgorithm::Evaluated GeneticAlgorithm::evaluated(Bred bred, std::span<con
   e.engine = std::move(bred.engine);
   e.evaluations = static_cast<int>(bred.tasks.size());
   if (bred.level >= 0) {
-    Judged trained = aggregate(task_results, bred.pop.size(), rz_.trials);
+    Judged trained = aggregate(task_results, bred.pop.size(), rz_.trials, rz_.advance_speed);
     e.results = std::move(trained.results);
     e.survival = std::move(trained.survival);
   } else {
@@ -354,13 +354,14 @@ std::vector<Task> GeneticAlgorithm::validation_tasks(const std::vector<int>& can
 
 // `count` genomes' `k` trials each, in task order, aggregated per genome in trial-index order.
 GeneticAlgorithm::Judged GeneticAlgorithm::aggregate(std::span<const TrialResult> trials, std::size_t count,
-                                                     int k) const {
+                                                     int k, double min_speed_mps) const {
   if (trials.size() != count * std::size_t(k)) throw std::logic_error("evaluator returned a wrong result count");
   Judged out;
   for (std::size_t g = 0; g < count; ++g) {
     const auto mine = trials.subspan(g * std::size_t(k), std::size_t(k));
     out.results.push_back(aggregate_result(mine, rz_));
-    out.survival.push_back(double(std::count_if(mine.begin(), mine.end(), survived)) / double(k));
+    const auto kept_up = [&](const TrialResult& r) { return survived(r) && r.speed_mps >= min_speed_mps; };
+    out.survival.push_back(double(std::count_if(mine.begin(), mine.end(), kept_up)) / double(k));
   }
   return out;
 }

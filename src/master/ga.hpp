@@ -188,7 +188,8 @@ class GeneticAlgorithm {
   Evaluated evaluated(Bred bred, std::span<const TrialResult> task_results) const;
   // The validation-set tasks of the candidate genomes (indices into the batch's genomes).
   std::vector<Task> validation_tasks(const std::vector<int>& candidates, double expected_s) const;
-  Judged aggregate(std::span<const TrialResult> trials, std::size_t count, int k) const;
+  // Survival counts the trials that neither fell nor diverged, at min_speed_mps or more.
+  Judged aggregate(std::span<const TrialResult> trials, std::size_t count, int k, double min_speed_mps = 0.0) const;
   // The level generation `gen` trains at (the adaptive schedule: randomize_level), and the
   // next randomised generation's after it.
   int level_of(int gen, int randomize_level) const;

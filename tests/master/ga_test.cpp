@@ -597,6 +597,29 @@ TEST(Ga, AdaptiveCurriculumFollowsTheElitesSurvival) {
   EXPECT_EQ(last, 3);
 }
 
+// randomize.advance_speed: a trial that stays up below that speed is no survival for the
+// curriculum, so a population that only stands keeps the first step; one fast enough climbs.
+TEST(Ga, AdaptiveCurriculumAdvancesOnlyOnTrialsFastEnough) {
+  struct Standing : LevelEvaluator {
+    double speed;
+    explicit Standing(double v) : LevelEvaluator(100), speed(v) {}
+    TrialResult score(const Genes& g, const TaskSpec& t) const override {
+      TrialResult r = LevelEvaluator::score(g, t);
+      r.speed_mps = speed;
+      return r;
+    }
+  };
+  for (const double v : {0.3, 0.7}) {
+    RandomizeConfig rz = adaptive(3);
+    rz.advance_speed = 0.5;
+    GeneticAlgorithm alg(small_ga(), 6, rz);
+    Standing ev(v);
+    int last = 0;
+    for (int g = 0; g < 10; ++g) last = alg.step(ev).randomize_level;
+    EXPECT_EQ(last, v < 0.5 ? 0 : 3) << v;  // below the speed: no trial counts, and the level retreats
+  }
+}
+
 // The level is part of the GA state: a run continued from a copy of its state (as a checkpoint
 // restores it) trains on the same levels and breeds the same population as one never stopped.
 TEST(Ga, AdaptiveCurriculumResumesExactly) {
