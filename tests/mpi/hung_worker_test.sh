@@ -59,7 +59,7 @@ run_with_stops() {
   # No rank is left behind (a zombie waiting for its new parent to reap it counts as gone).
   for v in $pids; do
     for _ in $(seq 100); do alive "$v" || break; sleep 0.1; done
-    ! alive "$v" || fail "$name: stopped rank $v still exists after the job ended (state $(awk '{print $3}' "/proc/$v/stat" 2>/dev/null))"
+    ! alive "$v" || fail "$name: stopped rank $v still exists after the job ended (state $(proc_state "$v"))"
   done
   BG_PIDS=""
   echo "   $name: exit 76 after $s s, files identical to the undisturbed run" >&2

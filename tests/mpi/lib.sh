@@ -96,11 +96,17 @@ wait_rows() {
   done
 }
 
+# The MPI rank of process PID (empty when it has none): rank_of PID
+rank_of() { tr '\0' '\n' <"/proc/$1/environ" 2>/dev/null | sed -n 's/^OMPI_COMM_WORLD_RANK=//p'; }
+
+# The state letter of process PID (R, S, T, Z, ...; empty when it is gone): proc_state PID
+proc_state() { awk '{print $3}' "/proc/$1/stat" 2>/dev/null || true; }
+
 # The pid of rank R among the children of mpirun MPIRUN_PID.
 rank_pid() {
   local mp=$1 r=$2 c
   for c in $(pgrep -P "$mp"); do
-    if tr '\0' '\n' <"/proc/$c/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$r"; then
+    if [ "$(rank_of "$c")" = "$r" ]; then
       echo "$c"
       return 0
     fi
@@ -126,8 +132,8 @@ wait_job() {
     local p
     for p in "$pid" $(pgrep -P "$pid") $(pgrep -P "$pid" | xargs -r -n1 pgrep -P); do
       [ -r "/proc/$p/stat" ] || continue
-      echo "  pid $p state $(awk '{print $3}' "/proc/$p/stat") wchan $(cat "/proc/$p/wchan" 2>/dev/null)" \
-           "rank $(tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | sed -n 's/^OMPI_COMM_WORLD_RANK=//p')" \
+      echo "  pid $p state $(proc_state "$p") wchan $(cat "/proc/$p/wchan" 2>/dev/null)" \
+           "rank $(rank_of "$p")" \
            "threads $(ls "/proc/$p/task" 2>/dev/null | wc -l): $(tr '\0' ' ' <"/proc/$p/cmdline" | cut -c1-100)" >&2
     done
     kill -9 $(pgrep -P "$pid") "$pid" 2>/dev/null || true
@@ -140,7 +146,7 @@ wait_job() {
 }
 
 # Whether process PID exists and is not a zombie: alive PID
-alive() { [ -r "/proc/$1/stat" ] && [ "$(awk '{print $3}' "/proc/$1/stat" 2>/dev/null)" != Z ]; }
+alive() { local st; st=$(proc_state "$1"); [ -n "$st" ] && [ "$st" != Z ]; }
 
 # Waits (up to 30 s) until mpirun MPIRUN_PID has N rank children.
 wait_ranks() {
