@@ -411,6 +411,10 @@ void validate(const Config& c) {
   if (c.controller.steer_gain > 0 && !c.controller.heading_inputs)
     fail("controller.steer_gain", format_shortest(c.controller.steer_gain) +
                                       " steers by the heading inputs: set controller.heading_inputs = true, or 0 for no steering");
+  if (c.controller.heading_lookahead_m > 0 && !c.controller.heading_inputs)
+    fail("controller.heading_lookahead_m", format_shortest(c.controller.heading_lookahead_m) +
+                                               " m moves the point the heading inputs read, but there are none: set "
+                                               "controller.heading_inputs = true, or 0 here");
   if (c.controller.avoid_gain > 0 && c.controller.range_rays == 0)
     fail("controller.avoid_gain", format_shortest(c.controller.avoid_gain) +
                                       " steers by the range rays: set controller.range_rays >= 1, or 0 for no avoidance");

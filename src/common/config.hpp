@@ -251,6 +251,8 @@ struct ControllerConfig {
   bool foot_angle_inputs = false;   // pitch and roll of each foot (the paper's two angles per foot),
                                     // scaled by tilt_scale_deg
   bool heading_inputs = false;      // sin and cos of the heading error to the next waypoint
+  double heading_lookahead_m = 0.0; // m: the heading inputs point at the course path this far ahead of
+                                    // the CoM's projection on the current leg (pure pursuit; 0: the waypoint)
   int range_rays = 0;               // range sensors from the torso (0 = off), spread over range_fov_deg
   double range_fov_deg = 120.0;     // deg: the rays' horizontal spread, centred on the heading
   double range_m = 4.0;             // m: a ray reaches the ground this far ahead (input -1 = nothing)
@@ -311,6 +313,9 @@ struct ControllerConfig {
               &ControllerConfig::foot_angle_inputs);
     t.boolean(kModelLater, "controller.heading_inputs",
               "sin and cos of the heading error to the next waypoint as inputs", &ControllerConfig::heading_inputs);
+    t.real(kModelLater, "controller.heading_lookahead_m", "m", 0, 10,
+           "the heading inputs point at the course path this far ahead, not at the next waypoint (0: the waypoint)",
+           &ControllerConfig::heading_lookahead_m);
     t.integer(kModelLater, "controller.range_rays", "rays", 0, 32, "range sensors from the torso (0: off)",
               &ControllerConfig::range_rays);
     t.real(kModelLater, "controller.range_fov_deg", "deg", 0, 180, "horizontal spread of the range rays",

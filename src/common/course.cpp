@@ -334,7 +334,8 @@ void add_course(WorldSpec& scene, const Course& c) {
 
 // ---- the course stage ------------------------------------------------------------------
 
-CourseTracker::CourseTracker(const Course& c, double control_period) : course_(c), control_period_(control_period) {
+CourseTracker::CourseTracker(const Course& c, double control_period, double lookahead_m)
+    : course_(c), control_period_(control_period), lookahead_m_(lookahead_m) {
   if (course_.empty()) return;
   path_.push_back({c.start[0], c.start[1]});
   for (const Vec2& w : c.waypoints) path_.push_back(w);
@@ -350,7 +351,35 @@ void CourseTracker::start(State& s) const {
     s.goal = {1e3, 0};  // far ahead along +x: the heading inputs read a relative compass
     return;
   }
-  s.goal = course_.waypoints.front();
+  s.goal = goal_from({s.com[0], s.com[1]});
+}
+
+// The point of the path (start, then the waypoints) at arc length arc_m from the start,
+// clamped to the path's ends.
+Vec2 CourseTracker::point_at(double arc_m) const {
+  for (std::size_t leg = 0; leg < done_m_.size(); ++leg) {
+    const Vec2 &a = path_[leg], &b = path_[leg + 1];
+    const double len = dist(a, b), along = arc_m - done_m_[leg];
+    if (along <= len) {
+      const double f = std::max(along, 0.0) / len;
+      return {a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])};
+    }
+  }
+  return path_.back();
+}
+
+// What the heading inputs point at (s.goal): the next waypoint, or with a lookahead the path
+// lookahead_m_ ahead of the CoM's projection on the current leg. Once the projection is at
+// the leg's end and the waypoint is not reached (cut too wide, or walked past), the waypoint
+// itself again, so the robot comes back to it rather than following the next leg without it.
+Vec2 CourseTracker::goal_from(const Vec2& com) const {
+  const std::size_t next = std::min<std::size_t>(std::size_t(reached_), course_.waypoints.size() - 1);
+  if (lookahead_m_ <= 0 || completed()) return course_.waypoints[next];
+  const Vec2 &a = path_[next], &b = path_[next + 1];
+  const double len = dist(a, b);
+  const double along = ((com[0] - a[0]) * (b[0] - a[0]) + (com[1] - a[1]) * (b[1] - a[1])) / len;
+  if (along >= len) return b;
+  return point_at(done_m_[next] + std::max(along, 0.0) + lookahead_m_);
 }
 
 // The leg being walked: the one towards the first waypoint not yet reached (the last leg once
@@ -386,7 +415,7 @@ void CourseTracker::sample(State& s) {
     ++reached_;
     last_reach_time_ = s.time;
   }
-  s.goal = course_.waypoints[std::min<std::size_t>(std::size_t(reached_), course_.waypoints.size() - 1)];
+  s.goal = goal_from(com);
 }
 
 void CourseTracker::fill(TrialResult& r, const std::array<double, 3>& end) const {

@@ -71,9 +71,12 @@ void add_course(WorldSpec& scene, const Course& c);
 // The course stage: which waypoint is next, progress along the polyline and the heading
 // error, from the state at the end of each control period. Without a course the goal is a
 // point far ahead along the start heading (+x), so heading inputs read a relative compass.
+// With a lookahead L > 0 the goal is the point of the path L ahead of the CoM's projection on
+// the leg being walked (pure pursuit), continuing onto the next leg, and the waypoint itself
+// once the projection is at the leg's end without the waypoint reached.
 class CourseTracker {
  public:
-  CourseTracker(const Course& c, double control_period);
+  CourseTracker(const Course& c, double control_period, double lookahead_m = 0.0);
   // Before the first step: sets s.goal.
   void start(State& s) const;
   // At the end of each control period within the trial; updates s.goal.
@@ -85,11 +88,14 @@ class CourseTracker {
 
  private:
   double progress_at(const std::array<double, 3>& com) const;
+  std::array<double, 2> goal_from(const std::array<double, 2>& com) const;
+  std::array<double, 2> point_at(double arc_m) const;
 
   Course course_;
   std::vector<std::array<double, 2>> path_;  // start, then the waypoints
   std::vector<double> done_m_;               // path length before each leg
   double control_period_;
+  double lookahead_m_;
   int reached_ = 0;
   double last_reach_time_ = 0.0;
   std::vector<std::array<double, 2>> recent_;  // CoM of the last second, per control period

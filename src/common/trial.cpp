@@ -138,7 +138,7 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
   TrialMetrics metrics(spec, run.scene, cfg, s);
   std::optional<TrialRecorder> recorder;
   if (rec) recorder.emplace(*rec, spec, run.scene);
-  CourseTracker course(run.course, run.clock.control_period());
+  CourseTracker course(run.course, run.clock.control_period(), cfg.controller.heading_lookahead_m);
   course.start(s);
   const RangeFinder rays(spec, run.scene, cfg.controller);
   Perturber perturb(cfg, spec);

@@ -232,6 +232,36 @@ TEST(Course, TheTrackerMeasuresProgressWaypointsAndHeadingError) {
   EXPECT_NEAR(o.course.progress_m, s.com[0], 1e-12);
 }
 
+// controller.heading_lookahead_m: the goal is the path L ahead of the CoM's projection on the
+// leg being walked, onto the next leg near a waypoint, and the waypoint itself once the robot
+// is past the leg's end without having reached it.
+TEST(Course, TheLookaheadGoalFollowsThePathAndFallsBackToAMissedWaypoint) {
+  Course c;
+  c.waypoints = {{5, 0}, {5, 5}};
+  CourseTracker t(c, 0.01, 1.5);
+  State s = at(0, 0, 0);
+  t.start(s);
+  EXPECT_EQ(s.goal, (Vec2{1.5, 0}));
+  s = at(2, 0.4, 0.01);  // off the line: the goal stays on it, ahead of the projection
+  t.sample(s);
+  EXPECT_NEAR(s.goal[0], 3.5, 1e-12);
+  EXPECT_NEAR(s.goal[1], 0.0, 1e-12);
+  s = at(3.9, -1.2, 0.02);  // 1.1 m before the corner, not yet within 1 m of it: the next leg
+  t.sample(s);
+  EXPECT_NEAR(s.goal[0], 5.0, 1e-12);
+  EXPECT_NEAR(s.goal[1], 0.4, 1e-12);
+  s = at(6.5, -1.0, 0.03);  // past the leg's end, 1.8 m from the waypoint: back to it
+  t.sample(s);
+  EXPECT_EQ(s.goal, (Vec2{5, 0}));
+  s = at(5.5, 0.5, 0.04);  // reached: the second leg, 1.5 m ahead of the projection (y = 0.5)
+  t.sample(s);
+  EXPECT_NEAR(s.goal[0], 5.0, 1e-12);
+  EXPECT_NEAR(s.goal[1], 2.0, 1e-12);
+  s = at(5, 3.8, 0.05);  // 1.2 m from the last waypoint: the path's end clamps the goal
+  t.sample(s);
+  EXPECT_EQ(s.goal, (Vec2{5, 5}));
+}
+
 // Without a course the heading inputs read a relative compass (the goal far ahead along +x);
 // the bearing is + to the left and flips sign in the mirror; foot roll flips, rays swap.
 TEST(Course, CourseSensorsReadTheBearingAndMirrorAsTheIssueSays) {
@@ -539,6 +569,12 @@ TEST(Course, SteeringWithoutItsSensorsIsRefusedWithTheKeyNamed) {
   EXPECT_NE(error_of(yield_without_rays).find("controller.steer_yield_s"), std::string::npos);
   yield_without_rays.controller.range_rays = 2;
   EXPECT_EQ(error_of(yield_without_rays), "");
+  Config lookahead_alone;
+  lookahead_alone.controller.heading_lookahead_m = 2.5;
+  EXPECT_NE(error_of(lookahead_alone).find("controller.heading_lookahead_m"), std::string::npos);
+  EXPECT_NE(error_of(lookahead_alone).find("controller.heading_inputs"), std::string::npos);
+  lookahead_alone.controller.heading_inputs = true;
+  EXPECT_EQ(error_of(lookahead_alone), "");
   cfg.controller.avoid_gain = 1;
   EXPECT_NE(error_of(cfg).find("controller.avoid_gain"), std::string::npos) << error_of(cfg);
   EXPECT_NE(error_of(cfg).find("controller.range_rays"), std::string::npos) << error_of(cfg);
