@@ -85,7 +85,7 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
                          {"tilt_scale_deg", cc.tilt_scale_deg},
                          {"clock_hz", cc.clock_hz},
                          {"heading_frame", cc.heading_frame}};
-  if (cc.heading_lookahead_m > 0)  // goal_sin/cos point at the course path this far ahead (docs/MODEL.md)
+  if (cc.heading_lookahead_m > 0)  // goal_sin/cos: the path this far ahead of the CoM's projection on the leg (docs/MODEL.md, "Lookahead")
     j["input_settings"]["heading_lookahead_m"] = cc.heading_lookahead_m;
   j["network"] = {{"hidden", topo.hidden},
                   {"sigmoid", "s(c) = 2 / (1 + exp(-alpha c)) - 1"},

@@ -68,13 +68,13 @@ class SteeringReflex final : public ReflexAround {
   }
 
  private:
-  // rad, + to the left: toward the waypoint, away from the nearer side's obstacles.
+  // rad, + to the left: toward the goal (waypoint or lookahead point), away from the nearer side's obstacles.
   double turn_asked(const Eigen::VectorXd& in) const {
     const double heading_error = goal_sin_ >= 0 ? std::atan2(in[goal_sin_], in[goal_cos_]) : 0.0;
     double away = 0.0;
     for (const Ray& r : rays_) {
       // An obstacle on the right (angle < 0) turns left. A ray straight ahead turns toward the
-      // waypoint's side.
+      // goal's side.
       const double side = r.angle < 0 ? 1.0 : r.angle > 0 ? -1.0 : (heading_error >= 0 ? 1.0 : -1.0);
       away += proximity(in, r) * side * std::cos(r.angle);
     }

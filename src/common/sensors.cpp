@@ -101,8 +101,8 @@ std::vector<SensorSpec> make_sensor_table(const RobotSpec& spec, const Controlle
     }
   }
   if (cc.heading_inputs) {
-    // The compass made relative: the bearing of the next waypoint (s.goal) from the torso's
-    // heading, + to the left; sin flips in the mirror.
+    // The compass made relative: the bearing of the goal (s.goal: the next waypoint, or the
+    // lookahead point on the path) from the torso's heading, + to the left; sin flips in the mirror.
     auto error = [torso](const State& s) {
       const BodyState& b = s.bodies[torso];
       return std::atan2(s.goal[1] - b.pos[1], s.goal[0] - b.pos[0]) - yaw_of(b.rot);

@@ -34,7 +34,8 @@ struct State {
   std::array<double, 3> com{0, 0, 0};      // m, centre of mass of the robot
   std::array<double, 3> com_vel{0, 0, 0};  // m/s
   Contacts touch;                    // of the physics step being taken
-  std::array<double, 2> goal{1e3, 0};  // m: the next waypoint (course.hpp's tracker sets it)
+  std::array<double, 2> goal{1e3, 0};  // m: what the heading inputs point at: the next waypoint, or with
+                                       // controller.heading_lookahead_m the path ahead (course.hpp's tracker sets it)
   std::vector<double> ranges;        // range sensors' readings, one per ray (sensors.hpp)
   double joint_power = 0.0;          // W: sum over the actuated joints of |mechanical power|
                                      // in the step just taken (for the energy and cost of transport)

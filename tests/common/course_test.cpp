@@ -539,6 +539,29 @@ TEST(Course, TheAvoidanceReflexTurnsAwayFromWhatTheRaysSee) {
   EXPECT_LT(heading("course-1; start 0 0 0; waypoints 8 0; obstacles 2.5 1.0 0 0.4 1.0 1.0"), clear - 5.0);
 }
 
+// The trial passes controller.heading_lookahead_m to the course stage: on a course that turns
+// left 3 m ahead, a 5-m lookahead points the first reading 2 m up the second leg (bearing
+// atan2(2, 3) = 33.7 deg, sin 0.555), where the waypoint itself is straight ahead.
+TEST(Course, TheTrialsHeadingInputsReadTheLookaheadPoint) {
+  Config cfg = standing_with_reflexes();
+  cfg.controller.heading_inputs = true;
+  cfg.trial.duration = 0.05;
+  cfg.world.course = "course-1; start 0 0 0; waypoints 3 0, 3 3; obstacles";
+  auto first_goal_sin = [&](double lookahead_m) {
+    cfg.controller.heading_lookahead_m = lookahead_m;
+    const RobotSpec spec = make_robot_spec(cfg);
+    std::size_t k = 0;
+    while (spec.sensors[k].name != "goal_sin") ++k;
+    const Genes still(std::size_t(topology_for(spec).gene_count()), 0.5);
+    TrialRecording rec;
+    rec.want_io = true;
+    run_trial(spec, still, cfg, &rec);
+    return rec.io.at(0).inputs.at(k);
+  };
+  EXPECT_NEAR(first_goal_sin(0.0), 0.0, 0.02);
+  EXPECT_NEAR(first_goal_sin(5.0), 2 / std::sqrt(13.0), 0.02);
+}
+
 // Each steering gain needs the sensors it steers by, and says so.
 TEST(Course, SteeringWithoutItsSensorsIsRefusedWithTheKeyNamed) {
   auto error_of = [](const Config& c) {
