@@ -54,6 +54,44 @@ const char* role_name(AxisRole r) {
 
 nlohmann::ordered_json vector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
+// The recorded trace of the genome's nominal trial, trace_s long, per control step: what
+// scripts/controller_reference.py checks its controller on.
+nlohmann::ordered_json trace_json(const RobotSpec& spec, const GenomeFile& genome, const Config& cfg, double trace_s) {
+  Config traced = cfg;
+  traced.trial.duration = trace_s;
+  traced.randomize.trials = 0;
+  traced.fitness.hold_s = 0.0;
+  traced.trial.stop_on_fall = false;  // the whole trace, a fall included
+  traced.perturb = PerturbConfig{};  // the speeds follow from the targets by the servo law alone
+  TrialRecording rec;
+  rec.want_io = true;
+  run_trial(spec, genome.genes, traced, &rec);
+  const auto column = [&](auto field) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (const TrialRecording::ControlStep& c : rec.io) a.push_back(field(c));
+    return a;
+  };
+  using Step = TrialRecording::ControlStep;
+  return {
+      {"what", "per control step of the genome's nominal trial (no perturbations): the inputs the controller "
+               "read; its outputs (after the low-pass, before the mapping and the reflexes); what the balance "
+               "reflex read (the torso's row-major rotation and angular velocity, the CoM velocity, world frame; "
+               "the feet's contacts, left and right); the time; the joint angles and rates the sensors "
+               "and the servo law read; the targets "
+               "after the mapping and both reflexes; the servo speeds commanded"},
+      {"inputs", column([](const Step& c) { return c.inputs; })},
+      {"outputs", column([](const Step& c) { return c.outputs; })},
+      {"torso_rot", column([](const Step& c) { return c.torso_rot; })},
+      {"torso_omega", column([](const Step& c) { return c.torso_omega; })},
+      {"com_vel", column([](const Step& c) { return c.com_vel; })},
+      {"touch", column([](const Step& c) { return std::array<int, 2>{c.touch[0], c.touch[1]}; })},
+      {"time", column([](const Step& c) { return c.time; })},
+      {"angles", column([](const Step& c) { return c.angles; })},
+      {"rates", column([](const Step& c) { return c.rates; })},
+      {"targets", column([](const Step& c) { return c.targets; })},
+      {"speeds", column([](const Step& c) { return c.speeds; })}};
+}
+
 // The controller as named JSON (docs/FORMATS.md, "Controller files"): what
 // scripts/controller_reference.py runs, and, with trace_s > 0, a recorded trace to check it on.
 nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& cfg, double trace_s) {
@@ -85,7 +123,8 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
                          {"tilt_scale_deg", cc.tilt_scale_deg},
                          {"clock_hz", cc.clock_hz},
                          {"heading_frame", cc.heading_frame}};
-  if (cc.heading_lookahead_m > 0)  // goal_sin/cos: the path this far ahead of the CoM's projection on the leg (docs/MODEL.md, "Lookahead")
+  // goal_sin/cos: the path this far ahead of the CoM's projection on the leg (docs/MODEL.md, "Lookahead")
+  if (cc.heading_lookahead_m > 0)
     j["input_settings"]["heading_lookahead_m"] = cc.heading_lookahead_m;
   j["network"] = {{"hidden", topo.hidden},
                   {"sigmoid", "s(c) = 2 / (1 + exp(-alpha c)) - 1"},
@@ -141,41 +180,7 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
                 {"law", "speed = clamp(gain (target - angle), -max_joint_speed, max_joint_speed), reached within the "
                         "axis's torque limit (ODE's motor; MuJoCo: docs/MODEL.md)"}};
   j["time_steps"] = {{"control_dt_s", cfg.trial.control_dt}, {"physics_dt_s", cfg.trial.dt}};
-  if (trace_s > 0) {
-    Config traced = cfg;
-    traced.trial.duration = trace_s;
-    traced.randomize.trials = 0;
-    traced.fitness.hold_s = 0.0;
-    traced.trial.stop_on_fall = false;  // the whole trace, a fall included
-    traced.perturb = PerturbConfig{};  // the speeds follow from the targets by the servo law alone
-    TrialRecording rec;
-    rec.want_io = true;
-    run_trial(spec, genome.genes, traced, &rec);
-    const auto column = [&](auto field) {
-      nlohmann::ordered_json a = nlohmann::ordered_json::array();
-      for (const TrialRecording::ControlStep& c : rec.io) a.push_back(field(c));
-      return a;
-    };
-    using Step = TrialRecording::ControlStep;
-    j["trace"] = {
-        {"what", "per control step of the genome's nominal trial (no perturbations): the inputs the controller "
-                 "read; its outputs (after the low-pass, before the mapping and the reflexes); what the balance "
-                 "reflex read (the torso's row-major rotation and angular velocity, the CoM velocity, world frame; "
-                 "the feet's contacts, left and right); the time; the joint angles and rates the sensors "
-                 "and the servo law read; the targets "
-                 "after the mapping and both reflexes; the servo speeds commanded"},
-        {"inputs", column([](const Step& c) { return c.inputs; })},
-        {"outputs", column([](const Step& c) { return c.outputs; })},
-        {"torso_rot", column([](const Step& c) { return c.torso_rot; })},
-        {"torso_omega", column([](const Step& c) { return c.torso_omega; })},
-        {"com_vel", column([](const Step& c) { return c.com_vel; })},
-        {"touch", column([](const Step& c) { return std::array<int, 2>{c.touch[0], c.touch[1]}; })},
-        {"time", column([](const Step& c) { return c.time; })},
-        {"angles", column([](const Step& c) { return c.angles; })},
-        {"rates", column([](const Step& c) { return c.rates; })},
-        {"targets", column([](const Step& c) { return c.targets; })},
-        {"speeds", column([](const Step& c) { return c.speeds; })}};
-  }
+  if (trace_s > 0) j["trace"] = trace_json(spec, genome, cfg, trace_s);
   return j;
 }
 
