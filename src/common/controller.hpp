@@ -95,8 +95,8 @@ std::unique_ptr<Controller> with_balance_reflex(std::unique_ptr<Controller> inne
 // Whether the configuration has a steering reflex.
 inline bool steering_active(const ControllerConfig& cc) { return cc.steer_gain != 0 || cc.avoid_gain != 0; }
 // The steering reflex around another controller (docs/MODEL.md "Steering reflex"): after the
-// inner controller, turns toward the goal (the goal_sin/goal_cos inputs: the next waypoint or the lookahead point) and away from
-// obstacles (the ray inputs) by the hips' rotation: a swing hip turns its foot by the turn asked
+// inner controller, turns toward the goal (the goal_sin/goal_cos inputs: the next waypoint or
+// the lookahead point) and away from obstacles (the ray inputs) by the hips' rotation: a swing hip turns its foot by the turn asked
 // for, a stance hip the body over its foot. With controller.steer_rate_deg_s the turn moves
 // toward the one asked for by at most that rate (control_period: s between two act() calls).
 std::unique_ptr<Controller> with_steering_reflex(std::unique_ptr<Controller> inner, const RobotSpec& spec,

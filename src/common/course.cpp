@@ -373,24 +373,30 @@ Vec2 CourseTracker::point_at(double arc_m) const {
 // the leg's end and the waypoint is not reached (cut too wide, or walked past), the waypoint
 // itself again, so the robot comes back to it rather than following the next leg without it.
 Vec2 CourseTracker::goal_from(const Vec2& com) const {
-  const std::size_t next = std::min<std::size_t>(std::size_t(reached_), course_.waypoints.size() - 1);
-  if (lookahead_m_ <= 0 || completed()) return course_.waypoints[next];
-  const Vec2 &a = path_[next], &b = path_[next + 1];
-  const double len = dist(a, b);
-  const double along = ((com[0] - a[0]) * (b[0] - a[0]) + (com[1] - a[1]) * (b[1] - a[1])) / len;
-  if (along >= len) return b;
-  return point_at(done_m_[next] + std::max(along, 0.0) + lookahead_m_);
+  const std::size_t leg = current_leg();
+  if (lookahead_m_ <= 0 || completed()) return course_.waypoints[leg];
+  const double at = along(leg, com);
+  if (at >= dist(path_[leg], path_[leg + 1])) return course_.waypoints[leg];
+  return point_at(done_m_[leg] + std::max(at, 0.0) + lookahead_m_);
 }
 
-// The leg being walked: the one towards the first waypoint not yet reached (the last leg once
-// all are reached), and the CoM's progress: the legs before it plus its projection on this
-// one, clamped to the leg.
+// The CoM's progress: the legs before the one being walked plus its projection on that one,
+// clamped to the leg.
 double CourseTracker::progress_at(const std::array<double, 3>& com) const {
-  const std::size_t leg = std::min<std::size_t>(std::size_t(reached_), done_m_.size() - 1);
+  const std::size_t leg = current_leg();
+  const double len = dist(path_[leg], path_[leg + 1]);
+  return done_m_[leg] + (completed() ? len : std::clamp(along(leg, {com[0], com[1]}), 0.0, len));
+}
+
+// The leg being walked: towards the first waypoint not yet reached, the last once all are.
+std::size_t CourseTracker::current_leg() const {
+  return std::min<std::size_t>(std::size_t(reached_), course_.waypoints.size() - 1);
+}
+
+// The CoM's projection on leg `leg`, m from its start (unclamped: < 0 behind, > length past it).
+double CourseTracker::along(std::size_t leg, const Vec2& com) const {
   const Vec2 &a = path_[leg], &b = path_[leg + 1];
-  const double len = dist(a, b);
-  const double along = ((com[0] - a[0]) * (b[0] - a[0]) + (com[1] - a[1]) * (b[1] - a[1])) / len;
-  return done_m_[leg] + (completed() ? len : std::clamp(along, 0.0, len));
+  return ((com[0] - a[0]) * (b[0] - a[0]) + (com[1] - a[1]) * (b[1] - a[1])) / dist(a, b);
 }
 
 void CourseTracker::sample(State& s) {

@@ -88,6 +88,8 @@ class CourseTracker {
 
  private:
   double progress_at(const std::array<double, 3>& com) const;
+  std::size_t current_leg() const;
+  double along(std::size_t leg, const std::array<double, 2>& com) const;
   std::array<double, 2> goal_from(const std::array<double, 2>& com) const;
   std::array<double, 2> point_at(double arc_m) const;
 
