@@ -484,15 +484,22 @@ Config standing_with_reflexes() {
   return cfg;
 }
 
-// The torso's heading (deg) at the end of cfg's trial of the standing genome; the result, for
-// its fall, in *result when given.
-double final_heading_deg(const Config& cfg, TrialResult* result = nullptr) {
+// The controller's inputs and outputs per control step of cfg's trial of the standing genome;
+// the result in *result when given.
+TrialRecording standing_io(const Config& cfg, TrialResult* result = nullptr) {
   const RobotSpec spec = make_robot_spec(cfg);
   const Genes still(std::size_t(topology_for(spec).gene_count()), 0.5);
   TrialRecording rec;
   rec.want_io = true;
   const TrialResult r = run_trial(spec, still, cfg, &rec);
   if (result) *result = r;
+  return rec;
+}
+
+// The torso's heading (deg) at the end of cfg's trial of the standing genome; the result, for
+// its fall, in *result when given.
+double final_heading_deg(const Config& cfg, TrialResult* result = nullptr) {
+  const TrialRecording rec = standing_io(cfg, result);
   return rec.io.empty() ? 0.0 : yaw_of(rec.io.back().torso_rot) / kDeg;
 }
 
@@ -552,11 +559,7 @@ TEST(Course, TheTrialsHeadingInputsReadTheLookaheadPoint) {
     const RobotSpec spec = make_robot_spec(cfg);
     std::size_t k = 0;
     while (spec.sensors[k].name != "goal_sin") ++k;
-    const Genes still(std::size_t(topology_for(spec).gene_count()), 0.5);
-    TrialRecording rec;
-    rec.want_io = true;
-    run_trial(spec, still, cfg, &rec);
-    return rec.io.at(0).inputs.at(k);
+    return standing_io(cfg).io.at(0).inputs.at(k);
   };
   EXPECT_NEAR(first_goal_sin(0.0), 0.0, 0.02);
   EXPECT_NEAR(first_goal_sin(5.0), 2 / std::sqrt(13.0), 0.02);
