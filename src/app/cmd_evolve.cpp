@@ -76,11 +76,13 @@ int evolve_in_process(const EvolveOptions& o) {
   mpi::check_world_size(1, o.expect_ranks);  // before the run folder is touched
   install_stop_handlers(true);
   EvolveRun run(make_request(o));
+  InProcessEvaluator evaluator(run.config(), &stop_requested);
   if (run.nothing_to_do()) {
+    // A finished run: its battery if a stop cut it short (run.battery), else a lost report.
+    if (run.battery_due()) return run.champion_battery(evaluator);
     run.restore_report();
     return kExitOk;
   }
-  InProcessEvaluator evaluator(run.config(), &stop_requested);
   return run.run(evaluator, &stop_requested);
 }
 
@@ -109,10 +111,10 @@ int evolve_mpi(const EvolveOptions& o) {
     int code = kExitOk;
     {
       EvolveRun run(make_request(o));
-      if (!run.nothing_to_do()) {
+      if (!run.nothing_to_do() || run.battery_due()) {
         MpiEvaluator evaluator(session.comm(), run.config(), &stop_requested);
         try {
-          code = run.run(evaluator, &stop_requested);
+          code = run.nothing_to_do() ? run.champion_battery(evaluator) : run.run(evaluator, &stop_requested);
         } catch (...) {
           hung = evaluator.hung_ranks();
           hung_mask = evaluator.hung_mask();

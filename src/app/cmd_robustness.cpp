@@ -23,12 +23,31 @@ struct RobustnessOptions {
   bool no_cache = false;
 };
 
+// Whether `cfg` is, for the battery, the configuration the genome file carries (the engine
+// aside: each engine has its own cache file). The cache beside a genome holds that battery
+// only, so a run under --config or --set (a 40 N s push, another friction) neither reads nor
+// replaces it.
+bool own_configuration(const GenomeFile& genome, const Config& cfg) {
+  if (!genome.config_toml) return true;
+  Config own = parse_config(*genome.config_toml, "the genome's embedded configuration");
+  own.trial.engine = cfg.trial.engine;
+  return battery_key(own, genome.genes, cfg.trial.engine) == battery_key(cfg, genome.genes, cfg.trial.engine);
+}
+
 int report(const RobustnessOptions& o, Evaluator& evaluator, const GenomeFile& genome, const Config& cfg) {
   bool from_cache = false;
   nlohmann::ordered_json b;
-  if (o.no_cache) b = run_battery(evaluator, cfg, genome.genes);
-  else b = cached_battery(evaluator, cfg, genome.genes, o.genome_path, &from_cache);
-  if (from_cache) std::cerr << "gaitevo robustness: from the cache " << battery_cache_path(o.genome_path, cfg.trial.engine) << "\n";
+  const std::string cache = battery_cache_path(o.genome_path, cfg.trial.engine);
+  if (o.no_cache) {
+    b = run_battery(evaluator, cfg, genome.genes);
+  } else if (!own_configuration(genome, cfg)) {
+    b = run_battery(evaluator, cfg, genome.genes);
+    std::cerr << "gaitevo robustness: not cached: --config or --set changed the configuration the genome carries ("
+              << cache << " holds the battery under its own)\n";
+  } else {
+    b = cached_battery(evaluator, cfg, genome.genes, o.genome_path, &from_cache);
+  }
+  if (from_cache) std::cerr << "gaitevo robustness: from the cache " << cache << "\n";
   if (o.json) std::cout << b.dump() << std::endl;
   else std::cout << battery_table(b);
   return kExitOk;

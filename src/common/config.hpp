@@ -736,6 +736,8 @@ struct RunConfig {
   int report_every = 10;            // generations between refreshes of OUT/report.html (0: off)
   double task_timeout_s = 0.0;      // s: a worker holding a task longer is hung; its tasks go to
                                     // other ranks (0: max(30 s, 20 x the median task time so far))
+  bool battery = false;             // at the end of the run, the champion's robustness battery
+                                    // (battery.hpp), cached as OUT/champion.robustness.json
 
   // The keys of [run], in the order of the TOML files.
   static void keys(KeyTable<RunConfig>& t) {
@@ -746,6 +748,8 @@ struct RunConfig {
     t.real(kSearch, "run.task_timeout_s", "s", 0, 86400,
            "a worker holding a task longer is hung (0: max(30 s, 20 x median task time))",
            &RunConfig::task_timeout_s);
+    t.boolean(kSearch, "run.battery", "the champion's robustness battery at the end of the run, for the report",
+              &RunConfig::battery);
   }
 };
 

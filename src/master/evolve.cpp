@@ -15,6 +15,7 @@
 #include "fsutil.hpp"
 #include "report_hook.hpp"
 #include "robot.hpp"
+#include "robustness.hpp"
 #include "signals.hpp"
 #include "text.hpp"
 
@@ -290,6 +291,32 @@ void EvolveRun::restore_report() const {
   if (!fs::exists(fs::path(dir_) / "report.html")) call_report_hook(dir_);
 }
 
+bool EvolveRun::battery_due() const {
+  const std::string genome = (fs::path(dir_) / "champion.genome").string();
+  if (!cfg_.run.battery || !fs::exists(genome)) return false;
+  const GenomeFile g = read_genome_file(genome);
+  const std::string& engine = cfg_.trial.engine;
+  return !load_battery_cache(battery_cache_path(genome, engine), battery_key(cfg_, g.genes, engine));
+}
+
+int EvolveRun::champion_battery(Evaluator& evaluator) {
+  const std::string genome = (fs::path(dir_) / "champion.genome").string();
+  const GenomeFile g = read_genome_file(genome);
+  std::cerr << "gaitevo: the champion's robustness battery (run.battery)...\n";
+  nlohmann::ordered_json b;
+  try {
+    b = cached_battery(evaluator, cfg_, g.genes, genome);
+  } catch (const EvaluationInterrupted&) {
+    std::cerr << "gaitevo: stopped by " << signal_name(stop_signal()) << " during the champion's battery; every "
+              << "generation is complete; gaitevo evolve --out " << dir_ << " --resume runs it\n";
+    return kExitInterrupted;
+  }
+  std::cerr << "gaitevo: battery: " << b["passed"].get<int>() << " of " << b["conditions"].get<int>()
+            << " conditions passed (" << battery_cache_path(genome, cfg_.trial.engine) << ")\n";
+  call_report_hook(dir_);
+  return kExitOk;
+}
+
 int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
   if (nothing_to_do_) return kExitOk;  // the caller restores a lost report (restore_report)
   prepare_files();
@@ -344,11 +371,12 @@ int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
       reported_last = true;
     }
   }
-  if (!reported_last) call_report_hook(dir_);
   const Champion& c = ga.state().champion;
   std::cerr << "gaitevo: evolve finished: " << limit << " generations; champion fitness "
             << format_shortest(c.result.fitness) << " (generation " << c.generation << ") in "
             << (fs::path(dir_) / "champion.genome").string() << "\n";
+  if (battery_due()) return champion_battery(evaluator);  // refreshes the report
+  if (!reported_last) call_report_hook(dir_);
   return kExitOk;
 }
 

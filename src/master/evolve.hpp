@@ -34,6 +34,12 @@ class EvolveRun {
   // A finished run whose report.html was lost (a failed or killed write at its end): writes
   // it again. `evolve --resume` of a finished run calls it.
   void restore_report() const;
+  // With run.battery: whether the champion's robustness battery is not yet cached beside it
+  // (DIR/champion.robustness.json); then champion_battery runs it on the evaluator's ranks,
+  // caches it and refreshes the report. kExitInterrupted when `stop` asked in the middle (the
+  // generations are complete; `evolve --resume` of the finished run runs it again).
+  bool battery_due() const;
+  int champion_battery(Evaluator& evaluator);
   int start_generation() const { return start_ ? start_->generation : 0; }
 
   // Writes run.toml, then runs generations up to ga.generations, writing every output after

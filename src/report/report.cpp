@@ -370,7 +370,8 @@ void write_run_report(const std::string& run_dir, const std::string& out_html) {
 
 void attach_robustness(json& data, const Config& cfg, const GenomeFile& genome, const std::string& genome_path) {
   if (genome_path.empty()) return;
-  if (auto b = load_battery_cache(battery_cache_path(genome_path, "ode"), battery_key(cfg, genome.genes, "ode"))) {
+  const std::string& engine = cfg.trial.engine;
+  if (auto b = load_battery_cache(battery_cache_path(genome_path, engine), battery_key(cfg, genome.genes, engine))) {
     data["robustness"] = json::parse(b->dump());
     data["robustness"]["genome_path"] = genome_path;
   }

@@ -65,13 +65,31 @@ assert b["conditions"] == len(b["entries"]) == 59, b["conditions"]
 assert 0 <= b["passed"] <= b["conditions"] and abs(b["pass_rate"] - b["passed"] / b["conditions"]) < 1e-12
 assert b["push_impulse"] == 10
 PY
-# The cache: a second run reads it; another configuration does not.
-"$BIN" robustness --genome "$WORK/c.genome" --json --set battery.push_impulse=10 >/dev/null 2>&1 || fail "robustness (fills the cache)"
+# The cache holds the battery under the genome's own configuration: a second run reads it; a
+# run under another configuration neither reads nor replaces it.
+"$BIN" robustness --genome "$WORK/c.genome" --json >"$WORK/own.json" 2>/dev/null || fail "robustness (fills the cache)"
 [ -f "$WORK/c.robustness.json" ] || fail "no cache beside the genome"
-"$BIN" robustness --genome "$WORK/c.genome" --json --set battery.push_impulse=10 2>"$WORK/cache.err" >"$WORK/b3.json" || fail "robustness from the cache"
+cp "$WORK/c.robustness.json" "$WORK/cache.before"
+"$BIN" robustness --genome "$WORK/c.genome" --json 2>"$WORK/cache.err" >"$WORK/b3.json" || fail "robustness from the cache"
 grep -q "from the cache" "$WORK/cache.err" || fail "the second run did not use the cache"
-cmp <(python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); d.pop("key"); print(json.dumps(d))' "$WORK/b1.json") \
-    <(python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); d.pop("key"); print(json.dumps(d))' "$WORK/b3.json") || fail "cached battery differs"
-"$BIN" robustness --genome "$WORK/c.genome" --json --set battery.push_impulse=11 2>"$WORK/cache2.err" >/dev/null || fail "robustness with another push"
-! grep -q "from the cache" "$WORK/cache2.err" || fail "a stale cache was used"
-echo "PASS: randomised runs (the ramp and the adaptive curriculum) identical in-process, on 2 and 3 ranks and after a resume; battery identical on the workers"
+cmp "$WORK/own.json" "$WORK/b3.json" || fail "cached battery differs"
+"$BIN" robustness --genome "$WORK/c.genome" --json --set battery.push_impulse=10 2>"$WORK/cache2.err" >"$WORK/b4.json" || fail "robustness with another push"
+! grep -q "from the cache" "$WORK/cache2.err" || fail "a cache of another configuration was used"
+grep -q "not cached" "$WORK/cache2.err" || fail "stderr does not say the other configuration's battery is not cached"
+cmp "$WORK/b1.json" "$WORK/b4.json" || fail "the uncached battery differs from --no-cache's"
+cmp "$WORK/cache.before" "$WORK/c.robustness.json" || fail "a battery under --set replaced the genome's own cache"
+
+note "run.battery: the champion's battery at the end of the run, on the workers, resumable"
+"$BIN" evolve --out "$WORK/bat1" "${RAND[@]}" --generations 2 --set run.battery=true 2>"$WORK/bat1.err" || { cat "$WORK/bat1.err"; fail "run.battery in-process"; }
+evolve_np 2 "$WORK/bat2" "${RAND[@]}" --generations 2 --set run.battery=true
+for d in bat1 bat2; do [ -f "$WORK/$d/champion.robustness.json" ] || fail "$d: no champion.robustness.json"; done
+cmp "$WORK/bat1/champion.robustness.json" "$WORK/bat2/champion.robustness.json" || fail "the run's battery differs on 2 ranks"
+"$BIN" robustness --genome "$WORK/bat1/champion.genome" --json --no-cache >"$WORK/bat1.json" 2>/dev/null || fail "robustness of the run's champion"
+python3 -c 'import json,sys; sys.exit(json.load(open(sys.argv[1])) != json.load(open(sys.argv[2])))' \
+  "$WORK/bat1.json" "$WORK/bat1/champion.robustness.json" || fail "the run's battery is not what gaitevo robustness gives for its champion"
+grep -q '"robustness":' "$WORK/bat1/report.html" || fail "the final report does not show the battery"
+rm "$WORK/bat1/champion.robustness.json"  # as a stop during the battery leaves it
+"$BIN" evolve --out "$WORK/bat1" --resume 2>"$WORK/bat1r.err" || { cat "$WORK/bat1r.err"; fail "resume of a finished run without its battery"; }
+cmp "$WORK/bat1/champion.robustness.json" "$WORK/bat2/champion.robustness.json" || fail "the resumed battery differs"
+[ "$(grep -c "^2," "$WORK/bat1/stats.csv")" = 1 ] || fail "the resume ran generations again"
+echo "PASS: randomised runs (the ramp and the adaptive curriculum) identical in-process, on 2 and 3 ranks and after a resume; battery identical on the workers, cached under the genome's own configuration only; run.battery at the end, resumable"

@@ -39,7 +39,8 @@ export function initRobustness(b) {
   const table = document.getElementById('robustness-table');
   if (!b || typeof b !== 'object' || !Array.isArray(b.entries)) {
     sectionNote(summary, 'No battery for this genome yet: `gaitevo robustness --genome FILE` runs it and caches it '
-      + 'beside the file (FILE.robustness.json); the report shows it from then on.');
+      + 'beside the file (FILE.robustness.json); the report shows it from then on. A run with run.battery = true '
+      + 'does it for its champion at the end.');
     return;
   }
   kvTable(summary, groupRows(b));
