@@ -62,7 +62,12 @@ if (strip !== null) {
 }
 if (worldFile !== null) {
   const world = JSON.parse(readFileSync(worldFile, 'utf8'));
-  reportPath = rewritePage(reportPath, `with-${path.basename(worldFile, '.json')}`, (data) => { data.trajectory.world = world; });
+  // With a course's outcome too, as `gaitevo eval` gives it for a course trial.
+  const course = { waypoints: 3, reached: 2, completed: false, progress_m: 11.2, length_m: 17.4, heading_error_deg: 6.1 };
+  reportPath = rewritePage(reportPath, `with-${path.basename(worldFile, '.json')}`, (data) => {
+    data.trajectory.world = world;
+    if (data.result) data.result.course = course;
+  });
 }
 const name = path.basename(reportPath, '.html');
 
@@ -318,6 +323,13 @@ async function main() {
       const { page, consoleErrors } = await openPage(context, { freezeAnimation: false });
       const problems = await page.evaluate(() => window.gaitevoReport.problems);
       check('the page lists no problems', problems.length === 0, problems.join(' | '));
+      // The result table: the cost of transport, and a course's outcome when the trial had one.
+      const result = pageData(readFileSync(reportPath, 'utf8')).data.result || {};
+      const resultText = await page.evaluate(() => document.getElementById('result-table').textContent);
+      if ('cost_of_transport' in result) check('the result table shows the cost of transport', resultText.includes('cost of transport'), resultText);
+      check(result.course ? 'the result table shows the course: waypoints reached, progress' : 'no course rows without a course',
+        resultText.includes('waypoints reached') === Boolean(result.course)
+          && (!result.course || resultText.includes(`${result.course.reached} of ${result.course.waypoints}`)), resultText);
       await page.waitForTimeout(700);  // let it play a little
       const playing = await page.evaluate(() => window.gaitevoReport.replay.playing);
       check('the replay plays on its own', playing);

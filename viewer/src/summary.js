@@ -74,7 +74,20 @@ const resultRows = (r) => [
   ['status', fmt(r.status)],
   ['uprightness (mean cos tilt)', fmt(r.upright, 3)],
   ['physics steps', fmt(r.steps, 0)],
+  ...('energy_j' in r ? [['motor work (J)', fmt(r.energy_j, 1)], ['cost of transport', fmt(r.cost_of_transport, 3)]] : []),
+  ...(r.course && typeof r.course === 'object' ? courseRows(r.course) : []),
+  ...('engine' in r ? [['physics engine', fmt(r.engine)]] : []),
 ];
+
+// A course trial's outcome (the "course" object of `gaitevo eval`, docs/FORMATS.md).
+function courseRows(c) {
+  return [
+    ['course: waypoints reached', `${fmt(c.reached, 0)} of ${fmt(c.waypoints, 0)}`],
+    ['course: completed', c.completed ? 'yes' : 'no'],
+    ['course: progress along the path (m)', `${fmt(c.progress_m, 2)} of ${fmt(c.length_m, 2)}`],
+    ['course: heading error (deg)', fmt(c.heading_error_deg, 1)],
+  ];
+}
 
 const pct = (v) => (isNum(v) ? `${(100 * v).toFixed(1)} %` : '–');
 const gaitRows = (g) => [
