@@ -260,20 +260,22 @@ TEST(Checkpoint, AFileOfCommit572e9d9ReadsAndWritesBackTheSameState) {
   EXPECT_EQ(encode_checkpoint(again), encode_checkpoint(c));
 }
 
-// The gate for changes that must keep runs bit-identical: simulation, GA, statistics,
-// checkpoint format. A run of commit 572e9d9, resumed by this gaitevo, ends where that
-// commit's own resume ended.
-TEST(Checkpoint, AFileOfCommit572e9d9ResumesToTheSameRun) {
+// Resumes a copy of fixture/checkpoints/gen-000002.ckpt with this gaitevo to generation 5:
+// stats.csv (and curriculum.csv when expected) byte for byte, the champion's genes, fitness,
+// generation, seed, topology and fingerprint as fixture/expected has them.
+void expect_resume_to_expected(const fs::path& fixture) {
   TempDir d;
   const fs::path run = d.path / "run";
   fs::create_directories(run / "checkpoints");
-  fs::copy_file(kOld / "checkpoints/gen-000002.ckpt", run / "checkpoints/gen-000002.ckpt");
+  fs::copy_file(fixture / "checkpoints/gen-000002.ckpt", run / "checkpoints/gen-000002.ckpt");
   const std::string cmd = std::string(GAITEVO_BIN) + " evolve --out " + run.string() +
                           " --resume --generations 5 2>" + (d.path / "stderr").string();
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read_file((d.path / "stderr").string());
-  EXPECT_EQ(read_file((run / "stats.csv").string()), read_file((kOld / "expected/stats.csv").string()));
-  const GenomeFile want = read_genome_file((kOld / "expected/champion.genome").string());
+  EXPECT_EQ(read_file((run / "stats.csv").string()), read_file((fixture / "expected/stats.csv").string()));
+  if (fs::exists(fixture / "expected/curriculum.csv"))
+    EXPECT_EQ(read_file((run / "curriculum.csv").string()), read_file((fixture / "expected/curriculum.csv").string()));
+  const GenomeFile want = read_genome_file((fixture / "expected/champion.genome").string());
   const GenomeFile got = read_genome_file((run / "champion.genome").string());
   EXPECT_EQ(got.genes, want.genes);
   EXPECT_EQ(got.fitness, want.fitness);
@@ -282,6 +284,30 @@ TEST(Checkpoint, AFileOfCommit572e9d9ResumesToTheSameRun) {
   EXPECT_EQ(got.topology, want.topology);
   EXPECT_EQ(got.model_fingerprint, want.model_fingerprint);
 }
+
+// The gate for changes that must keep runs bit-identical: simulation, GA, statistics,
+// checkpoint format. A run of commit 572e9d9, resumed by this gaitevo, ends where that
+// commit's own resume ended.
+TEST(Checkpoint, AFileOfCommit572e9d9ResumesToTheSameRun) { expect_resume_to_expected(kOld); }
+
+// The same gate for randomised runs and checkpoint format 2 (results of 19 fields, the
+// adaptive curriculum's level and the champion's survival, before the course fields):
+// a run of commit a23ea44 with randomised trials, the adaptive curriculum, the survival
+// gate and rank selection ends, resumed by this gaitevo, where that commit's resume ended
+// (training and validation draws, curriculum levels, champion).
+const fs::path kFormat2 = fs::path(GAITEVO_SOURCE_DIR) / "tests/data/resume-a23ea44";
+
+TEST(Checkpoint, AFormat2FileOfCommitA23ea44ReadsWithTheLaterFieldsAtTheirDefaults) {
+  const Checkpoint c = decode_checkpoint(read_file((kFormat2 / "checkpoints/gen-000002.ckpt").string()), "a23ea44");
+  EXPECT_EQ(c.state.generation, 2);
+  ASSERT_EQ(c.state.results.size(), 10u);
+  EXPECT_EQ(c.state.randomize_level, 2) << "the level of generation 3 (expected/curriculum.csv)";
+  for (const TrialResult& r : c.state.results) EXPECT_EQ(r.course.waypoints, 0);  // a field a23ea44 did not know
+  const Checkpoint again = decode_checkpoint(encode_checkpoint(c), "re-encoded");
+  EXPECT_EQ(encode_checkpoint(again), encode_checkpoint(c));
+}
+
+TEST(Checkpoint, AFormat2FileOfCommitA23ea44ResumesToTheSameRandomisedRun) { expect_resume_to_expected(kFormat2); }
 
 }  // namespace
 }  // namespace gaitevo
