@@ -307,6 +307,7 @@ int EvolveRun::champion_battery(Evaluator& evaluator) {
   try {
     b = cached_battery(evaluator, cfg_, g.genes, genome);
   } catch (const EvaluationInterrupted&) {
+    call_report_hook(dir_);  // the finished run's report, without the battery
     std::cerr << "gaitevo: stopped by " << signal_name(stop_signal()) << " during the champion's battery; every "
               << "generation is complete; gaitevo evolve --out " << dir_ << " --resume runs it\n";
     return kExitInterrupted;

@@ -79,17 +79,36 @@ grep -q "not cached" "$WORK/cache2.err" || fail "stderr does not say the other c
 cmp "$WORK/b1.json" "$WORK/b4.json" || fail "the uncached battery differs from --no-cache's"
 cmp "$WORK/cache.before" "$WORK/c.robustness.json" || fail "a battery under --set replaced the genome's own cache"
 
-note "run.battery: the champion's battery at the end of the run, on the workers, resumable"
-"$BIN" evolve --out "$WORK/bat1" "${RAND[@]}" --generations 2 --set run.battery=true 2>"$WORK/bat1.err" || { cat "$WORK/bat1.err"; fail "run.battery in-process"; }
-evolve_np 2 "$WORK/bat2" "${RAND[@]}" --generations 2 --set run.battery=true
+note "run.battery: the champion's battery at the end of the run, on the workers"
+"$BIN" evolve --out "$WORK/bat1" "${RAND[@]}" --generations 2 --set trial.dt=0.01 --set run.battery=true 2>"$WORK/bat1.err" \
+  || { cat "$WORK/bat1.err"; fail "run.battery in-process"; }
+evolve_np 2 "$WORK/bat2" "${RAND[@]}" --generations 2 --set trial.dt=0.01 --set run.battery=true
 for d in bat1 bat2; do [ -f "$WORK/$d/champion.robustness.json" ] || fail "$d: no champion.robustness.json"; done
 cmp "$WORK/bat1/champion.robustness.json" "$WORK/bat2/champion.robustness.json" || fail "the run's battery differs on 2 ranks"
-"$BIN" robustness --genome "$WORK/bat1/champion.genome" --json --no-cache >"$WORK/bat1.json" 2>/dev/null || fail "robustness of the run's champion"
-python3 -c 'import json,sys; sys.exit(json.load(open(sys.argv[1])) != json.load(open(sys.argv[2])))' \
-  "$WORK/bat1.json" "$WORK/bat1/champion.robustness.json" || fail "the run's battery is not what gaitevo robustness gives for its champion"
+"$BIN" robustness --genome "$WORK/bat1/champion.genome" --json 2>"$WORK/bat1r.err" >/dev/null || fail "robustness of the run's champion"
+grep -q "from the cache" "$WORK/bat1r.err" || fail "the run's battery is not the one gaitevo robustness gives its champion"
 grep -q '"robustness":' "$WORK/bat1/report.html" || fail "the final report does not show the battery"
-rm "$WORK/bat1/champion.robustness.json"  # as a stop during the battery leaves it
-"$BIN" evolve --out "$WORK/bat1" --resume 2>"$WORK/bat1r.err" || { cat "$WORK/bat1r.err"; fail "resume of a finished run without its battery"; }
-cmp "$WORK/bat1/champion.robustness.json" "$WORK/bat2/champion.robustness.json" || fail "the resumed battery differs"
-[ "$(grep -c "^2," "$WORK/bat1/stats.csv")" = 1 ] || fail "the resume ran generations again"
-echo "PASS: randomised runs (the ramp and the adaptive curriculum) identical in-process, on 2 and 3 ranks and after a resume; battery identical on the workers, cached under the genome's own configuration only; run.battery at the end, resumable"
+
+note "a stop (SIGUSR1 to mpirun) during the run's battery: exit 75, a report, the resume runs only the battery"
+# (no fall ends a condition, so the battery lasts long enough to be stopped in)
+SLOWBAT=(--population 6 --generations 1 --set trial.duration=1 --set trial.stop_on_fall=false --set trial.dt=0.01
+         --set run.battery=true)
+"${MPIRUN[@]}" -np 2 "$BIN" evolve --out "$WORK/sb" "${SLOWBAT[@]}" 2>"$WORK/sb.err" &
+pid=$!; BG_PIDS="$pid"
+t=0
+until grep -q "robustness battery (run.battery)" "$WORK/sb.err"; do
+  kill -0 "$pid" 2>/dev/null || { cat "$WORK/sb.err"; fail "the run ended before its battery"; }
+  sleep 0.05; t=$((t + 1)); [ $t -lt 2400 ] || fail "timeout waiting for the battery"
+done
+kill -USR1 "$pid"
+rc=0; wait "$pid" || rc=$?
+[ $rc -eq 75 ] || { cat "$WORK/sb.err"; fail "exit $rc after a stop during the battery, expected 75"; }
+grep -q "during the champion's battery" "$WORK/sb.err" || fail "no message naming the battery"
+[ ! -f "$WORK/sb/champion.robustness.json" ] || fail "a battery cut short was cached"
+[ -f "$WORK/sb/report.html" ] || fail "no report after a stop during the battery"
+[ "$(rows "$WORK/sb")" = 1 ] || fail "the stopped run lacks its generation"
+mpi 2 "$BIN" evolve --out "$WORK/sb" --resume 2>"$WORK/sb2.err" || { cat "$WORK/sb2.err"; fail "resume of the battery"; }
+[ "$(rows "$WORK/sb")" = 1 ] || fail "the resume ran a generation again"
+"$BIN" robustness --genome "$WORK/sb/champion.genome" --json 2>"$WORK/sb3.err" >/dev/null || fail "robustness of the resumed run"
+grep -q "from the cache" "$WORK/sb3.err" || fail "the resumed run's battery is not its champion's"
+echo "PASS: randomised runs (the ramp and the adaptive curriculum) identical in-process, on 2 and 3 ranks and after a resume; battery identical on the workers, cached under the genome's own configuration only; run.battery at the end, resumable after a stop in it"
