@@ -27,9 +27,14 @@ struct RobustnessOptions {
 // aside: each engine has its own cache file). The cache beside a genome holds that battery
 // only, so a run under --config or --set (a 40 N s push, another friction) neither reads nor
 // replaces it.
+// A genome without one is evaluated from the defaults (genome_and_config), so those are its own.
 bool own_configuration(const GenomeFile& genome, const Config& cfg) {
-  if (!genome.config_toml) return true;
-  Config own = parse_config(*genome.config_toml, "the genome's embedded configuration");
+  Config own;
+  try {
+    if (genome.config_toml) own = parse_config(*genome.config_toml, "the genome's embedded configuration");
+  } catch (const ConfigError&) {
+    return false;  // under --config: the file's own cannot be read, so this is not it
+  }
   own.trial.engine = cfg.trial.engine;
   return battery_key(own, genome.genes, cfg.trial.engine) == battery_key(cfg, genome.genes, cfg.trial.engine);
 }

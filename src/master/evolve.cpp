@@ -117,7 +117,8 @@ EvolveRun::EvolveRun(const EvolveRequest& req) : dir_(req.out_dir) {
       if (done >= limit && want.ga.generations <= done) {
         nothing_to_do_ = true;
         std::cerr << "gaitevo: " << dir_ << " holds a finished run (" << done
-                  << " generations); nothing to do. Pass a larger --generations to extend it.\n";
+                  << " generations); no generation to run (with run.battery: the champion's battery, if not yet"
+                  << " cached). Pass a larger --generations to extend it.\n";
       } else if (want.ga.generations < limit) {
         throw ConfigError("cannot resume " + dir_ + " with a smaller generation limit (" +
                           std::to_string(want.ga.generations) + ") than the run's (" +
@@ -301,19 +302,22 @@ bool EvolveRun::battery_due() const {
 
 int EvolveRun::champion_battery(Evaluator& evaluator) {
   const std::string genome = (fs::path(dir_) / "champion.genome").string();
-  const GenomeFile g = read_genome_file(genome);
+  const std::string cache = battery_cache_path(genome, cfg_.trial.engine);
   std::cerr << "gaitevo: the champion's robustness battery (run.battery)...\n";
-  nlohmann::ordered_json b;
   try {
-    b = cached_battery(evaluator, cfg_, g.genes, genome);
+    const nlohmann::ordered_json b = run_battery(evaluator, cfg_, read_genome_file(genome).genes);
+    write_file_atomic(cache, b.dump(1) + "\n");  // a failure is exit 1: the resume runs it again
+    std::cerr << "gaitevo: battery: " << b["passed"].get<int>() << " of " << b["conditions"].get<int>()
+              << " conditions passed (" << cache << ")\n";
   } catch (const EvaluationInterrupted&) {
     call_report_hook(dir_);  // the finished run's report, without the battery
     std::cerr << "gaitevo: stopped by " << signal_name(stop_signal()) << " during the champion's battery; every "
               << "generation is complete; gaitevo evolve --out " << dir_ << " --resume runs it\n";
     return kExitInterrupted;
+  } catch (...) {
+    call_report_hook(dir_);
+    throw;
   }
-  std::cerr << "gaitevo: battery: " << b["passed"].get<int>() << " of " << b["conditions"].get<int>()
-            << " conditions passed (" << battery_cache_path(genome, cfg_.trial.engine) << ")\n";
   call_report_hook(dir_);
   return kExitOk;
 }

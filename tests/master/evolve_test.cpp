@@ -2,12 +2,16 @@
 // interrupted run resumes to the files of an uninterrupted one; the refusals; the report hook.
 #include "evolve.hpp"
 
+#include <cstdlib>
 #include <filesystem>
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
 #include "elman.hpp"
 #include "errors.hpp"
+#include "failpoint.hpp"
 #include "genome.hpp"
 #include "robot.hpp"
 #include "test_support.hpp"
@@ -184,6 +188,71 @@ TEST(Evolve, ReportHookAfterEveryKthGenerationAndAtTheEnd) {
   set_report_hook({});
   EXPECT_EQ(calls, 3);
   EXPECT_EQ(seen, (d.path / "rep").string());
+}
+
+// run.battery: the champion's battery once, after the last generation, cached beside it and
+// then the report; a finished run owes it only while the cache is missing.
+TEST(Evolve, RunBatteryCachesTheChampionsBatteryAfterTheLastGenerationThenReports) {
+  TempDir d;
+  Fake ev;
+  std::vector<bool> cached_at_report;
+  const fs::path cache = d.path / "bat" / "champion.robustness.json";
+  set_report_hook([&](const std::string&) { cached_at_report.push_back(fs::exists(cache)); });
+  EvolveRequest req = request(d.path / "bat", 3);  // report_every = 3: generation 3, then after the battery
+  req.config.run.battery = true;
+  {
+    EvolveRun run(req);
+    EXPECT_EQ(run.run(ev, {}), kExitOk);
+    EXPECT_FALSE(run.battery_due());
+  }
+  set_report_hook({});
+  EXPECT_EQ(cached_at_report, (std::vector<bool>{false, true}));
+  const auto b = nlohmann::json::parse(read_file(cache.string()));
+  EXPECT_EQ(b["conditions"], 59);
+  EXPECT_EQ(b["entries"].size(), 59u);
+  const std::string bytes = read_file(cache.string());
+
+  fs::remove(cache);  // as a stop during the battery leaves the folder
+  EvolveRequest again = request(d.path / "bat", 3, true);
+  again.config_given = false;
+  again.config = Config{};
+  EvolveRun finished(again);
+  ASSERT_TRUE(finished.nothing_to_do());
+  ASSERT_TRUE(finished.battery_due());
+  EXPECT_EQ(finished.champion_battery(ev), kExitOk);
+  EXPECT_EQ(read_file(cache.string()), bytes) << "the battery run again is the same";
+  EXPECT_FALSE(finished.battery_due());
+}
+
+// Without run.battery no battery is run or owed.
+TEST(Evolve, NoBatteryUnlessRunBatteryAsks) {
+  TempDir d;
+  Fake ev;
+  EvolveRun run(request(d.path / "nobat", 2));
+  EXPECT_EQ(run.run(ev, {}), kExitOk);
+  EXPECT_FALSE(run.battery_due());
+  EXPECT_FALSE(fs::exists(d.path / "nobat" / "champion.robustness.json"));
+}
+
+// A cache that cannot be written fails the run (exit 1 in the CLI) after the report is
+// refreshed, and leaves the battery owed, so that the resume runs it again.
+TEST(Evolve, AFailedBatteryCacheWriteIsAnErrorTheReportStillComesAndTheBatteryStaysOwed) {
+  TempDir d;
+  Fake ev;
+  int reports = 0;
+  set_report_hook([&](const std::string&) { ++reports; });
+  EvolveRequest req = request(d.path / "badcache", 2);
+  req.config.run.battery = true;
+  req.config.run.report_every = 0;
+  EvolveRun run(req);
+  setenv("GAITEVO_FAILPOINT", "cache.rename.fail", 1);
+  reload_failpoints();
+  EXPECT_ANY_THROW(run.run(ev, {}));
+  unsetenv("GAITEVO_FAILPOINT");
+  reload_failpoints();
+  set_report_hook({});
+  EXPECT_EQ(reports, 1);
+  EXPECT_TRUE(run.battery_due());
 }
 
 TEST(Evolve, StatsCsvHasTheDocumentedColumns) {

@@ -60,13 +60,22 @@ if (strip !== null) {
     }
   });
 }
+let robustness = null;  // the battery set into the --world page
 if (worldFile !== null) {
   const world = JSON.parse(readFileSync(worldFile, 'utf8'));
+  // A cached robustness battery of two conditions, in the form `gaitevo robustness --json` gives.
+  const entry = (name, group, passed) => ({ name, group, duration_s: 30, overrides: [], passed, forward_m: passed ? 20 : 3,
+    distance_m: 20, speed_mps: passed ? 0.667 : 0.1, fell: !passed, fall_time_s: passed ? 0 : 4.2, status: 'ok',
+    gait_class: 'walk' });
+  robustness = { battery_version: 1, push_impulse: 20, min_speed_mps: 0.5, conditions: 2, passed: 1, pass_rate: 0.5,
+    groups: { nominal: { conditions: 1, passed: 1, pass_rate: 1 }, push: { conditions: 1, passed: 0, pass_rate: 0 } },
+    entries: [entry('nominal-60s', 'nominal', true), entry('push-000-0', 'push', false)], genome_path: 'g.genome' };
   // With a course's outcome too, as `gaitevo eval` gives it for a course trial.
   const course = { waypoints: 3, reached: 2, completed: false, progress_m: 11.2, length_m: 17.4, heading_error_deg: 6.1 };
   reportPath = rewritePage(reportPath, `with-${path.basename(worldFile, '.json')}`, (data) => {
     data.trajectory.world = world;
     if (data.result) data.result.course = course;
+    data.robustness = robustness;
   });
 }
 const name = path.basename(reportPath, '.html');
@@ -326,7 +335,18 @@ async function main() {
       // The result table: the cost of transport, and a course's outcome when the trial had one.
       const result = pageData(readFileSync(reportPath, 'utf8')).data.result || {};
       const resultText = await page.evaluate(() => document.getElementById('result-table').textContent);
-      if ('cost_of_transport' in result) check('the result table shows the cost of transport', resultText.includes('cost of transport'), resultText);
+      if (robustness) {
+        const rob = await page.evaluate(() => ({
+          summary: document.getElementById('robustness-summary').textContent,
+          rows: [...document.querySelectorAll('#robustness-table tr')].map((tr) => [tr.className, tr.textContent]),
+        }));
+        check('the robustness section shows the pass rate overall and per group',
+          rob.summary.includes('1 of 2 (50.0 %)') && rob.summary.includes('push') && rob.summary.includes('0 of 1'), rob.summary);
+        check('the robustness table has a row per condition, passed and failed marked',
+          rob.rows.length === 3 && rob.rows[1][0] === 'pass' && rob.rows[2][0] === 'fail' && rob.rows[2][1].includes('FAIL'),
+          JSON.stringify(rob.rows));
+      }
+      check('the result table shows the cost of transport', resultText.includes('cost of transport'), resultText);
       check(result.course ? 'the result table shows the course: waypoints reached, progress' : 'no course rows without a course',
         resultText.includes('waypoints reached') === Boolean(result.course)
           && (!result.course || resultText.includes(`${result.course.reached} of ${result.course.waypoints}`)), resultText);

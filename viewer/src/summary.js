@@ -74,7 +74,8 @@ const resultRows = (r) => [
   ['status', fmt(r.status)],
   ['uprightness (mean cos tilt)', fmt(r.upright, 3)],
   ['physics steps', fmt(r.steps, 0)],
-  ...('energy_j' in r ? [['motor work (J)', fmt(r.energy_j, 1)], ['cost of transport', fmt(r.cost_of_transport, 3)]] : []),
+  ...('energy_j' in r
+    ? [['motor work (J)', fmt(r.energy_j, 1)], ['cost of transport', fmt(r.cost_of_transport, 3)]] : []),
   ...(r.course && typeof r.course === 'object' ? courseRows(r.course) : []),
   ...('engine' in r ? [['physics engine', fmt(r.engine)]] : []),
 ];
