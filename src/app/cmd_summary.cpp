@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "battery.hpp"
 #include "cli_common.hpp"
 #include "csv.hpp"
 #include "errors.hpp"
@@ -41,6 +42,46 @@ CsvTable read_run_csv(const std::string& path) {
   return t;
 }
 
+// What a run cost, from timing.csv (informative only: zeros when it is missing or unreadable).
+struct RunCost {
+  double wall_s = 0, simulated_s = 0;
+  long long trials = 0;
+  int ranks = 0;
+};
+
+RunCost run_cost(const std::string& dir) {
+  RunCost c;
+  const std::string where = dir + "/timing.csv";
+  try {
+    const CsvTable timing = read_run_csv(where);
+    const int c_wall = timing.column("wall_s"), c_ranks = timing.column("ranks");
+    const int c_trials = timing.column("evaluations"), c_sim = timing.column("simulated_s");
+    const auto cell = [](const CsvRow& line, int col) -> const std::string* {
+      return col >= 0 && col < int(line.fields.size()) && !line.fields[std::size_t(col)].empty()
+                 ? &line.fields[std::size_t(col)] : nullptr;
+    };
+    for (const CsvRow& line : timing.rows) {
+      if (auto v = cell(line, c_wall)) c.wall_s += num(*v, where);
+      if (auto v = cell(line, c_sim)) c.simulated_s += num(*v, where);
+      if (auto v = cell(line, c_trials)) c.trials += count_cell(*v, where);
+      if (auto v = cell(line, c_ranks)) c.ranks = std::max(c.ranks, count_cell(*v, where));
+    }
+  } catch (const DataError&) {
+    return RunCost{};
+  }
+  return c;
+}
+
+// The champion's cached robustness battery (run.battery, or `gaitevo robustness` on it):
+// passed, conditions and pass rate; null when there is none for this genome and configuration.
+nlohmann::ordered_json champion_battery(const std::string& dir, const Config& cfg, const GenomeFile& champ) {
+  const std::string genome = dir + "/champion.genome";
+  const auto b = load_battery_cache(battery_cache_path(genome, cfg.trial.engine),
+                                    battery_key(cfg, champ.genes, cfg.trial.engine));
+  if (!b) return nullptr;
+  return {{"passed", (*b)["passed"]}, {"conditions", (*b)["conditions"]}, {"pass_rate", (*b)["pass_rate"]}};
+}
+
 nlohmann::ordered_json summarise(const std::string& dir, const SummaryOptions& o) {
   const GenomeFile champ = read_genome_file(dir + "/champion.genome");
   if (!champ.config_toml) throw DataError(dir + "/champion.genome carries no configuration");
@@ -61,20 +102,7 @@ nlohmann::ordered_json summarise(const std::string& dir, const SummaryOptions& o
     generations = count_cell(row[std::size_t(c_gen)], dir + "/stats.csv");
     if (first < 0 && num(row[std::size_t(c_speed)], dir + "/stats.csv") >= o.target_speed) first = generations;
   }
-  double wall = 0;
-  int ranks = 0;
-  try {
-    const CsvTable timing = read_run_csv(dir + "/timing.csv");
-    const int c_wall = timing.column("wall_s"), c_ranks = timing.column("ranks");
-    for (const CsvRow& line : timing.rows) {
-      const std::vector<std::string>& row = line.fields;
-      if (c_wall >= 0 && c_wall < int(row.size())) wall += num(row[std::size_t(c_wall)], dir + "/timing.csv");
-      if (c_ranks >= 0 && c_ranks < int(row.size()))
-        ranks = std::max(ranks, count_cell(row[std::size_t(c_ranks)], dir + "/timing.csv"));
-    }
-  } catch (const DataError&) {
-    // timing.csv is informative only
-  }
+  const RunCost cost = run_cost(dir);
   nlohmann::ordered_json j;
   j["run"] = dir;
   j["seed"] = cfg.ga.seed;
@@ -91,8 +119,11 @@ nlohmann::ordered_json summarise(const std::string& dir, const SummaryOptions& o
   j["distance_30s_m"] = r30.distance_m;
   j["fell_30s"] = r30.fell;
   j["fall_time_30s"] = r30.fall_time_s;
-  j["wall_s"] = wall;
-  j["ranks"] = ranks;
+  j["wall_s"] = cost.wall_s;
+  j["ranks"] = cost.ranks;
+  j["trials"] = cost.trials;
+  j["simulated_s"] = cost.simulated_s;
+  j["battery"] = champion_battery(dir, cfg, champ);
   return j;
 }
 
@@ -111,22 +142,29 @@ void register_summary(CLI::App& app, int& exit_code) {
     if (o->json) {
       for (auto& r : rows) std::cout << r.dump() << "\n";
     } else {
-      std::printf("| run | seed | gens | best fitness | speed m/s | fell | first gen >= %.2f m/s | gait | steps L/R | max tilt deg | walks | 30 s: distance m | 30 s: fell at s | wall s | ranks |\n",
-                  o->target_speed);
-      std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      std::printf("| run | seed | gens | best fitness | speed m/s | fell | first gen >= %.2f m/s | gait | steps L/R | "
+                  "max tilt deg | walks | %g s: distance m | %g s: fell at s | battery | trials | simulated s | "
+                  "wall s | ranks |\n",
+                  o->target_speed, o->long_duration, o->long_duration);
+      std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
       int walking = 0;
       for (auto& r : rows) {
         walking += r["walks"].get<bool>();
         const std::string first = r["first_generation_at_target"].get<int>() < 0
                                       ? "-" : std::to_string(r["first_generation_at_target"].get<int>());
         const std::string fell30 = r["fell_30s"].get<bool>() ? std::to_string(r["fall_time_30s"].get<double>()).substr(0, 5) : "no fall";
-        std::printf("| %s | %llu | %d | %.3f | %.3f | %s | %s | %s | %d/%d | %.1f | %s | %.2f | %s | %.0f | %d |\n",
+        const nlohmann::ordered_json& b = r["battery"];
+        const std::string battery = b.is_null() ? "-" : std::to_string(b["passed"].get<int>()) + "/" +
+                                                            std::to_string(b["conditions"].get<int>());
+        std::printf("| %s | %llu | %d | %.3f | %.3f | %s | %s | %s | %d/%d | %.1f | %s | %.2f | %s | %s | %lld | %.0f | "
+                    "%.0f | %d |\n",
                     r["run"].get<std::string>().c_str(), (unsigned long long)r["seed"].get<std::uint64_t>(),
                     r["generations"].get<int>(), r["best_fitness"].get<double>(), r["speed_mps"].get<double>(),
                     r["fell"].get<bool>() ? "yes" : "no", first.c_str(),
                     r["gait"]["class"].get<std::string>().c_str(), r["gait"]["steps_left"].get<int>(),
                     r["gait"]["steps_right"].get<int>(), r["gait"]["max_tilt_deg"].get<double>(),
                     r["walks"].get<bool>() ? "yes" : "no", r["distance_30s_m"].get<double>(), fell30.c_str(),
+                    battery.c_str(), r["trials"].get<long long>(), r["simulated_s"].get<double>(),
                     r["wall_s"].get<double>(), r["ranks"].get<int>());
       }
       std::printf("\n%d of %zu runs walk (%s, in the configured trial)\n", walking, rows.size(),

@@ -254,3 +254,29 @@ TEST(Cli, CoursesLesionTurnsOffTheReflexPartsThatReadTheInputs) {
     EXPECT_EQ(r.exit_code, 0) << lesion << ": " << r.err;
   }
 }
+
+// `gaitevo summary` of a run: the champion's row with the run's cost from timing.csv, and
+// its cached battery once there is one (a run with run.battery caches it).
+TEST(Cli, SummaryReportsTheRunsCostAndTheChampionsCachedBattery) {
+  const std::string dir = test::temp_dir();
+  auto r = run_gaitevo("evolve --out " + dir + "/run --population 6 --generations 2 --set trial.duration=1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_gaitevo("summary --json " + dir + "/run");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["generations"], 2);
+  EXPECT_EQ(j["trials"], 6 + 5) << "6 genomes, then 5 (one elite kept)";
+  EXPECT_GT(j["simulated_s"].get<double>(), 0.0);
+  EXPECT_TRUE(j["battery"].is_null()) << "no battery cached yet";
+  r = run_gaitevo("robustness --genome " + dir + "/run/champion.genome --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto battery = nlohmann::json::parse(r.out);
+  r = run_gaitevo("summary --json " + dir + "/run");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["battery"]["passed"], battery["passed"]);
+  EXPECT_EQ(j["battery"]["conditions"], 59);
+  r = run_gaitevo("summary " + dir + "/run");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find(" " + std::to_string(battery["passed"].get<int>()) + "/59 |"), std::string::npos) << r.out;
+}
