@@ -74,10 +74,8 @@ RunCost run_cost(const std::string& dir) {
 
 // The champion's cached robustness battery (run.battery, or `gaitevo robustness` on it):
 // passed, conditions and pass rate; null when there is none for this genome and configuration.
-nlohmann::ordered_json champion_battery(const std::string& dir, const Config& cfg, const GenomeFile& champ) {
-  const std::string genome = dir + "/champion.genome";
-  const auto b = load_battery_cache(battery_cache_path(genome, cfg.trial.engine),
-                                    battery_key(cfg, champ.genes, cfg.trial.engine));
+nlohmann::ordered_json battery_counts(const std::string& dir, const Config& cfg, const GenomeFile& champ) {
+  const auto b = cached_battery_of(dir + "/champion.genome", cfg, champ.genes);
   if (!b) return nullptr;
   return {{"passed", (*b)["passed"]}, {"conditions", (*b)["conditions"]}, {"pass_rate", (*b)["pass_rate"]}};
 }
@@ -123,7 +121,7 @@ nlohmann::ordered_json summarise(const std::string& dir, const SummaryOptions& o
   j["ranks"] = cost.ranks;
   j["trials"] = cost.trials;
   j["simulated_s"] = cost.simulated_s;
-  j["battery"] = champion_battery(dir, cfg, champ);
+  j["battery"] = battery_counts(dir, cfg, champ);
   return j;
 }
 

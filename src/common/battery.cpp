@@ -158,6 +158,16 @@ std::optional<nlohmann::ordered_json> load_battery_cache(const std::string& path
   return std::nullopt;
 }
 
+std::optional<nlohmann::ordered_json> cached_battery_of(const std::string& genome_path, const Config& cfg,
+                                                        const std::vector<double>& genes) {
+  const std::string& engine = cfg.trial.engine;
+  return load_battery_cache(battery_cache_path(genome_path, engine), battery_key(cfg, genes, engine));
+}
+
+void write_battery_cache(const std::string& genome_path, const Config& cfg, const nlohmann::ordered_json& battery) {
+  write_file_atomic(battery_cache_path(genome_path, cfg.trial.engine), battery.dump(1) + "\n");
+}
+
 namespace {
 using Json = nlohmann::ordered_json;
 

@@ -52,6 +52,13 @@ nlohmann::ordered_json battery_key(const Config& cfg, const std::vector<double>&
 std::optional<nlohmann::ordered_json> load_battery_cache(const std::string& path, const nlohmann::ordered_json& key);
 // The same for the cache file's text; never throws.
 std::optional<nlohmann::ordered_json> battery_cache_from_text(const std::string& text, const nlohmann::ordered_json& key);
+// The battery cached beside `genome_path` for `genes` under `cfg` (its engine's file and key),
+// when one matches: what the report, `summary`, `robustness` and the end of a run read.
+std::optional<nlohmann::ordered_json> cached_battery_of(const std::string& genome_path, const Config& cfg,
+                                                        const std::vector<double>& genes);
+// Writes `battery` (run_battery's JSON) as the cache beside `genome_path` for cfg's engine,
+// atomically; throws what write_file_atomic throws.
+void write_battery_cache(const std::string& genome_path, const Config& cfg, const nlohmann::ordered_json& battery);
 
 // The table `robustness` prints.
 std::string battery_table(const nlohmann::ordered_json& battery);

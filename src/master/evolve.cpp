@@ -295,20 +295,17 @@ void EvolveRun::restore_report() const {
 bool EvolveRun::battery_due() const {
   const std::string genome = (fs::path(dir_) / "champion.genome").string();
   if (!cfg_.run.battery || !fs::exists(genome)) return false;
-  const GenomeFile g = read_genome_file(genome);
-  const std::string& engine = cfg_.trial.engine;
-  return !load_battery_cache(battery_cache_path(genome, engine), battery_key(cfg_, g.genes, engine));
+  return !cached_battery_of(genome, cfg_, read_genome_file(genome).genes);
 }
 
 int EvolveRun::champion_battery(Evaluator& evaluator) {
   const std::string genome = (fs::path(dir_) / "champion.genome").string();
-  const std::string cache = battery_cache_path(genome, cfg_.trial.engine);
   std::cerr << "gaitevo: the champion's robustness battery (run.battery)...\n";
   try {
     const nlohmann::ordered_json b = run_battery(evaluator, cfg_, read_genome_file(genome).genes);
-    write_file_atomic(cache, b.dump(1) + "\n");  // a failure is exit 1: the resume runs it again
+    write_battery_cache(genome, cfg_, b);  // a failure is exit 1: the resume runs it again
     std::cerr << "gaitevo: battery: " << b["passed"].get<int>() << " of " << b["conditions"].get<int>()
-              << " conditions passed (" << cache << ")\n";
+              << " conditions passed (" << battery_cache_path(genome, cfg_.trial.engine) << ")\n";
   } catch (const EvaluationInterrupted&) {
     call_report_hook(dir_);  // the finished run's report, without the battery
     std::cerr << "gaitevo: stopped by " << signal_name(stop_signal()) << " during the champion's battery; every "

@@ -2,8 +2,6 @@
 
 #include <iostream>
 
-#include "fsutil.hpp"
-
 namespace gaitevo {
 
 nlohmann::ordered_json run_battery(Evaluator& evaluator, const Config& cfg, const Genes& genes) {
@@ -20,17 +18,17 @@ nlohmann::ordered_json run_battery(Evaluator& evaluator, const Config& cfg, cons
 
 nlohmann::ordered_json cached_battery(Evaluator& evaluator, const Config& cfg, const Genes& genes,
                                       const std::string& genome_path, bool* from_cache) {
-  const std::string path = battery_cache_path(genome_path, cfg.trial.engine);
-  if (auto cached = load_battery_cache(path, battery_key(cfg, genes, cfg.trial.engine))) {
+  if (auto cached = cached_battery_of(genome_path, cfg, genes)) {
     if (from_cache) *from_cache = true;
     return *cached;
   }
   if (from_cache) *from_cache = false;
   nlohmann::ordered_json j = run_battery(evaluator, cfg, genes);
   try {
-    write_file_atomic(path, j.dump(1) + "\n");
+    write_battery_cache(genome_path, cfg, j);
   } catch (const std::exception& e) {
-    std::cerr << "gaitevo: warning: cannot cache the battery in " << path << ": " << e.what() << "\n";
+    std::cerr << "gaitevo: warning: cannot cache the battery in " << battery_cache_path(genome_path, cfg.trial.engine)
+              << ": " << e.what() << "\n";
   }
   return j;
 }

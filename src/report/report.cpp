@@ -370,8 +370,7 @@ void write_run_report(const std::string& run_dir, const std::string& out_html) {
 
 void attach_robustness(json& data, const Config& cfg, const GenomeFile& genome, const std::string& genome_path) {
   if (genome_path.empty()) return;
-  const std::string& engine = cfg.trial.engine;
-  if (auto b = load_battery_cache(battery_cache_path(genome_path, engine), battery_key(cfg, genome.genes, engine))) {
+  if (auto b = cached_battery_of(genome_path, cfg, genome.genes)) {
     data["robustness"] = json::parse(b->dump());
     data["robustness"]["genome_path"] = genome_path;
   }
