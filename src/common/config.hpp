@@ -694,6 +694,9 @@ struct GaConfig {
   std::string randomize_selection = "same";  // parents from a randomised generation (randomize.
                                     // trials > 0, from start_generation): "same" (ga.selection),
                                     // "roulette", "rank" or "tournament"
+  int randomize_selection_level = 0;  // ga.randomize_selection only for a generation bred to run
+                                    // at this curriculum level or higher (randomize.schedule =
+                                    // "adaptive": level 0 is the plain trial); below, ga.selection
   std::uint64_t seed = 1;           // seed of every random stream of the run
   bool overlap_validation = true;   // randomised runs: a generation's validation set runs in one
                                     // batch with the next generation's trials (the same bits; one
@@ -724,6 +727,9 @@ struct GaConfig {
     t.choice(kSearch, "ga.randomize_selection", {"same", "roulette", "rank", "tournament"},
              "parent selection when breeding from a randomised generation (same: ga.selection)",
              &GaConfig::randomize_selection);
+    t.integer(kSearch, "ga.randomize_selection_level", "", 0, 1000000,
+              "ga.randomize_selection breeds only generations at this curriculum level or higher",
+              &GaConfig::randomize_selection_level);
     t.seed(kSearch, "ga.seed", "seed of every random stream of the run", &GaConfig::seed);
     t.boolean(kSearch, "ga.overlap_validation",
               "randomised runs: validate a generation in one batch with the next one's trials (same results)",

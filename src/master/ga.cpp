@@ -284,9 +284,11 @@ bool survived(const TrialResult& r) { return !r.fell && !r.diverged; }
 
 }  // namespace
 
-GaConfig GeneticAlgorithm::breeding_config(int parents_gen) const {
+GaConfig GeneticAlgorithm::breeding_config(int parents_gen, int bred_level) const {
   GaConfig ga = ga_;
-  if (ga.randomize_selection != "same" && randomised_generation(rz_, parents_gen)) ga.selection = ga.randomize_selection;
+  if (ga.randomize_selection != "same" && randomised_generation(rz_, parents_gen) &&
+      bred_level >= ga.randomize_selection_level)
+    ga.selection = ga.randomize_selection;
   return ga;
 }
 
@@ -299,13 +301,14 @@ GeneticAlgorithm::Bred GeneticAlgorithm::breed_next(int gen, const std::vector<G
   b.gen = gen + 1;
   std::vector<double> expected_s;  // each genome's parent's trial time: a guess of its own
   int first_new = 0;
+  const int level = randomised_generation(rz_, b.gen) ? level_of(b.gen, randomize_level) : -1;
   if (gen == 0) {
     b.pop = ancestor_ ? initial_population_from(*ancestor_, ga_, engine)
                       : initial_population(ga_.population, gene_count_, engine);
   } else {
     std::vector<double> fitness(results.size());
     for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = results[i].fitness;
-    Offspring off = breed(breeding_config(gen), population, fitness, engine);
+    Offspring off = breed(breeding_config(gen, level), population, fitness, engine);
     b.pop = std::move(off.genomes);
     for (int p : off.parent) expected_s.push_back(results[std::size_t(p)].time_s);
     first_new = static_cast<int>(off.elite_parent.size());
@@ -316,7 +319,7 @@ GeneticAlgorithm::Bred GeneticAlgorithm::breed_next(int gen, const std::vector<G
   const auto guess = [&](int g) { return std::size_t(g) < expected_s.size() ? expected_s[std::size_t(g)] : 0.0; };
   if (randomised_generation(rz_, b.gen)) {
     // Every genome on this generation's draws, elites included.
-    b.level = level_of(b.gen, randomize_level);
+    b.level = level;
     const int spec_level = rz_.schedule == "adaptive" ? b.level : -1;
     for (int g = 0; g < static_cast<int>(b.pop.size()); ++g)
       for (int t = 0; t < rz_.trials; ++t) b.tasks.push_back({g, {TrialKind::Training, b.gen, t, spec_level}, guess(g)});

@@ -181,9 +181,10 @@ class GeneticAlgorithm {
   // the engine's state after gen and the adaptive schedule's level.
   Bred breed_next(int gen, const std::vector<Genes>& population, const std::vector<TrialResult>& results,
                   const std::string& engine, int randomize_level) const;
-  // The GA settings that breed from generation parents_gen: ga_, with ga.randomize_selection
-  // when that generation was randomised.
-  GaConfig breeding_config(int parents_gen) const;
+  // The GA settings that breed from generation parents_gen a generation that runs at curriculum
+  // level bred_level (-1: plain): ga_, with ga.randomize_selection when the parents' generation
+  // was randomised and bred_level is ga.randomize_selection_level or more.
+  GaConfig breeding_config(int parents_gen, int bred_level) const;
   // A bred generation with the results of its tasks.
   Evaluated evaluated(Bred bred, std::span<const TrialResult> task_results) const;
   // The validation-set tasks of the candidate genomes (indices into the batch's genomes).

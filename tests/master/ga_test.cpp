@@ -570,6 +570,33 @@ TEST(Ga, RandomisedPhaseSelectionStartsWithTheFirstRandomisedParents) {
   EXPECT_THROW(breed(ga, parents, std::vector<double>(parents.size(), 1.0), e), std::logic_error);
 }
 
+// ga.randomize_selection_level: the randomised phase's selection breeds only generations that
+// run at that curriculum level or higher, ga.selection the rest. A level the run never reaches
+// leaves the run as under "same"; level 0 (the default) is every randomised generation; from
+// level 3 the run parts from "same" at generation 5, the first bred to run at level 3 (the
+// levels climb 1, 2, 3, ... from generation 3).
+TEST(Ga, RandomisedPhaseSelectionWaitsForItsCurriculumLevel) {
+  const auto populations = [](const std::string& selection, int from_level) {
+    GaConfig ga = small_ga(6);
+    ga.randomize_selection = selection;
+    ga.randomize_selection_level = from_level;
+    GeneticAlgorithm alg(ga, 6, adaptive(8));
+    LevelEvaluator ev(100);  // never falls: the level climbs one step per generation
+    std::vector<std::vector<Genes>> pops;
+    for (int g = 0; g < 6; ++g) {
+      alg.step(ev);
+      pops.push_back(alg.state().population);
+    }
+    return pops;
+  };
+  const auto same = populations("same", 0), rank = populations("rank", 0);
+  EXPECT_EQ(same, populations("rank", 1000));
+  EXPECT_EQ(rank, populations("rank", 1));  // generation 4, the first bred from a randomised one, runs at level 2
+  const auto from3 = populations("rank", 3);
+  EXPECT_EQ(from3[3], same[3]);  // generation 4 runs at level 2: ga.selection
+  EXPECT_NE(from3[4], same[4]);  // generation 5 at level 3: rank
+}
+
 // Under randomize.schedule = "adaptive" the ranges widen one step per generation while the
 // elite survives, narrow when it falls, and never leave 0..ramp_generations: with conditions
 // too hard above level 4 the level climbs 1, 2, 3, 4, 5 and then stays between 4 and 5.
