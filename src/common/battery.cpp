@@ -164,8 +164,11 @@ std::optional<nlohmann::ordered_json> cached_battery_of(const std::string& genom
   return load_battery_cache(battery_cache_path(genome_path, engine), battery_key(cfg, genes, engine));
 }
 
-void write_battery_cache(const std::string& genome_path, const Config& cfg, const nlohmann::ordered_json& battery) {
-  write_file_atomic(battery_cache_path(genome_path, cfg.trial.engine), battery.dump(1) + "\n");
+std::string write_battery_cache(const std::string& genome_path, const Config& cfg,
+                                const nlohmann::ordered_json& battery) {
+  std::string path = battery_cache_path(genome_path, cfg.trial.engine);
+  write_file_atomic(path, battery.dump(1) + "\n");
+  return path;
 }
 
 namespace {

@@ -57,8 +57,9 @@ std::optional<nlohmann::ordered_json> battery_cache_from_text(const std::string&
 std::optional<nlohmann::ordered_json> cached_battery_of(const std::string& genome_path, const Config& cfg,
                                                         const std::vector<double>& genes);
 // Writes `battery` (run_battery's JSON) as the cache beside `genome_path` for cfg's engine,
-// atomically; throws what write_file_atomic throws.
-void write_battery_cache(const std::string& genome_path, const Config& cfg, const nlohmann::ordered_json& battery);
+// atomically, and returns the file's path; throws what write_file_atomic throws.
+std::string write_battery_cache(const std::string& genome_path, const Config& cfg,
+                                const nlohmann::ordered_json& battery);
 
 // The table `robustness` prints.
 std::string battery_table(const nlohmann::ordered_json& battery);

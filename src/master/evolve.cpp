@@ -303,9 +303,9 @@ int EvolveRun::champion_battery(Evaluator& evaluator) {
   std::cerr << "gaitevo: the champion's robustness battery (run.battery)...\n";
   try {
     const nlohmann::ordered_json b = run_battery(evaluator, cfg_, read_genome_file(genome).genes);
-    write_battery_cache(genome, cfg_, b);  // a failure is exit 1: the resume runs it again
+    const std::string cache = write_battery_cache(genome, cfg_, b);  // a failure is exit 1: resume runs it again
     std::cerr << "gaitevo: battery: " << b["passed"].get<int>() << " of " << b["conditions"].get<int>()
-              << " conditions passed (" << battery_cache_path(genome, cfg_.trial.engine) << ")\n";
+              << " conditions passed (" << cache << ")\n";
   } catch (const EvaluationInterrupted&) {
     call_report_hook(dir_);  // the finished run's report, without the battery
     std::cerr << "gaitevo: stopped by " << signal_name(stop_signal()) << " during the champion's battery; every "

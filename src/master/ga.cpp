@@ -301,7 +301,8 @@ GeneticAlgorithm::Bred GeneticAlgorithm::breed_next(int gen, const std::vector<G
   b.gen = gen + 1;
   std::vector<double> expected_s;  // each genome's parent's trial time: a guess of its own
   int first_new = 0;
-  const int level = randomised_generation(rz_, b.gen) ? level_of(b.gen, randomize_level) : -1;
+  const bool randomised = randomised_generation(rz_, b.gen);
+  const int level = randomised ? level_of(b.gen, randomize_level) : -1;
   if (gen == 0) {
     b.pop = ancestor_ ? initial_population_from(*ancestor_, ga_, engine)
                       : initial_population(ga_.population, gene_count_, engine);
@@ -317,7 +318,7 @@ GeneticAlgorithm::Bred GeneticAlgorithm::breed_next(int gen, const std::vector<G
   }
   b.engine = engine_state(engine);
   const auto guess = [&](int g) { return std::size_t(g) < expected_s.size() ? expected_s[std::size_t(g)] : 0.0; };
-  if (randomised_generation(rz_, b.gen)) {
+  if (randomised) {
     // Every genome on this generation's draws, elites included.
     b.level = level;
     const int spec_level = rz_.schedule == "adaptive" ? b.level : -1;

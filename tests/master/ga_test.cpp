@@ -541,22 +541,27 @@ RandomizeConfig adaptive(int steps) {
   return rz;
 }
 
+// The population after each of `generations` generations of a 6-gene run.
+std::vector<std::vector<Genes>> populations_of(const GaConfig& ga, const RandomizeConfig& rz, Evaluator& ev,
+                                               int generations) {
+  GeneticAlgorithm alg(ga, 6, rz);
+  std::vector<std::vector<Genes>> pops;
+  for (int g = 0; g < generations; ++g) {
+    alg.step(ev);
+    pops.push_back(alg.state().population);
+  }
+  return pops;
+}
+
 // ga.randomize_selection breeds the children of randomised generations only: the run is the
 // same as with "same" until the first randomised generation has been bred from, then differs;
 // naming ga.selection's own scheme changes nothing.
 TEST(Ga, RandomisedPhaseSelectionStartsWithTheFirstRandomisedParents) {
   const auto populations = [](const std::string& selection) {
-    RandomizeConfig rz = adaptive(4);  // randomised from generation 3
     GaConfig ga = small_ga(6);
     ga.randomize_selection = selection;
-    GeneticAlgorithm alg(ga, 6, rz);
     ConditionEvaluator ev;
-    std::vector<std::vector<Genes>> pops;
-    for (int g = 0; g < 5; ++g) {
-      alg.step(ev);
-      pops.push_back(alg.state().population);
-    }
-    return pops;
+    return populations_of(ga, adaptive(4), ev, 5);  // randomised from generation 3
   };
   const auto same = populations("same"), rank = populations("rank");
   for (int g = 0; g < 3; ++g) EXPECT_EQ(same[std::size_t(g)], rank[std::size_t(g)]) << "generation " << g + 1;
@@ -580,14 +585,8 @@ TEST(Ga, RandomisedPhaseSelectionWaitsForItsCurriculumLevel) {
     GaConfig ga = small_ga(6);
     ga.randomize_selection = selection;
     ga.randomize_selection_level = from_level;
-    GeneticAlgorithm alg(ga, 6, adaptive(8));
     LevelEvaluator ev(100);  // never falls: the level climbs one step per generation
-    std::vector<std::vector<Genes>> pops;
-    for (int g = 0; g < 6; ++g) {
-      alg.step(ev);
-      pops.push_back(alg.state().population);
-    }
-    return pops;
+    return populations_of(ga, adaptive(8), ev, 6);
   };
   const auto same = populations("same", 0), rank = populations("rank", 0);
   EXPECT_EQ(same, populations("rank", 1000));
