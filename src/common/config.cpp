@@ -433,6 +433,9 @@ void validate(const Config& c) {
                                           " m sets the height of range rays, but there are none: set controller.range_rays >= 1, or 0 here");
   if (c.fitness.measure == "course" && c.world.course == "none")
     fail("fitness.measure", "\"course\" needs a course: set world.course to \"random\" or a course file");
+  if (c.fitness.heading_weight > 0 && c.fitness.measure != "course")
+    fail("fitness.heading_weight", format_shortest(c.fitness.heading_weight) +
+                                       " weighs the heading error on a course: set fitness.measure = \"course\", or 0 here");
   if ((c.ga.selection == "tournament" || c.ga.randomize_selection == "tournament") && c.ga.tournament_size > c.ga.population)
     fail("ga.tournament_size", std::to_string(c.ga.tournament_size) + " is above ga.population = " + std::to_string(c.ga.population));
   if (rz.trials > 0 && rz.push_impulse > 0 && rz.duration_min < 2.0)

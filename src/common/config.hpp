@@ -431,6 +431,8 @@ struct FitnessConfig {
   double hold_s = 0.0;              // s simulated after the trial: distance, gait and the fall
                                     // are the trial's, but the survival fraction counts a fall
                                     // in the hold too (0 = the paper's trial only)
+  double heading_weight = 0.0;      // 1/rad: course fitness x exp(-weight x the trial's mean heading
+                                    // error, course.heading_error_deg in rad) (0 = off; measure "course")
 
   // The keys of [fitness], in the order of the TOML files.
   static void keys(KeyTable<FitnessConfig>& t) {
@@ -457,6 +459,8 @@ struct FitnessConfig {
     t.real(kModelLater, "fitness.hold_s", "s", 0, 3600,
            "simulated after the trial; a fall in it lowers the survival fraction (0: off)",
            &FitnessConfig::hold_s);
+    t.real(kModelLater, "fitness.heading_weight", "1/rad", 0, 100,
+           "course fitness x exp(-weight x mean heading error) (0: off)", &FitnessConfig::heading_weight);
   }
 };
 

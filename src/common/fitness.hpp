@@ -7,7 +7,7 @@
 namespace gaitevo {
 
 // The fitness of one trial of `duration` s (trial.duration): the distance measure
-// (fitness.measure), shaped by survival, uprightness, tilt and fall terms; 0 when diverged or
+// (fitness.measure), shaped by survival, uprightness, tilt, heading (courses) and fall terms; 0 when diverged or
 // not finite.
 double trial_fitness(const TrialResult& r, const FitnessConfig& fc, double duration);
 

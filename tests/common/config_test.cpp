@@ -100,6 +100,10 @@ Config default_for(const std::string& key) {
   }
   if (key == "controller.steer_yield_s") c.controller.range_rays = 2;
   if (key == "controller.avoid_gain" || key == "controller.range_height_m") c.controller.range_rays = 1;
+  if (key == "fitness.heading_weight") {
+    c.fitness.measure = "course";
+    c.world.course = "random";
+  }
   return c;
 }
 
@@ -122,10 +126,11 @@ TEST(Config, EveryKeyChangedTogetherRoundTrips) {
   Config c;
   std::size_t changed = 0;
   for (const KeyInfo& k : config_keys()) changed += change_key(c, k);
-  // All but four: randomize.trials (above), world.course and perturb.start_pitch_deg (both
-  // refused on world.slope_deg's slope), and controller.steer_yield_s (it needs two rays; the
-  // loop gives controller.range_rays 1).
-  EXPECT_GE(changed + 4, config_keys().size());
+  // All but five: randomize.trials (above), world.course and perturb.start_pitch_deg (both
+  // refused on world.slope_deg's slope), controller.steer_yield_s (it needs two rays; the
+  // loop gives controller.range_rays 1) and fitness.heading_weight (it needs the course
+  // measure; the loop gives fitness.measure "forward").
+  EXPECT_GE(changed + 5, config_keys().size());
   const Config d = parse_config(to_toml(c), "test");
   EXPECT_EQ(to_toml(d), to_toml(c));
   EXPECT_EQ(model_toml(d), model_toml(c));
@@ -271,6 +276,7 @@ TEST(Config, EveryKeyDeclaresItsRule) {
   EXPECT_EQ(config_key("robot.friction").rule.role, KeyRole::Condition);
   EXPECT_EQ(config_key("robot.torso_mass").rule.role, KeyRole::Model);
   EXPECT_EQ(config_key("fitness.hold_s").rule.fingerprint, Fingerprint::OmitAtDefault);
+  EXPECT_EQ(config_key("fitness.heading_weight").rule.fingerprint, Fingerprint::OmitAtDefault);
   EXPECT_THROW(config_key("robot.nothing"), ConfigError);
 }
 
@@ -279,7 +285,7 @@ TEST(Config, EveryKeyDeclaresItsRule) {
 // they are part of the model like any other key.
 TEST(Config, LaterKeysAtTheirDefaultLeaveTheFingerprintAlone) {
   const Config def;
-  for (const char* key : {"hold_s", "posture_kp", "posture_kd", "step_kv"})
+  for (const char* key : {"hold_s", "posture_kp", "posture_kd", "step_kv", "heading_weight"})
     EXPECT_EQ(model_toml(def).find(std::string(key) + " ="), std::string::npos) << key;
   Config held = def;
   held.fitness.hold_s = 5.0;

@@ -13,6 +13,7 @@
 #include "controller.hpp"
 #include "course.hpp"
 #include "errors.hpp"
+#include "fitness.hpp"
 #include "genome.hpp"
 #include "sensors.hpp"
 #include "terrain.hpp"
@@ -44,6 +45,16 @@ bool crosses(const CourseObstacle& o, const Vec2& a, const Vec2& b) {
     if (std::fabs(c * x + s * y) <= o.length / 2 && std::fabs(-s * x + c * y) <= o.width / 2) return true;
   }
   return false;
+}
+
+// What validate() says of a configuration ("" when it is accepted).
+std::string error_of(const Config& c) {
+  try {
+    validate(c);
+  } catch (const ConfigError& e) {
+    return std::string(e.what());
+  }
+  return std::string();
 }
 
 std::string temp_file(const std::string& name, const std::string& text) {
@@ -381,6 +392,39 @@ TEST(Course, TheResultCarriesTheCourseOnlyWithACourse) {
   EXPECT_DOUBLE_EQ(j["course"]["length_m"].get<double>(), generate_course(cfg.world).length_m());
 }
 
+// fitness.heading_weight scales a course trial's fitness by exp(-weight x its mean heading
+// error in rad): a straighter walk of the same progress scores more, 0 leaves it as it was;
+// without the course measure the key is refused by name.
+TEST(Course, TheHeadingWeightDiscountsProgressByTheHeadingError) {
+  TrialResult r;
+  r.time_s = 20.0;
+  r.course.waypoints = 3;
+  r.course.progress_m = 12.0;
+  FitnessConfig fc;
+  fc.measure = "course";
+  const auto fitness_at = [&](double error_deg, double weight) {
+    r.course.heading_error_deg = error_deg;
+    fc.heading_weight = weight;
+    return trial_fitness(r, fc, 20.0);
+  };
+  EXPECT_EQ(fitness_at(20.0, 0.0), 12.0);
+  EXPECT_NEAR(fitness_at(10.0, 2.0), 12.0 * 0.705347, 1e-5);  // 10 deg at w = 2 costs 29.5%
+  EXPECT_GT(fitness_at(5.0, 2.0), fitness_at(15.0, 2.0));
+  // A fall: the survival power's discount and the heading's multiply.
+  r.fell = true;
+  r.fall_time_s = 10.0;
+  fc.survival_power = 1.0;
+  EXPECT_NEAR(fitness_at(10.0, 2.0), 12.0 * 0.5 * 0.705347, 1e-5);
+  r.fell = false;
+  fc.survival_power = 0.0;
+  Config cfg;
+  cfg.fitness.heading_weight = 2.0;
+  EXPECT_NE(error_of(cfg).find("fitness.heading_weight"), std::string::npos);
+  cfg.fitness.measure = "course";
+  cfg.world.course = "random";
+  EXPECT_EQ(error_of(cfg), "");
+}
+
 // Training and validation draw their courses below the held-out seeds, a different one per
 // trial; the plain trial keeps the configuration's own.
 TEST(Course, TrainingDrawsCoursesBelowTheHeldOutSeeds) {
@@ -567,14 +611,6 @@ TEST(Course, TheTrialsHeadingInputsReadTheLookaheadPoint) {
 
 // Each steering gain needs the sensors it steers by, and says so.
 TEST(Course, SteeringWithoutItsSensorsIsRefusedWithTheKeyNamed) {
-  auto error_of = [](const Config& c) {
-    try {
-      validate(c);
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
   Config cfg;
   cfg.controller.steer_gain = 0.5;
   EXPECT_NE(error_of(cfg).find("controller.steer_gain"), std::string::npos) << error_of(cfg);
