@@ -433,6 +433,8 @@ struct FitnessConfig {
                                     // in the hold too (0 = the paper's trial only)
   double heading_weight = 0.0;      // 1/rad: course fitness x exp(-weight x the trial's mean heading
                                     // error, course.heading_error_deg in rad) (0 = off; measure "course")
+  double clearance_m = 0.0;         // m: fitness x min(1, the trial's mean swing-foot clearance / this)
+                                    // (0 = off): a gait that shuffles its feet trips at the first bump
 
   // The keys of [fitness], in the order of the TOML files.
   static void keys(KeyTable<FitnessConfig>& t) {
@@ -461,6 +463,8 @@ struct FitnessConfig {
            &FitnessConfig::hold_s);
     t.real(kModelLater, "fitness.heading_weight", "1/rad", 0, 100,
            "course fitness x exp(-weight x mean heading error) (0: off)", &FitnessConfig::heading_weight);
+    t.real(kModelLater, "fitness.clearance_m", "m", 0, 1,
+           "fitness x min(1, mean swing-foot clearance / this) (0: off)", &FitnessConfig::clearance_m);
   }
 };
 

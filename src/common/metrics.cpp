@@ -51,12 +51,30 @@ void TrialMetrics::sample(const State& s) {
   com_history_.push_back({s.com[0], s.com[1]});
   const bool feet[2] = {s.touch.left, s.touch.right};
   for (int f = 0; f < 2; ++f) {
-    if (feet[f] && !down_[f] && s.time - off_since_[f] >= kMinSwingS) ++steps_of_[f];
-    if (!feet[f] && down_[f]) off_since_[f] = s.time;
+    if (feet[f] && !down_[f] && s.time - off_since_[f] >= kMinSwingS) {
+      ++steps_of_[f];
+      clearance_sum_ += swing_peak_[f];
+    }
+    if (!feet[f] && down_[f]) {
+      off_since_[f] = s.time;
+      swing_peak_[f] = 0.0;
+    }
+    if (!feet[f]) swing_peak_[f] = std::max(swing_peak_[f], foot_clearance(s, f));
     down_[f] = feet[f];
   }
   both_down_ += (feet[0] && feet[1]) ? 1 : 0;
   none_down_ += (!feet[0] && !feet[1]) ? 1 : 0;
+}
+
+// m: the lowest point of a foot's box above the terrain under the foot's centre (0: left, 1: right).
+double TrialMetrics::foot_clearance(const State& s, int side) const {
+  const int i = side == 0 ? spec_.left_foot : spec_.right_foot;
+  const BodyState& b = s.bodies[std::size_t(i)];
+  const auto& size = spec_.bodies[std::size_t(i)].size;
+  // The world z of the box's lowest corner: the centre less half of each extent along z.
+  double reach = 0.0;
+  for (std::size_t k = 0; k < 3; ++k) reach += std::fabs(b.rot[6 + k]) * size[k] / 2;
+  return b.pos[2] - reach - ground_height(scene_, b.pos[0], b.pos[1]);
 }
 
 bool TrialMetrics::mark_fall(const State& s) {
@@ -85,6 +103,8 @@ TrialResult TrialMetrics::result(int steps) const {
   r.gait = gait(r, end);
   r.energy_j = energy_;
   r.cost_of_transport = r.distance_m >= 0.01 && weight_ > 0 ? energy_ / (weight_ * r.distance_m) : 0.0;
+  const int steps_taken = steps_of_[0] + steps_of_[1];
+  r.swing_clearance_m = steps_taken > 0 ? clearance_sum_ / double(steps_taken) : 0.0;
   if (r.diverged) r.distance_m = r.forward_m = r.speed_mps = r.cost_of_transport = 0.0;
   return r;
 }

@@ -46,6 +46,7 @@ class TrialMetrics {
 
  private:
   GaitSummary gait(const TrialResult& r, const std::array<double, 3>& end) const;
+  double foot_clearance(const State& s, int side) const;
 
   const RobotSpec& spec_;
   const WorldSpec& scene_;
@@ -61,6 +62,8 @@ class TrialMetrics {
   bool down_[2] = {true, true};
   double off_since_[2] = {0, 0};
   int steps_of_[2] = {0, 0};
+  double swing_peak_[2] = {0, 0};  // m: the swinging foot's highest clearance so far
+  double clearance_sum_ = 0.0;     // m: sum of the completed steps' swing peaks
   long samples_ = 0, both_down_ = 0, none_down_ = 0;
   double upright_sum_ = 0, max_tilt_ = 0, excess_sum_ = 0;
   double energy_ = 0.0;    // J

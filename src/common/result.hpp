@@ -48,6 +48,8 @@ struct TrialResult {
   double energy_j = 0.0;            // mechanical work of the joints, |power| integrated, J
   double cost_of_transport = 0.0;   // energy_j / (weight x distance_m); 0 below 1 cm
   CourseSummary course;
+  double swing_clearance_m = 0.0;   // mean over the completed steps of the swing foot's highest
+                                    // clearance above the terrain, m (0: no step)
 
   std::string status() const { return diverged ? "diverged" : "ok"; }
 };
@@ -125,6 +127,9 @@ inline constexpr ResultField kResultFields[] = {
     {"course.heading_error_deg", "deg",
      "mean absolute angle between the CoM velocity (over 1 s) and the current leg, from 3 s after each waypoint",
      24, "heading_error_deg", GAITEVO_RESULT_REF(course.heading_error_deg)},
+    {"swing_clearance_m", "m",
+     "mean over the completed steps of the swing foot's highest clearance above the terrain (fitness.clearance_m's input)",
+     25, "", GAITEVO_RESULT_REF(swing_clearance_m)},
 };
 #undef GAITEVO_RESULT_REF
 

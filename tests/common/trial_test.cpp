@@ -341,3 +341,28 @@ TEST(Trial, AFallInTheHoldLowersTheFitnessAndNothingElse) {
   cfg.fitness.hold_s = 0.0;
   EXPECT_NEAR(run_trial(s, neutral, cfg).fitness, stand0.fitness, 1e-12);
 }
+
+// The swing-foot clearance (fitness.clearance_m's input): a standing robot takes no step and
+// measures 0; a walking champion lifts each swing foot a few centimetres (flat-seed1: between
+// 1 and 30 cm on average), and the term scales its fitness by min(1, clearance / target)
+// without changing the trial.
+TEST(Trial, TheSwingClearanceIsMeasuredPerStepAndScalesTheFitnessBelowItsTarget) {
+  Config stand;
+  stand.controller.output_mapping = "rest";
+  const RobotSpec ss = make_robot_spec(stand);
+  EXPECT_EQ(run_trial(ss, Genes(std::size_t(topology_for(ss).gene_count()), 0.5), stand).swing_clearance_m, 0.0);
+
+  const GenomeFile walker = read_genome_file(std::string(GAITEVO_SOURCE_DIR) + "/results/flat-seed1.genome");
+  Config cfg = parse_config(*walker.config_toml, "flat-seed1");
+  const RobotSpec s = make_robot_spec(cfg);
+  const TrialResult base = run_trial(s, walker.genes, cfg);
+  ASSERT_GE(base.gait.steps_left + base.gait.steps_right, 12);
+  EXPECT_GT(base.swing_clearance_m, 0.01);
+  EXPECT_LT(base.swing_clearance_m, 0.30);
+  cfg.fitness.clearance_m = 2 * base.swing_clearance_m;
+  const TrialResult halved = run_trial(s, walker.genes, cfg);
+  EXPECT_EQ(halved.distance_m, base.distance_m);
+  EXPECT_DOUBLE_EQ(halved.fitness, 0.5 * base.fitness);
+  cfg.fitness.clearance_m = 0.5 * base.swing_clearance_m;
+  EXPECT_EQ(run_trial(s, walker.genes, cfg).fitness, base.fitness);
+}
