@@ -7,8 +7,8 @@
 namespace gaitevo {
 
 // The fitness of one trial of `duration` s (trial.duration): the distance measure
-// (fitness.measure), shaped by survival, uprightness, tilt, heading (courses) and fall terms; 0 when diverged or
-// not finite.
+// (fitness.measure), shaped by survival, uprightness, tilt, swing-clearance, heading (courses)
+// and fall terms; 0 when diverged or not finite.
 double trial_fitness(const TrialResult& r, const FitnessConfig& fc, double duration);
 
 }  // namespace gaitevo
