@@ -124,6 +124,9 @@ Config task_config(const Config& cfg, const TaskSpec& task) {
       throw std::invalid_argument("no battery condition " + std::to_string(task.trial));
     c = battery_config(cfg, battery[std::size_t(task.trial)]);
   }
+  // The swing-clearance target of the randomised phase (the plain phase keeps the fitness's own).
+  if ((task.kind == TrialKind::Training || task.kind == TrialKind::Validation) && rz.clearance_m > 0)
+    c.fitness.clearance_m = rz.clearance_m;
   return c;
 }
 
@@ -161,7 +164,9 @@ TrialResult evaluate(const RobotSpec& spec, std::span<const double> genes, const
                      TrialRecording* recording) {
   if (cfg.randomize.trials <= 0) return evaluate_plain(spec, genes, cfg, recording, true);
   std::vector<TrialResult> trials;
-  trials.push_back(evaluate_plain(spec, genes, cfg, recording, true));
+  // The plain validation trial, recorded: its configuration is task_config's (the randomised
+  // phase's fitness terms), as the master ran it.
+  trials.push_back(evaluate_plain(spec, genes, task_config(cfg, {TrialKind::Validation, 0, 0}), recording, true));
   for (int v = 1; v < cfg.randomize.validation_trials; ++v)
     trials.push_back(run_task(cfg, {TrialKind::Validation, 0, v}, genes));
   return aggregate_result(trials, cfg.randomize);

@@ -606,6 +606,9 @@ struct RandomizeConfig {
                                     // at this speed or more (0: any speed; a stand is no walk)
   double mujoco_share = 0.0;        // chance that a drawn trial runs in MuJoCo (issue 15: the
                                     // engine as a randomised condition; 0: all in trial.engine)
+  double clearance_m = 0.0;         // m: fitness.clearance_m of the training trials of randomised
+                                    // generations and of the validation trials; the plain phase
+                                    // keeps fitness.clearance_m (0: fitness.clearance_m throughout)
 
   // The keys of [randomize], in the order of the TOML files.
   static void keys(KeyTable<RandomizeConfig>& t) {
@@ -672,6 +675,10 @@ struct RandomizeConfig {
            &RandomizeConfig::advance_speed);
     t.real(kConditionLater, "randomize.mujoco_share", "", 0, 1,
            "chance that a drawn trial runs in MuJoCo (trial.engine = mujoco)", &RandomizeConfig::mujoco_share);
+    t.real(kConditionLater, "randomize.clearance_m", "m", 0, 0.5,
+           "fitness.clearance_m of the randomised generations' training trials and of the validation trials "
+           "(0: fitness.clearance_m throughout)",
+           &RandomizeConfig::clearance_m);
   }
 };
 

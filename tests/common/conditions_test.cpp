@@ -173,6 +173,45 @@ TEST(Conditions, EvaluateJudgesARandomisedGenomeOnTheValidationSet) {
   EXPECT_EQ(judged.distance_m, run_trial(s, g, c).distance_m);
 }
 
+// randomize.clearance_m: the swing-clearance target of the randomised phase. It sets
+// fitness.clearance_m in every training trial of a randomised generation (level 0 included) and
+// in every validation trial, so those fitnesses are scaled; the plain phase's trials and the
+// battery keep the configuration's own fitness, and no condition changes.
+TEST(Conditions, TheRandomisedClearanceTargetScalesOnlyTheRandomisedAndValidationTrials) {
+  Config c = randomised();
+  c.randomize.start_generation = 5;
+  Config gated = c;
+  gated.randomize.clearance_m = 0.08;
+  const std::vector<TaskSpec> scaled{{TrialKind::Training, 5, 0, 0}, {TrialKind::Training, 9, 2},
+                                     {TrialKind::Validation, 0, 0}, {TrialKind::Validation, 0, 3}};
+  for (const TaskSpec& t : scaled) {
+    Config expected = task_config(c, t);
+    expected.fitness.clearance_m = 0.08;
+    Config got = task_config(gated, t);
+    got.randomize.clearance_m = 0;  // the key itself; everything else as drawn without it
+    EXPECT_EQ(text(got), text(expected)) << int(t.kind) << " " << t.trial;
+  }
+  EXPECT_EQ(task_config(gated, {TrialKind::Plain, 0, 0}).fitness.clearance_m, 0.0);
+  EXPECT_EQ(task_config(gated, {TrialKind::Battery, 0, 3}).fitness.clearance_m, 0.0);
+  // On a walking genome the fitness of a validation trial is the one with the term set by hand.
+  const GenomeFile walker = read_genome_file(std::string(GAITEVO_SOURCE_DIR) + "/results/flat-seed1.genome");
+  Config w = parse_config(*walker.config_toml, "flat-seed1");
+  w.randomize = c.randomize;
+  w.randomize.duration_max = 10;
+  Config by_hand = w;
+  by_hand.fitness.clearance_m = 0.5;  // above any foot lift: the term scales the fitness down
+  w.randomize.clearance_m = 0.5;
+  const TrialResult a = run_task(w, {TrialKind::Validation, 0, 0}, walker.genes);
+  const TrialResult b = run_task(by_hand, {TrialKind::Validation, 0, 0}, walker.genes);
+  EXPECT_EQ(a.fitness, b.fitness);
+  EXPECT_LT(a.fitness, run_task(w, {TrialKind::Plain, 0, 0}, walker.genes).fitness * 0.5);
+  // eval judges such a genome as the master did: the validation trials' aggregate, term included.
+  w.randomize.validation_trials = 2;
+  std::vector<TrialResult> trials;
+  for (int v = 0; v < 2; ++v) trials.push_back(run_task(w, {TrialKind::Validation, 0, v}, walker.genes));
+  EXPECT_EQ(evaluate(make_robot_spec(w), walker.genes, w).fitness, aggregate_result(trials, w.randomize).fitness);
+}
+
 TEST(Battery, ListsTheDocumentedConditions) {
   Config c;
   c.controller.clock_inputs = true;
