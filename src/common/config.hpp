@@ -675,7 +675,7 @@ struct RandomizeConfig {
            &RandomizeConfig::advance_speed);
     t.real(kConditionLater, "randomize.mujoco_share", "", 0, 1,
            "chance that a drawn trial runs in MuJoCo (trial.engine = mujoco)", &RandomizeConfig::mujoco_share);
-    t.real(kConditionLater, "randomize.clearance_m", "m", 0, 0.5,
+    t.real(kConditionLater, "randomize.clearance_m", "m", 0, 1,
            "fitness.clearance_m of the randomised generations' training trials and of the validation trials "
            "(0: fitness.clearance_m throughout)",
            &RandomizeConfig::clearance_m);

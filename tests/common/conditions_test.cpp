@@ -180,9 +180,15 @@ TEST(Conditions, EvaluateJudgesARandomisedGenomeOnTheValidationSet) {
 TEST(Conditions, TheRandomisedClearanceTargetScalesOnlyTheRandomisedAndValidationTrials) {
   Config c = randomised();
   c.randomize.start_generation = 5;
+  c.randomize.ramp_generations = 10;
+  c.randomize.schedule = "adaptive";
+  c.fitness.clearance_m = 0.03;
   Config gated = c;
   gated.randomize.clearance_m = 0.08;
-  const std::vector<TaskSpec> scaled{{TrialKind::Training, 5, 0, 0}, {TrialKind::Training, 9, 2},
+  Config with_plain = gated;
+  with_plain.randomize.include_plain = true;  // its plain training trial is a training trial too
+  EXPECT_EQ(task_config(with_plain, {TrialKind::Training, 6, 0, 2}).fitness.clearance_m, 0.08);
+  const std::vector<TaskSpec> scaled{{TrialKind::Training, 5, 0, 0}, {TrialKind::Training, 9, 2, 4},
                                      {TrialKind::Validation, 0, 0}, {TrialKind::Validation, 0, 3}};
   for (const TaskSpec& t : scaled) {
     Config expected = task_config(c, t);
@@ -191,8 +197,8 @@ TEST(Conditions, TheRandomisedClearanceTargetScalesOnlyTheRandomisedAndValidatio
     got.randomize.clearance_m = 0;  // the key itself; everything else as drawn without it
     EXPECT_EQ(text(got), text(expected)) << int(t.kind) << " " << t.trial;
   }
-  EXPECT_EQ(task_config(gated, {TrialKind::Plain, 0, 0}).fitness.clearance_m, 0.0);
-  EXPECT_EQ(task_config(gated, {TrialKind::Battery, 0, 3}).fitness.clearance_m, 0.0);
+  EXPECT_EQ(task_config(gated, {TrialKind::Plain, 0, 0}).fitness.clearance_m, 0.03);
+  EXPECT_EQ(task_config(gated, {TrialKind::Battery, 0, 3}).fitness.clearance_m, 0.03);
   // On a walking genome the fitness of a validation trial is the one with the term set by hand.
   const GenomeFile walker = read_genome_file(std::string(GAITEVO_SOURCE_DIR) + "/results/flat-seed1.genome");
   Config w = parse_config(*walker.config_toml, "flat-seed1");
