@@ -435,6 +435,8 @@ struct FitnessConfig {
                                     // error, course.heading_error_deg in rad) (0 = off; measure "course")
   double clearance_m = 0.0;         // m: fitness x min(1, the trial's mean swing-foot clearance / this)
                                     // (0 = off): a gait that shuffles its feet trips at the first bump
+  double clearance_floor = 0.0;     // 0..1: the share of the fitness the clearance term keeps at zero
+                                    // clearance (no step): f x (floor + (1 - floor) x min(1, c / target))
 
   // The keys of [fitness], in the order of the TOML files.
   static void keys(KeyTable<FitnessConfig>& t) {
@@ -465,6 +467,9 @@ struct FitnessConfig {
            "course fitness x exp(-weight x mean heading error) (0: off)", &FitnessConfig::heading_weight);
     t.real(kModelLater, "fitness.clearance_m", "m", 0, 1,
            "fitness x min(1, mean swing-foot clearance / this) (0: off)", &FitnessConfig::clearance_m);
+    t.real(kModelLater, "fitness.clearance_floor", "", 0, 1,
+           "share of the fitness the clearance term keeps at zero clearance (0: none)",
+           &FitnessConfig::clearance_floor);
   }
 };
 

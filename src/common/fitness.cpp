@@ -19,7 +19,10 @@ double trial_fitness(const TrialResult& r, const FitnessConfig& fc, double durat
   f += fc.survival_weight * alive;
   f *= 1.0 - fc.upright_weight + fc.upright_weight * r.upright;
   if (fc.tilt_weight > 0) f *= std::exp(-fc.tilt_weight * r.excess_tilt);
-  if (fc.clearance_m > 0) f *= std::min(1.0, r.swing_clearance_m / fc.clearance_m);
+  if (fc.clearance_m > 0) {
+    const double lift = std::min(1.0, r.swing_clearance_m / fc.clearance_m);
+    f *= fc.clearance_floor + (1.0 - fc.clearance_floor) * lift;
+  }
   if (fc.heading_weight > 0) f *= std::exp(-fc.heading_weight * r.course.heading_error_deg * std::numbers::pi / 180.0);
   if (r.fell) f *= fc.fallen_factor;
   return std::isfinite(f) ? f : 0.0;

@@ -285,7 +285,8 @@ TEST(Config, EveryKeyDeclaresItsRule) {
 // they are part of the model like any other key.
 TEST(Config, LaterKeysAtTheirDefaultLeaveTheFingerprintAlone) {
   const Config def;
-  for (const char* key : {"hold_s", "posture_kp", "posture_kd", "step_kv", "heading_weight", "clearance_m"})
+  for (const char* key : {"hold_s", "posture_kp", "posture_kd", "step_kv", "heading_weight", "clearance_m",
+                          "clearance_floor"})
     EXPECT_EQ(model_toml(def).find(std::string(key) + " ="), std::string::npos) << key;
   Config held = def;
   held.fitness.hold_s = 5.0;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "fitness.hpp"
 #include "genome.hpp"
 #include "test_util.hpp"
 #include "trial.hpp"
@@ -365,4 +366,28 @@ TEST(Trial, TheSwingClearanceIsMeasuredPerStepAndScalesTheFitnessBelowItsTarget)
   EXPECT_DOUBLE_EQ(halved.fitness, 0.5 * base.fitness);
   cfg.fitness.clearance_m = 0.5 * base.swing_clearance_m;
   EXPECT_EQ(run_trial(s, walker.genes, cfg).fitness, base.fitness);
+}
+
+// fitness.clearance_floor: the share of the fitness the clearance term leaves a gait that takes
+// no step, so a population that has not stepped yet keeps the gradient of how far it got; above
+// the floor the term is the same ramp to the target, and at the target nothing changes.
+TEST(Trial, TheClearanceFloorKeepsItsShareOfTheFitnessOfAGaitWithoutSteps) {
+  TrialResult lunge;  // 1.2 m forward, fell at 4 s, no completed step
+  lunge.forward_m = lunge.distance_m = 1.2;
+  lunge.fell = true;
+  lunge.fall_time_s = 4.0;
+  FitnessConfig fc;
+  fc.measure = "forward";
+  fc.survival_power = 1.0;
+  const double unshaped = trial_fitness(lunge, fc, 10.0);
+  ASSERT_GT(unshaped, 0.0);
+  fc.clearance_m = 0.08;
+  EXPECT_EQ(trial_fitness(lunge, fc, 10.0), 0.0);
+  fc.clearance_floor = 0.4;
+  EXPECT_DOUBLE_EQ(trial_fitness(lunge, fc, 10.0), 0.4 * unshaped);
+  TrialResult stepper = lunge;
+  stepper.swing_clearance_m = 0.04;  // half the target: half-way from the floor to 1
+  EXPECT_DOUBLE_EQ(trial_fitness(stepper, fc, 10.0), 0.7 * unshaped);
+  stepper.swing_clearance_m = 0.10;
+  EXPECT_EQ(trial_fitness(stepper, fc, 10.0), unshaped);
 }
