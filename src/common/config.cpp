@@ -401,6 +401,13 @@ void validate(const Config& c) {
   if (rz.trials > 0 && c.fitness.robust_trials > 1)
     fail("fitness.robust_trials", std::to_string(c.fitness.robust_trials) +
                                       " cannot be combined with randomize.trials > 0 (randomize.push_impulse and start_speed replace the pushed trials); set one of them");
+  if (c.ga.restart_after > 0 && (rz.trials == 0 || rz.schedule != "adaptive"))
+    fail("ga.restart_after", std::to_string(c.ga.restart_after) +
+                                 " restarts by the adaptive curriculum's level: set randomize.trials > 0 and "
+                                 "randomize.schedule = \"adaptive\", or 0 for no restart");
+  if (c.ga.restart_after > 0 && c.ga.restart_level > rz.ramp_generations)
+    fail("ga.restart_level", std::to_string(c.ga.restart_level) + " is above randomize.ramp_generations = " +
+                                 std::to_string(rz.ramp_generations) + ", the widest level: every attempt would restart");
   if (rz.retreat_survival > rz.advance_survival)
     fail("randomize.retreat_survival", format_shortest(rz.retreat_survival) + " is above randomize.advance_survival = " + format_shortest(rz.advance_survival));
   if (c.world.course_leg_min_m > c.world.course_leg_max_m)

@@ -717,6 +717,11 @@ struct GaConfig {
   int randomize_selection_level = 0;  // ga.randomize_selection only for a generation bred to run
                                     // at this curriculum level or higher (randomize.schedule =
                                     // "adaptive": level 0 is the plain trial); below, ga.selection
+  int restart_after = 0;            // randomised generations after which an attempt whose
+                                    // curriculum (randomize.schedule = "adaptive") never trained at
+                                    // restart_level starts again from random genes, plain phase
+                                    // first (0: never)
+  int restart_level = 3;            // the curriculum level an attempt must reach to go on
   std::uint64_t seed = 1;           // seed of every random stream of the run
   bool overlap_validation = true;   // randomised runs: a generation's validation set runs in one
                                     // batch with the next generation's trials (the same bits; one
@@ -750,6 +755,12 @@ struct GaConfig {
     t.integer(kSearch, "ga.randomize_selection_level", "", 0, 1000000,
               "ga.randomize_selection breeds only generations at this curriculum level or higher",
               &GaConfig::randomize_selection_level);
+    t.integer(kSearch, "ga.restart_after", "", 0, 1000000,
+              "randomised generations after which an attempt below ga.restart_level starts again (0: never)",
+              &GaConfig::restart_after);
+    t.integer(kSearch, "ga.restart_level", "", 1, 1000000,
+              "curriculum level an attempt must have trained at within ga.restart_after generations",
+              &GaConfig::restart_level);
     t.seed(kSearch, "ga.seed", "seed of every random stream of the run", &GaConfig::seed);
     t.boolean(kSearch, "ga.overlap_validation",
               "randomised runs: validate a generation in one batch with the next one's trials (same results)",

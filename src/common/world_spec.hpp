@@ -45,7 +45,8 @@ struct Polyline {
 };
 
 struct WorldSpec {
-  std::vector<Surface> surfaces{Surface{}};
+  std::vector<Surface> surfaces = std::vector<Surface>(1);  // one default surface (not {Surface{}}:
+                                                            // GCC 12 warns on that falsely)
   std::vector<StaticGeom> geoms;      // in the order the world creates them
   std::vector<Marker> markers;
   std::vector<Polyline> polylines;

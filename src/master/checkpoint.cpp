@@ -135,6 +135,8 @@ void io(Ar& ar, Checkpoint& c, std::uint32_t format) {
   if (format < 2) return;
   ar & s.randomize_level & s.champion.survival;
   for (GenerationStats& g : s.history) ar & g.randomize_level & g.elite_survival;
+  if (format < 4) return;
+  ar & s.attempt_start;
 }
 
 bool share_or_unset(double x) { return x == -1.0 || (x >= 0.0 && x <= 1.0); }
@@ -161,6 +163,9 @@ void check_consistent(const Checkpoint& c) {
   if (s.randomize_level < 0 || s.randomize_level > 1000000)
     throw DataError("curriculum level " + std::to_string(s.randomize_level) + " outside 0 to 1000000");
   if (!share_or_unset(s.champion.survival)) throw DataError("champion survival outside [0, 1]");
+  if (s.attempt_start < 1 || s.attempt_start > s.generation + 1)
+    throw DataError("attempt start " + std::to_string(s.attempt_start) + " outside 1 to generation + 1 (" +
+                    std::to_string(s.generation + 1) + ")");
   for (const GenerationStats& g : s.history) {
     if (g.randomize_level < -1 || g.randomize_level > 1000000 || !share_or_unset(g.elite_survival))
       throw DataError("generation " + std::to_string(g.generation) + ": curriculum level or elite survival out of range");

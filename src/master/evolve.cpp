@@ -367,6 +367,10 @@ int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
                   s.generation, limit, s.best_fitness, s.mean_fitness, s.best_speed_mps, level,
                   wall > 0 ? s.evaluations / wall : 0.0, hms(eta).c_str());
     std::cerr << line << std::flush;
+    if (st.attempt_start == s.generation + 1)
+      std::cerr << "gaitevo: restart: the curriculum stayed below level " << cfg_.ga.restart_level << " for "
+                << cfg_.ga.restart_after << " randomised generations; generation " << st.attempt_start
+                << " starts again from random genes (ga.restart_after)\n";
     reported_last = false;
     if (cfg_.run.report_every > 0 && s.generation % cfg_.run.report_every == 0) {
       call_report_hook(dir_);

@@ -284,9 +284,9 @@ bool survived(const TrialResult& r) { return !r.fell && !r.diverged; }
 
 }  // namespace
 
-GaConfig GeneticAlgorithm::breeding_config(int parents_gen, int bred_level) const {
+GaConfig GeneticAlgorithm::breeding_config(int parents_gen, int bred_level, int attempt_start) const {
   GaConfig ga = ga_;
-  if (ga.randomize_selection != "same" && randomised_generation(rz_, parents_gen) &&
+  if (ga.randomize_selection != "same" && randomised_generation(rz_, attempt_generation(parents_gen, attempt_start)) &&
       bred_level >= ga.randomize_selection_level)
     ga.selection = ga.randomize_selection;
   return ga;
@@ -294,22 +294,26 @@ GaConfig GeneticAlgorithm::breeding_config(int parents_gen, int bred_level) cons
 
 GeneticAlgorithm::Bred GeneticAlgorithm::breed_next(int gen, const std::vector<Genes>& population,
                                                     const std::vector<TrialResult>& results,
-                                                    const std::string& engine_text, int randomize_level) const {
+                                                    const std::string& engine_text, int randomize_level,
+                                                    int attempt_start) const {
   Engine engine;
   set_engine_state(engine, engine_text);
   Bred b;
   b.gen = gen + 1;
   std::vector<double> expected_s;  // each genome's parent's trial time: a guess of its own
   int first_new = 0;
-  const bool randomised = randomised_generation(rz_, b.gen);
-  const int level = randomised ? level_of(b.gen, randomize_level) : -1;
+  const int in_attempt = attempt_generation(b.gen, attempt_start);
+  const bool randomised = randomised_generation(rz_, in_attempt);
+  const int level = randomised ? level_of(in_attempt, randomize_level) : -1;
   if (gen == 0) {
     b.pop = ancestor_ ? initial_population_from(*ancestor_, ga_, engine)
                       : initial_population(ga_.population, gene_count_, engine);
+  } else if (in_attempt == 1) {  // a restart (ga.restart_after): random genes, nothing kept
+    b.pop = initial_population(ga_.population, gene_count_, engine);
   } else {
     std::vector<double> fitness(results.size());
     for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = results[i].fitness;
-    Offspring off = breed(breeding_config(gen, level), population, fitness, engine);
+    Offspring off = breed(breeding_config(gen, level, attempt_start), population, fitness, engine);
     b.pop = std::move(off.genomes);
     for (int p : off.parent) expected_s.push_back(results[std::size_t(p)].time_s);
     first_new = static_cast<int>(off.elite_parent.size());
@@ -375,6 +379,17 @@ int GeneticAlgorithm::level_of(int gen, int randomize_level) const {
   return std::clamp(gen - rz_.start_generation + 1, 0, std::max(rz_.ramp_generations, 0));
 }
 
+bool GeneticAlgorithm::restart_due(const GenerationStats& s, int attempt_start) const {
+  if (ga_.restart_after <= 0 || s.randomize_level < 0) return false;
+  int randomised = 1, peak = s.randomize_level;
+  for (const GenerationStats& h : state_.history) {
+    if (h.generation < attempt_start || h.randomize_level < 0) continue;
+    ++randomised;
+    peak = std::max(peak, h.randomize_level);
+  }
+  return randomised >= ga_.restart_after && peak < ga_.restart_level;
+}
+
 int GeneticAlgorithm::next_level(int level, double elite_survival) const {
   if (rz_.schedule != "adaptive") return state_.randomize_level;
   if (rz_.ramp_generations <= 0) return level;  // full ranges from the start: nothing to adapt
@@ -402,7 +417,8 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
   if (ahead && ahead->gen == state_.generation + 1) {
     cur = std::move(*ahead);
   } else {
-    Bred b = breed_next(state_.generation, state_.population, state_.results, state_.engine, state_.randomize_level);
+    Bred b = breed_next(state_.generation, state_.population, state_.results, state_.engine, state_.randomize_level,
+                        state_.attempt_start);
     const std::vector<TrialResult> r = evaluator.run(b.pop, b.tasks);
     cur = evaluated(std::move(b), r);
   }
@@ -423,6 +439,13 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
     s.elite_survival = sum / double(elites);
     next = next_level(cur.level, s.elite_survival);
   }
+  // ga.restart_after: an attempt stuck below ga.restart_level starts again with the next
+  // generation, from random genes and the curriculum's first level.
+  int attempt = state_.attempt_start;
+  if (restart_due(s, attempt)) {
+    attempt = cur.gen + 1;
+    next = GaState{}.randomize_level;
+  }
   // 2 - The champion: the best so far by its result, or in randomised runs by the validation
   // set (the generation's best few by training fitness are judged on it). The validation batch
   // also evaluates the next generation when ga.overlap_validation allows: breeding does not
@@ -441,7 +464,7 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
     std::vector<Genes> genomes = cur.pop;
     std::optional<Bred> bred;
     if (ga_.overlap_validation && cur.gen < ga_.generations) {
-      bred = breed_next(cur.gen, cur.pop, results, cur.engine, next);
+      bred = breed_next(cur.gen, cur.pop, results, cur.engine, next, attempt);
       const int offset = static_cast<int>(genomes.size());
       genomes.insert(genomes.end(), bred->pop.begin(), bred->pop.end());
       for (Task t : bred->tasks) {
@@ -480,6 +503,7 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
   state_.champion = std::move(champion);
   state_.evaluations_total = s.evaluations_total;
   state_.randomize_level = next;
+  state_.attempt_start = attempt;
   state_.best_judged = std::move(best_judged);
   state_.history.push_back(std::move(s));
   lookahead_ = std::move(following);

@@ -125,6 +125,8 @@ struct GaState {
   long long evaluations_total = 0;
   int randomize_level = 1;            // randomize.schedule = "adaptive": the level of the next
                                       // randomised generation
+  int attempt_start = 1;              // ga.restart_after: the generation the current attempt began
+                                      // with (random genes, then its own plain phase); 1 without restarts
   // Not checkpointed: how the last generation's best genome was judged, when that differs
   // from its result (randomised runs: its validation result). For its hall-of-fame file.
   std::optional<TrialResult> best_judged;
@@ -179,12 +181,20 @@ class GeneticAlgorithm {
   };
   // Generation gen + 1 from generation gen's population and results (gen 0: the initial one),
   // the engine's state after gen and the adaptive schedule's level.
+  // attempt_start: the current attempt's first generation (gen + 1: a restart, random genes).
   Bred breed_next(int gen, const std::vector<Genes>& population, const std::vector<TrialResult>& results,
-                  const std::string& engine, int randomize_level) const;
+                  const std::string& engine, int randomize_level, int attempt_start) const;
+  // Generation gen counted within the attempt that began at attempt_start (its first is 1), which
+  // is what the plain phase and randomize.start_generation count.
+  static int attempt_generation(int gen, int attempt_start) { return gen - attempt_start + 1; }
+  // ga.restart_after: whether the attempt that began at attempt_start ends after generation s
+  // (its randomised generations so far, s included, never trained at ga.restart_level).
+  bool restart_due(const GenerationStats& s, int attempt_start) const;
   // The GA settings that breed from generation parents_gen a generation that runs at curriculum
   // level bred_level (-1: plain): ga_, with ga.randomize_selection when the parents' generation
-  // was randomised and bred_level is ga.randomize_selection_level or more.
-  GaConfig breeding_config(int parents_gen, int bred_level) const;
+  // was randomised (counted within the attempt that began at attempt_start) and bred_level is
+  // ga.randomize_selection_level or more.
+  GaConfig breeding_config(int parents_gen, int bred_level, int attempt_start) const;
   // A bred generation with the results of its tasks.
   Evaluated evaluated(Bred bred, std::span<const TrialResult> task_results) const;
   // The validation-set tasks of the candidate genomes (indices into the batch's genomes).

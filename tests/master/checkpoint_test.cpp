@@ -102,17 +102,22 @@ TEST(Checkpoint, RoundTripsBitForBit) {
 }
 
 // Format 2 keeps the adaptive curriculum's level, each generation's level and elite survival,
-// and the champion's validation survival; values outside their ranges are refused.
+// and the champion's validation survival; format 4 the attempt's first generation
+// (ga.restart_after); values outside their ranges are refused.
 TEST(Checkpoint, CurriculumAndSurvivalRoundTrip) {
   Checkpoint c = sample();
   c.state.randomize_level = 7;
+  c.state.attempt_start = c.state.generation;
   c.state.champion.survival = 0.625;
   c.state.history[1].randomize_level = 6;
   c.state.history[1].elite_survival = 0.75;
   const Checkpoint d = decode_checkpoint(encode_checkpoint(c), "test");
   expect_same(c, d);
+  EXPECT_EQ(d.state.attempt_start, c.state.generation);
   for (auto bad : {+[](Checkpoint& k) { k.state.champion.survival = 1.5; },
                    +[](Checkpoint& k) { k.state.randomize_level = -2; },
+                   +[](Checkpoint& k) { k.state.attempt_start = 0; },
+                   +[](Checkpoint& k) { k.state.attempt_start = k.state.generation + 2; },
                    +[](Checkpoint& k) { k.state.history[0].elite_survival = std::nan(""); }}) {
     Checkpoint e = c;
     bad(e);
@@ -273,8 +278,9 @@ void expect_resume_to_expected(const fs::path& fixture) {
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read_file((d.path / "stderr").string());
   EXPECT_EQ(read_file((run / "stats.csv").string()), read_file((fixture / "expected/stats.csv").string()));
-  if (fs::exists(fixture / "expected/curriculum.csv"))
+  if (fs::exists(fixture / "expected/curriculum.csv")) {
     EXPECT_EQ(read_file((run / "curriculum.csv").string()), read_file((fixture / "expected/curriculum.csv").string()));
+  }
   const GenomeFile want = read_genome_file((fixture / "expected/champion.genome").string());
   const GenomeFile got = read_genome_file((run / "champion.genome").string());
   EXPECT_EQ(got.genes, want.genes);
@@ -306,6 +312,7 @@ TEST(Checkpoint, AFormat2FileOfCommitA23ea44ReadsWithTheLaterFieldsAtTheirDefaul
   EXPECT_EQ(c.state.generation, 2);
   ASSERT_EQ(c.state.results.size(), 10u);
   EXPECT_EQ(c.state.randomize_level, 2) << "the level of generation 3 (expected/curriculum.csv)";
+  EXPECT_EQ(c.state.attempt_start, 1) << "no restart before format 4";
   const Checkpoint again = decode_checkpoint(encode_checkpoint(c), "re-encoded");
   EXPECT_EQ(encode_checkpoint(again), encode_checkpoint(c));
 }

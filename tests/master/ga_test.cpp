@@ -662,6 +662,52 @@ TEST(Ga, AdaptiveCurriculumResumesExactly) {
     EXPECT_EQ(resumed.state().history[g].randomize_level, whole.state().history[g].randomize_level) << g;
 }
 
+// ga.restart_after: an attempt whose curriculum has not trained at ga.restart_level within that
+// many randomised generations starts again with the next generation: random genes (no elite
+// kept), its own plain phase (randomize.start_generation counted from the restart) and the
+// first level. With level 1 too hard the curriculum goes 1, 0, 1 and the run restarts after
+// generations 5 and 10; one that reaches the level in time never restarts; a run continued
+// from a copy of its state after a restart goes on as the one never stopped.
+TEST(Ga, AStuckAttemptRestartsFromRandomGenesWithItsOwnPlainPhase) {
+  GaConfig ga = small_ga();
+  ga.restart_after = 3;
+  ga.restart_level = 2;
+  GeneticAlgorithm alg(ga, 6, adaptive(6));  // start_generation 3
+  LevelEvaluator stuck(0);
+  std::vector<int> level, attempt;
+  std::vector<std::vector<Genes>> pops;
+  for (int g = 0; g < 12; ++g) {
+    level.push_back(alg.step(stuck).randomize_level);
+    attempt.push_back(alg.state().attempt_start);
+    pops.push_back(alg.state().population);
+  }
+  EXPECT_EQ(level, (std::vector<int>{-1, -1, 1, 0, 1, -1, -1, 1, 0, 1, -1, -1}));
+  EXPECT_EQ(attempt, (std::vector<int>{1, 1, 1, 1, 6, 6, 6, 6, 6, 11, 11, 11}));
+  for (const Genes& g : pops[5])  // generation 6: new genes, none of generation 5's elites
+    EXPECT_EQ(std::count(pops[4].begin(), pops[4].end(), g), 0);
+  EXPECT_GT(alg.state().champion.generation, 0);  // the champion outlives the attempts
+
+  const auto run = [](GaConfig cfg, int limit) {
+    GeneticAlgorithm a(cfg, 6, adaptive(6));
+    LevelEvaluator ev(limit);
+    for (int g = 0; g < 12; ++g) a.step(ev);
+    return a.state();
+  };
+  GaConfig off = ga;
+  off.restart_after = 0;
+  const GaState climbs = run(ga, 1);  // level 2 at generation 4: in time
+  EXPECT_EQ(climbs.attempt_start, 1);
+  EXPECT_EQ(climbs.population, run(off, 1).population);
+
+  GeneticAlgorithm first(ga, 6, adaptive(6));
+  for (int g = 0; g < 7; ++g) first.step(stuck);
+  ASSERT_EQ(first.state().attempt_start, 6);
+  GeneticAlgorithm resumed(ga, 6, first.state(), adaptive(6));
+  for (int g = 0; g < 5; ++g) resumed.step(stuck);
+  EXPECT_EQ(resumed.state().population, alg.state().population);
+  EXPECT_EQ(resumed.state().attempt_start, 11);
+}
+
 // The "generation" schedule sends no level (the workers ramp by the generation, as before) and
 // records the ramp's step.
 TEST(Ga, GenerationScheduleRampsByTheGenerationCount) {
