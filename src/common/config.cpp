@@ -405,6 +405,14 @@ void validate(const Config& c) {
     fail("ga.restart_after", std::to_string(c.ga.restart_after) +
                                  " restarts by the adaptive curriculum's level: set randomize.trials > 0 and "
                                  "randomize.schedule = \"adaptive\", or 0 for no restart");
+  if (c.ga.restart_after > 0 && c.ga.restart_after < c.ga.restart_level)
+    fail("ga.restart_after", std::to_string(c.ga.restart_after) + " generations are too few to reach ga.restart_level = " +
+                                 std::to_string(c.ga.restart_level) + " (the curriculum climbs one level per generation "
+                                 "from 1): every attempt would restart");
+  if (c.fitness.clearance_floor > 0 && c.fitness.clearance_m == 0 && rz.clearance_m == 0)
+    fail("fitness.clearance_floor", format_shortest(c.fitness.clearance_floor) +
+                                        " shapes the clearance term, which is off: set fitness.clearance_m or "
+                                        "randomize.clearance_m > 0, or 0 here");
   if (c.ga.restart_after > 0 && c.ga.restart_level > rz.ramp_generations)
     fail("ga.restart_level", std::to_string(c.ga.restart_level) + " is above randomize.ramp_generations = " +
                                  std::to_string(rz.ramp_generations) + ", the widest level: every attempt would restart");

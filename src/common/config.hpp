@@ -621,7 +621,8 @@ struct RandomizeConfig {
               "trials per genome under randomised conditions (0: the plain trial)",
               &RandomizeConfig::trials);
     t.integer(kConditionLater, "randomize.start_generation", "", 1, 1000000,
-              "first generation with randomised trials", &RandomizeConfig::start_generation);
+              "first generation with randomised trials (of each attempt: ga.restart_after)",
+              &RandomizeConfig::start_generation);
     t.boolean(kConditionLater, "randomize.include_plain",
               "trial 0 of every generation is the plain trial", &RandomizeConfig::include_plain);
     t.integer(kConditionLater, "randomize.ramp_generations", "", 0, 1000000,

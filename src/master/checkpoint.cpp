@@ -137,6 +137,7 @@ void io(Ar& ar, Checkpoint& c, std::uint32_t format) {
   for (GenerationStats& g : s.history) ar & g.randomize_level & g.elite_survival;
   if (format < 4) return;
   ar & s.attempt_start;
+  for (GenerationStats& g : s.history) ar & g.attempt_start;
 }
 
 bool share_or_unset(double x) { return x == -1.0 || (x >= 0.0 && x <= 1.0); }
@@ -169,6 +170,9 @@ void check_consistent(const Checkpoint& c) {
   for (const GenerationStats& g : s.history) {
     if (g.randomize_level < -1 || g.randomize_level > 1000000 || !share_or_unset(g.elite_survival))
       throw DataError("generation " + std::to_string(g.generation) + ": curriculum level or elite survival out of range");
+    if (g.attempt_start < 1 || g.attempt_start > g.generation)
+      throw DataError("generation " + std::to_string(g.generation) + ": attempt start " +
+                      std::to_string(g.attempt_start) + " outside 1 to the generation");
   }
 }
 

@@ -25,7 +25,8 @@ namespace gaitevo {
 // elite survival) and the champion's validation survival; format 1 is still read (those at
 // their defaults). Format 3: trial results carry the course fields (25 doubles, result.hpp);
 // the layout is that of format 2, whose shorter results read with the course fields at zero.
-// Format 4 appends GaState::attempt_start (ga.restart_after); older formats read it as 1.
+// Format 4 appends GaState::attempt_start (ga.restart_after), then each generation's; older
+// formats read them as 1.
 inline constexpr std::uint32_t kCheckpointFormat = 4;
 inline constexpr std::uint32_t kOldestCheckpointFormat = 1;
 inline constexpr std::size_t kCheckpointHeaderSize = 32;

@@ -247,7 +247,7 @@ void EvolveRun::prepare_files() {
     // after it is rewritten identically when that generation runs again.
     const GaState& st = *start_;
     write_file_atomic((fs::path(dir_) / "stats.csv").string(), stats_csv(st.history));
-    if (cfg_.randomize.trials > 0) write_file_atomic((fs::path(dir_) / "curriculum.csv").string(), curriculum_csv(st.history));
+    if (cfg_.randomize.trials > 0) write_file_atomic((fs::path(dir_) / "curriculum.csv").string(), curriculum_csv(st.history, cfg_.ga.restart_after > 0));
     write_genome_file((fs::path(dir_) / "champion.genome").string(),
                       genome_file(st.champion.genes, st.champion.result, st.champion.generation));
     std::string old;
@@ -274,7 +274,7 @@ void EvolveRun::write_generation(const GaState& st, double wall_s, const Evaluat
   write_genome_file((d / "champion.genome").string(),
                     genome_file(st.champion.genes, st.champion.result, st.champion.generation));
   write_file_atomic((d / "stats.csv").string(), stats_csv(st.history));
-  if (cfg_.randomize.trials > 0) write_file_atomic((d / "curriculum.csv").string(), curriculum_csv(st.history));
+  if (cfg_.randomize.trials > 0) write_file_atomic((d / "curriculum.csv").string(), curriculum_csv(st.history, cfg_.ga.restart_after > 0));
   const auto t0 = Clock::now();
   Checkpoint ck;
   ck.config_toml = cfg_toml_;
@@ -367,7 +367,7 @@ int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
                   s.generation, limit, s.best_fitness, s.mean_fitness, s.best_speed_mps, level,
                   wall > 0 ? s.evaluations / wall : 0.0, hms(eta).c_str());
     std::cerr << line << std::flush;
-    if (st.attempt_start == s.generation + 1)
+    if (st.attempt_start == s.generation + 1 && s.generation < limit)
       std::cerr << "gaitevo: restart: the curriculum stayed below level " << cfg_.ga.restart_level << " for "
                 << cfg_.ga.restart_after << " randomised generations; generation " << st.attempt_start
                 << " starts again from random genes (ga.restart_after)\n";

@@ -426,6 +426,7 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
 
   GenerationStats s = population_stats(results);
   s.generation = cur.gen;
+  s.attempt_start = state_.attempt_start;
   int evaluations = cur.evaluations;
   int next = state_.randomize_level;
   std::vector<double> fitness(results.size());

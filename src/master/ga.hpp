@@ -103,6 +103,7 @@ struct GenerationStats {
   // trials (the best elite_count genomes by fitness) that neither fell nor diverged. -1: plain.
   int randomize_level = -1;
   double elite_survival = -1.0;
+  int attempt_start = 1;         // ga.restart_after: the first generation of its attempt
 };
 
 // The best genome of the run so far: first to reach the highest fitness.

@@ -104,12 +104,13 @@ std::string stats_csv_row(const GenerationStats& s) {
   return os.str();
 }
 
-std::string curriculum_csv(const std::vector<GenerationStats>& history) {
-  std::string out = "generation,randomize_level,elite_survival\n";
+std::string curriculum_csv(const std::vector<GenerationStats>& history, bool restarts) {
+  std::string out = restarts ? "generation,randomize_level,elite_survival,attempt_start\n"
+                             : "generation,randomize_level,elite_survival\n";
   for (const auto& s : history) {
     if (s.randomize_level < 0) continue;
-    out += std::to_string(s.generation) + ',' + std::to_string(s.randomize_level) + ',' +
-           format_g17(s.elite_survival) + '\n';
+    out += std::to_string(s.generation) + ',' + std::to_string(s.randomize_level) + ',' + format_g17(s.elite_survival);
+    out += restarts ? ',' + std::to_string(s.attempt_start) + '\n' : std::string("\n");
   }
   return out;
 }

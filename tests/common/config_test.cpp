@@ -104,7 +104,9 @@ Config default_for(const std::string& key) {
     c.fitness.measure = "course";
     c.world.course = "random";
   }
+  if (key == "fitness.clearance_floor") c.fitness.clearance_m = 0.08;
   if (key == "ga.restart_after") {
+    c.ga.restart_level = 1;
     c.randomize.trials = 1;
     c.randomize.schedule = "adaptive";
     c.randomize.ramp_generations = 20;
@@ -227,6 +229,12 @@ TEST(Config, CrossFieldRulesAreChecked) {
                 .find("ga.restart_level: 5 is above randomize.ramp_generations = 4"),
             std::string::npos);
   EXPECT_NO_THROW(parse_config(adaptive + "[ga]\nrestart_after = 15\nrestart_level = 4\n", "f"));
+  EXPECT_NE(error_of([&] { parse_config(adaptive + "[ga]\nrestart_after = 2\n", "f"); })
+                .find("ga.restart_after: 2 generations are too few to reach ga.restart_level = 3"),
+            std::string::npos);
+  // A floor for a clearance term that is off changes no trial.
+  EXPECT_NE(error_of([] { parse_config("[fitness]\nclearance_floor = 0.5\n", "f"); }).find("fitness.clearance_floor"),
+            std::string::npos);
 }
 
 TEST(Config, DefaultsListingHasEveryKeyWithUnitAndRange) {

@@ -706,6 +706,44 @@ TEST(Ga, AStuckAttemptRestartsFromRandomGenesWithItsOwnPlainPhase) {
   for (int g = 0; g < 5; ++g) resumed.step(stuck);
   EXPECT_EQ(resumed.state().population, alg.state().population);
   EXPECT_EQ(resumed.state().attempt_start, 11);
+  // Continued from the state right at the restart (generation 5 done, 6 not yet bred), and
+  // without the validation lookahead: the same run.
+  GeneticAlgorithm at_restart(ga, 6, adaptive(6));
+  for (int g = 0; g < 5; ++g) at_restart.step(stuck);
+  ASSERT_EQ(at_restart.state().attempt_start, 6);
+  GeneticAlgorithm from_restart(ga, 6, at_restart.state(), adaptive(6));
+  for (int g = 0; g < 7; ++g) from_restart.step(stuck);
+  EXPECT_EQ(from_restart.state().population, alg.state().population);
+  GaConfig serial = ga;
+  serial.overlap_validation = !ga.overlap_validation;
+  GeneticAlgorithm other(serial, 6, adaptive(6));
+  for (int g = 0; g < 12; ++g) other.step(stuck);
+  EXPECT_EQ(other.state().population, alg.state().population);
+}
+
+// After a restart the plain phase breeds with ga.selection again: the attempt's own generations
+// count, not the run's. Rank and roulette draw alike from the engine, so the two runs differ
+// only where rank breeds (generations 4 and 5, from randomised parents) and meet again at the
+// restart's random genes (6) and their plain children (7).
+TEST(Ga, ARestartedAttemptBreedsItsPlainPhaseWithTheRunsSelection) {
+  const auto populations = [](const std::string& selection) {
+    GaConfig ga = small_ga();
+    ga.restart_after = 3;
+    ga.restart_level = 2;
+    ga.randomize_selection = selection;
+    GeneticAlgorithm alg(ga, 6, adaptive(6));
+    LevelEvaluator stuck(0);
+    std::vector<std::vector<Genes>> pops;
+    for (int g = 0; g < 7; ++g) {
+      alg.step(stuck);
+      pops.push_back(alg.state().population);
+    }
+    return pops;
+  };
+  const auto same = populations("same"), rank = populations("rank");
+  EXPECT_NE(rank[3], same[3]);
+  EXPECT_EQ(rank[5], same[5]);
+  EXPECT_EQ(rank[6], same[6]);
 }
 
 // The "generation" schedule sends no level (the workers ramp by the generation, as before) and
