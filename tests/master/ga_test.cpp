@@ -686,6 +686,9 @@ TEST(Ga, AStuckAttemptRestartsFromRandomGenesWithItsOwnPlainPhase) {
   for (const Genes& g : pops[5])  // generation 6: new genes, none of generation 5's elites
     EXPECT_EQ(std::count(pops[4].begin(), pops[4].end(), g), 0);
   EXPECT_GT(alg.state().champion.generation, 0);  // the champion outlives the attempts
+  const std::string csv = curriculum_csv(alg.state().history, true);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "generation,randomize_level,elite_survival,attempt_start");
+  EXPECT_NE(csv.find("\n5,1,0,1\n8,1,0,6\n"), std::string::npos) << csv;
 
   const auto run = [](GaConfig cfg, int limit) {
     GeneticAlgorithm a(cfg, 6, adaptive(6));
