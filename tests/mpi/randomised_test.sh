@@ -53,6 +53,24 @@ for a, b in zip(rows, rows[1:]):  # one step at a time, by the elite's survival
 PY
 champion_reproduces "$WORK/anp3/champion.genome"
 
+note "restarts (ga.restart_after): in-process, -np 3, resume right at the restart"
+# No trial is fast enough to count as survived (advance_speed), so the level never reaches 3
+# and the run restarts after generation 4 (its 3rd randomised one); generation 5 is plain.
+RESTART=("${ADAPT[@]}" --set randomize.advance_speed=10 --set ga.restart_after=3 --set ga.restart_level=3)
+"$BIN" evolve --out "$WORK/rref" "${RESTART[@]}" --generations 7 2>"$WORK/rref.err" || { cat "$WORK/rref.err"; fail "restart reference"; }
+grep -q "generation 5 starts again from random genes" "$WORK/rref.err" || { cat "$WORK/rref.err"; fail "no restart line"; }
+evolve_np 3 "$WORK/rnp3" "${RESTART[@]}" --generations 7
+same_run "$WORK/rref" "$WORK/rnp3"
+"$BIN" evolve --out "$WORK/rres" "${RESTART[@]}" --generations 4 2>/dev/null || fail "restart first half"
+"$BIN" evolve --out "$WORK/rres" --resume --generations 7 2>/dev/null || fail "restart resume"
+same_run "$WORK/rref" "$WORK/rres"
+python3 - "$WORK/rref/curriculum.csv" <<'PY' || fail "curriculum.csv with restarts"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [(int(r["generation"]), int(r["attempt_start"])) for r in rows] == [(2, 1), (3, 1), (4, 1), (6, 5), (7, 5)], rows
+assert [int(r["randomize_level"]) for r in rows] == [1, 0, 0, 1, 0], rows
+PY
+
 note "robustness battery: in-process and on 2 ranks"
 cp "$WORK/np2/champion.genome" "$WORK/c.genome"
 "$BIN" robustness --genome "$WORK/c.genome" --json --no-cache --set battery.push_impulse=10 >"$WORK/b1.json" 2>/dev/null || fail "robustness in-process"
@@ -111,4 +129,4 @@ mpi 2 "$BIN" evolve --out "$WORK/sb" --resume 2>"$WORK/sb2.err" || { cat "$WORK/
 [ "$(rows "$WORK/sb")" = 1 ] || fail "the resume ran a generation again"
 "$BIN" robustness --genome "$WORK/sb/champion.genome" --json 2>"$WORK/sb3.err" >/dev/null || fail "robustness of the resumed run"
 grep -q "from the cache" "$WORK/sb3.err" || fail "the resumed run's battery is not its champion's"
-echo "PASS: randomised runs (the ramp and the adaptive curriculum) identical in-process, on 2 and 3 ranks and after a resume; battery identical on the workers, cached under the genome's own configuration only; run.battery at the end, resumable after a stop in it"
+echo "PASS: randomised runs (the ramp, the adaptive curriculum, restarts) identical in-process, on 2 and 3 ranks and after a resume; battery identical on the workers, cached under the genome's own configuration only; run.battery at the end, resumable after a stop in it"
