@@ -401,11 +401,10 @@ void validate(const Config& c) {
   if (rz.trials > 0 && c.fitness.robust_trials > 1)
     fail("fitness.robust_trials", std::to_string(c.fitness.robust_trials) +
                                       " cannot be combined with randomize.trials > 0 (randomize.push_impulse and start_speed replace the pushed trials); set one of them");
-  if (c.ga.restart_after > 0 && (rz.trials == 0 || rz.schedule != "adaptive"))
-    fail("ga.restart_after", std::to_string(c.ga.restart_after) +
-                                 " restarts by the adaptive curriculum's level: set randomize.trials > 0 and "
-                                 "randomize.schedule = \"adaptive\", or 0 for no restart");
-  if (c.ga.restart_after > 0 && c.ga.restart_after < c.ga.restart_level)
+  // Restarts follow the adaptive curriculum; without one (a battery condition, a plain eval of
+  // a genome whose run restarted) they have nothing to follow and are inert.
+  const bool restarts = c.ga.restart_after > 0 && rz.trials > 0 && rz.schedule == "adaptive";
+  if (restarts && c.ga.restart_after < c.ga.restart_level)
     fail("ga.restart_after", std::to_string(c.ga.restart_after) + " generations are too few to reach ga.restart_level = " +
                                  std::to_string(c.ga.restart_level) + " (the curriculum climbs one level per generation "
                                  "from 1): every attempt would restart");
@@ -413,7 +412,7 @@ void validate(const Config& c) {
     fail("fitness.clearance_floor", format_shortest(c.fitness.clearance_floor) +
                                         " shapes the clearance term, which is off: set fitness.clearance_m or "
                                         "randomize.clearance_m > 0, or 0 here");
-  if (c.ga.restart_after > 0 && c.ga.restart_level > rz.ramp_generations)
+  if (restarts && c.ga.restart_level > rz.ramp_generations)
     fail("ga.restart_level", std::to_string(c.ga.restart_level) + " is above randomize.ramp_generations = " +
                                  std::to_string(rz.ramp_generations) + ", the widest level: every attempt would restart");
   if (rz.retreat_survival > rz.advance_survival)

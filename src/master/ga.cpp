@@ -380,7 +380,7 @@ int GeneticAlgorithm::level_of(int gen, int randomize_level) const {
 }
 
 bool GeneticAlgorithm::restart_due(const GenerationStats& s, int attempt_start) const {
-  if (ga_.restart_after <= 0 || s.randomize_level < 0) return false;
+  if (ga_.restart_after <= 0 || rz_.schedule != "adaptive" || s.randomize_level < 0) return false;
   int randomised = 1, peak = s.randomize_level;
   for (const GenerationStats& h : state_.history) {
     if (h.generation < attempt_start || h.randomize_level < 0) continue;

@@ -105,12 +105,6 @@ Config default_for(const std::string& key) {
     c.world.course = "random";
   }
   if (key == "fitness.clearance_floor") c.fitness.clearance_m = 0.08;
-  if (key == "ga.restart_after") {
-    c.ga.restart_level = 1;
-    c.randomize.trials = 1;
-    c.randomize.schedule = "adaptive";
-    c.randomize.ramp_generations = 20;
-  }
   return c;
 }
 
@@ -133,12 +127,11 @@ TEST(Config, EveryKeyChangedTogetherRoundTrips) {
   Config c;
   std::size_t changed = 0;
   for (const KeyInfo& k : config_keys()) changed += change_key(c, k);
-  // All but six: randomize.trials (above), world.course and perturb.start_pitch_deg (both
+  // All but five: randomize.trials (above), world.course and perturb.start_pitch_deg (both
   // refused on world.slope_deg's slope), controller.steer_yield_s (it needs two rays; the
-  // loop gives controller.range_rays 1), fitness.heading_weight (it needs the course
-  // measure; the loop gives fitness.measure "forward") and ga.restart_after (it needs
-  // randomize.trials > 0).
-  EXPECT_GE(changed + 6, config_keys().size());
+  // loop gives controller.range_rays 1) and fitness.heading_weight (it needs the course
+  // measure; the loop gives fitness.measure "forward").
+  EXPECT_GE(changed + 5, config_keys().size());
   const Config d = parse_config(to_toml(c), "test");
   EXPECT_EQ(to_toml(d), to_toml(c));
   EXPECT_EQ(model_toml(d), model_toml(c));
@@ -221,9 +214,9 @@ TEST(Config, CrossFieldRulesAreChecked) {
                   .find("ga.tournament_size: 11 is above ga.population = 10"),
               std::string::npos)
         << ga;
-  // Restarts follow the adaptive curriculum's level, and a level it can reach.
-  EXPECT_NE(error_of([] { parse_config("[ga]\nrestart_after = 15\n", "f"); }).find("ga.restart_after: 15 restarts"),
-            std::string::npos);
+  // Restarts follow the adaptive curriculum's level, and a level it can reach; without the
+  // curriculum (a battery condition, a plain eval of such a run's genome) they are inert.
+  EXPECT_NO_THROW(parse_config("[ga]\nrestart_after = 2\n", "f"));
   const std::string adaptive = "[randomize]\ntrials = 2\nschedule = \"adaptive\"\nramp_generations = 4\n";
   EXPECT_NE(error_of([&] { parse_config(adaptive + "[ga]\nrestart_after = 15\nrestart_level = 5\n", "f"); })
                 .find("ga.restart_level: 5 is above randomize.ramp_generations = 4"),

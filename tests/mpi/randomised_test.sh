@@ -70,6 +70,10 @@ rows = list(csv.DictReader(open(sys.argv[1])))
 assert [(int(r["generation"]), int(r["attempt_start"])) for r in rows] == [(2, 1), (3, 1), (4, 1), (6, 5), (7, 5)], rows
 assert [int(r["randomize_level"]) for r in rows] == [1, 0, 0, 1, 0], rows
 PY
+champion_reproduces "$WORK/rnp3/champion.genome"
+# Its keys travel in the genome file; a plain trial of it (as the battery runs) has no curriculum.
+"$BIN" eval --genome "$WORK/rnp3/champion.genome" --set randomize.trials=0 >/dev/null 2>"$WORK/rplain.err" ||
+  { cat "$WORK/rplain.err"; fail "a plain eval of a restarted run's champion"; }
 
 note "robustness battery: in-process and on 2 ranks"
 cp "$WORK/np2/champion.genome" "$WORK/c.genome"
