@@ -401,20 +401,18 @@ void validate(const Config& c) {
   if (rz.trials > 0 && c.fitness.robust_trials > 1)
     fail("fitness.robust_trials", std::to_string(c.fitness.robust_trials) +
                                       " cannot be combined with randomize.trials > 0 (randomize.push_impulse and start_speed replace the pushed trials); set one of them");
-  // Restarts follow the adaptive curriculum; without one (a battery condition, a plain eval of
-  // a genome whose run restarted) they have nothing to follow and are inert.
-  const bool restarts = c.ga.restart_after > 0 && rz.trials > 0 && rz.schedule == "adaptive";
+  const bool restarts = restarts_on(c.ga, rz);
   if (restarts && c.ga.restart_after < c.ga.restart_level)
     fail("ga.restart_after", std::to_string(c.ga.restart_after) + " generations are too few to reach ga.restart_level = " +
                                  std::to_string(c.ga.restart_level) + " (the curriculum climbs one level per generation "
                                  "from 1): every attempt would restart");
+  if (restarts && c.ga.restart_level > rz.ramp_generations)
+    fail("ga.restart_level", std::to_string(c.ga.restart_level) + " is above randomize.ramp_generations = " +
+                                 std::to_string(rz.ramp_generations) + ", the widest level: every attempt would restart");
   if (c.fitness.clearance_floor > 0 && c.fitness.clearance_m == 0 && rz.clearance_m == 0)
     fail("fitness.clearance_floor", format_shortest(c.fitness.clearance_floor) +
                                         " shapes the clearance term, which is off: set fitness.clearance_m or "
                                         "randomize.clearance_m > 0, or 0 here");
-  if (restarts && c.ga.restart_level > rz.ramp_generations)
-    fail("ga.restart_level", std::to_string(c.ga.restart_level) + " is above randomize.ramp_generations = " +
-                                 std::to_string(rz.ramp_generations) + ", the widest level: every attempt would restart");
   if (rz.retreat_survival > rz.advance_survival)
     fail("randomize.retreat_survival", format_shortest(rz.retreat_survival) + " is above randomize.advance_survival = " + format_shortest(rz.advance_survival));
   if (c.world.course_leg_min_m > c.world.course_leg_max_m)

@@ -769,6 +769,12 @@ struct GaConfig {
   }
 };
 
+// Whether ga.restart_after restarts anything: it follows the adaptive curriculum's level, so
+// without one (a battery condition, a plain eval of a genome whose run restarted) it is inert.
+inline bool restarts_on(const GaConfig& ga, const RandomizeConfig& rz) {
+  return ga.restart_after > 0 && rz.trials > 0 && rz.schedule == "adaptive";
+}
+
 struct RunConfig {
   int checkpoint_keep = 3;          // newest checkpoints kept in OUT/checkpoints
   int report_every = 10;            // generations between refreshes of OUT/report.html (0: off)

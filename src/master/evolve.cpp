@@ -69,6 +69,13 @@ void check_same_run(const Config& run_cfg, const Config& want, const std::string
   }
 }
 
+// stats.csv, and curriculum.csv in randomised runs, of the state's history.
+void write_statistics(const fs::path& dir, const Config& cfg, const GaState& st) {
+  write_file_atomic((dir / "stats.csv").string(), stats_csv(st.history));
+  if (cfg.randomize.trials > 0)
+    write_file_atomic((dir / "curriculum.csv").string(), curriculum_csv(st.history, cfg.ga.restart_after > 0));
+}
+
 }  // namespace
 
 EvolveRun::EvolveRun(const EvolveRequest& req) : dir_(req.out_dir) {
@@ -246,8 +253,7 @@ void EvolveRun::prepare_files() {
     // Bring the folder back to the checkpoint's generation: whatever a killed run wrote
     // after it is rewritten identically when that generation runs again.
     const GaState& st = *start_;
-    write_file_atomic((fs::path(dir_) / "stats.csv").string(), stats_csv(st.history));
-    if (cfg_.randomize.trials > 0) write_file_atomic((fs::path(dir_) / "curriculum.csv").string(), curriculum_csv(st.history, cfg_.ga.restart_after > 0));
+    write_statistics(dir_, cfg_, st);
     write_genome_file((fs::path(dir_) / "champion.genome").string(),
                       genome_file(st.champion.genes, st.champion.result, st.champion.generation));
     std::string old;
@@ -273,8 +279,7 @@ void EvolveRun::write_generation(const GaState& st, double wall_s, const Evaluat
                     genome_file(st.population[static_cast<std::size_t>(s.best_index)], best, s.generation));
   write_genome_file((d / "champion.genome").string(),
                     genome_file(st.champion.genes, st.champion.result, st.champion.generation));
-  write_file_atomic((d / "stats.csv").string(), stats_csv(st.history));
-  if (cfg_.randomize.trials > 0) write_file_atomic((d / "curriculum.csv").string(), curriculum_csv(st.history, cfg_.ga.restart_after > 0));
+  write_statistics(d, cfg_, st);
   const auto t0 = Clock::now();
   Checkpoint ck;
   ck.config_toml = cfg_toml_;

@@ -305,11 +305,9 @@ GeneticAlgorithm::Bred GeneticAlgorithm::breed_next(int gen, const std::vector<G
   const int in_attempt = attempt_generation(b.gen, attempt_start);
   const bool randomised = randomised_generation(rz_, in_attempt);
   const int level = randomised ? level_of(in_attempt, randomize_level) : -1;
-  if (gen == 0) {
-    b.pop = ancestor_ ? initial_population_from(*ancestor_, ga_, engine)
-                      : initial_population(ga_.population, gene_count_, engine);
-  } else if (in_attempt == 1) {  // a restart (ga.restart_after): random genes, nothing kept
-    b.pop = initial_population(ga_.population, gene_count_, engine);
+  if (in_attempt == 1) {  // the run's first generation, or a restart's (ga.restart_after): nothing kept
+    b.pop = gen == 0 && ancestor_ ? initial_population_from(*ancestor_, ga_, engine)
+                                  : initial_population(ga_.population, gene_count_, engine);
   } else {
     std::vector<double> fitness(results.size());
     for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = results[i].fitness;
@@ -380,7 +378,7 @@ int GeneticAlgorithm::level_of(int gen, int randomize_level) const {
 }
 
 bool GeneticAlgorithm::restart_due(const GenerationStats& s, int attempt_start) const {
-  if (ga_.restart_after <= 0 || rz_.schedule != "adaptive" || s.randomize_level < 0) return false;
+  if (!restarts_on(ga_, rz_) || s.randomize_level < 0) return false;
   int randomised = 1, peak = s.randomize_level;
   for (const GenerationStats& h : state_.history) {
     if (h.generation < attempt_start || h.randomize_level < 0) continue;

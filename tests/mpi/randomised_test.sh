@@ -31,17 +31,25 @@ same_run "$WORK/ref" "$WORK/res"
 
 champion_reproduces "$WORK/np2/champion.genome"
 
+# The same run in-process (WORK/NAMEref, its stderr in NAMEref.err), on 3 ranks and stopped
+# after generation HALF then resumed: same_everywhere NAME GENERATIONS HALF ARGS...
+same_everywhere() {
+  local name=$1 gens=$2 half=$3; shift 3
+  "$BIN" evolve --out "$WORK/${name}ref" "$@" --generations "$gens" 2>"$WORK/${name}ref.err" ||
+    { cat "$WORK/${name}ref.err"; fail "$name: reference run"; }
+  evolve_np 3 "$WORK/${name}np3" "$@" --generations "$gens"
+  same_run "$WORK/${name}ref" "$WORK/${name}np3"
+  "$BIN" evolve --out "$WORK/${name}res" "$@" --generations "$half" 2>/dev/null || fail "$name: first half"
+  "$BIN" evolve --out "$WORK/${name}res" --resume --generations "$gens" 2>/dev/null || fail "$name: resume"
+  same_run "$WORK/${name}ref" "$WORK/${name}res"
+}
+
 note "adaptive curriculum and survival gate: in-process, -np 3, resume"
 ADAPT=("${RAND[@]}" --set randomize.schedule=adaptive --set randomize.ramp_generations=3
        --set randomize.advance_survival=0.5 --set randomize.retreat_survival=0.1
        --set randomize.champion_survival=0.5 --set ga.selection=rank)
-"$BIN" evolve --out "$WORK/aref" "${ADAPT[@]}" --generations 5 2>"$WORK/aref.err" || { cat "$WORK/aref.err"; fail "adaptive reference"; }
+same_everywhere a 5 3 "${ADAPT[@]}"
 grep -q "level [0-9]/3 (elite survived" "$WORK/aref.err" || fail "the progress line names no curriculum level"
-evolve_np 3 "$WORK/anp3" "${ADAPT[@]}" --generations 5
-same_run "$WORK/aref" "$WORK/anp3"
-"$BIN" evolve --out "$WORK/ares" "${ADAPT[@]}" --generations 3 2>/dev/null || fail "adaptive first half"
-"$BIN" evolve --out "$WORK/ares" --resume --generations 5 2>/dev/null || fail "adaptive resume"
-same_run "$WORK/aref" "$WORK/ares"
 python3 - "$WORK/aref/curriculum.csv" <<'PY' || fail "curriculum.csv"
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
@@ -57,13 +65,8 @@ note "restarts (ga.restart_after): in-process, -np 3, resume right at the restar
 # No trial is fast enough to count as survived (advance_speed), so the level never reaches 3
 # and the run restarts after generation 4 (its 3rd randomised one); generation 5 is plain.
 RESTART=("${ADAPT[@]}" --set randomize.advance_speed=10 --set ga.restart_after=3 --set ga.restart_level=3)
-"$BIN" evolve --out "$WORK/rref" "${RESTART[@]}" --generations 7 2>"$WORK/rref.err" || { cat "$WORK/rref.err"; fail "restart reference"; }
+same_everywhere r 7 4 "${RESTART[@]}"
 grep -q "generation 5 starts again from random genes" "$WORK/rref.err" || { cat "$WORK/rref.err"; fail "no restart line"; }
-evolve_np 3 "$WORK/rnp3" "${RESTART[@]}" --generations 7
-same_run "$WORK/rref" "$WORK/rnp3"
-"$BIN" evolve --out "$WORK/rres" "${RESTART[@]}" --generations 4 2>/dev/null || fail "restart first half"
-"$BIN" evolve --out "$WORK/rres" --resume --generations 7 2>/dev/null || fail "restart resume"
-same_run "$WORK/rref" "$WORK/rres"
 python3 - "$WORK/rref/curriculum.csv" <<'PY' || fail "curriculum.csv with restarts"
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
