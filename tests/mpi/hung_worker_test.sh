@@ -50,6 +50,11 @@ run_with_stops() {
   # The rest of the run (at most 14 generations of 12 two-second trials on the ranks left)
   # plus one deadline per stop; far below the 300 s a stalled run would take.
   [ "$s" -lt 90 ] || fail "$name: the run took $s s after the stop"
+  # A rank that comes back after rank 0 ended must not fail on its own (reading a message out
+  # of rank 0's memory, "Read -1, expected ..."): that second failure sometimes hung mpirun.
+  if grep -q "Read -1, expected\|errno = " "$WORK/$name.err"; then
+    tail -n 30 "$WORK/$name.err"; fail "$name: a rank failed on its own after rank 0 ended"
+  fi
   for r in $victims; do
     grep -q "rank $r (host [^)]*) has held a task" "$WORK/$name.err" || { cat "$WORK/$name.err"; fail "$name: no warning naming rank $r"; }
   done
