@@ -73,10 +73,11 @@ Session::Session() {
   // Open MPI's shared-memory transport has a receiver copy a message above 4 KB (a genome is
   // 8.6 KB) out of the sender's memory (process_vm_readv). A hung rank that comes back after
   // rank 0 ended (docs/EVOLVE.md, "Hung workers") then fails that copy and aborts on its own,
-  // and that second failure, racing rank 0's exit, once hung OpenMPI 4.1's mpirun for good.
-  // Messages up to 32 KB are sent eagerly instead (the send copies them into the receiver's
-  // queue: as fast, docs/SCALING.md), larger ones through the shared segment; such a rank then
-  // just waits until mpirun kills it. Values set by the user (mpirun --mca ...) are kept.
+  // and that second failure, racing rank 0's exit, once (in CI) hung OpenMPI 4.1's mpirun for
+  // good. Messages up to 32 KB are sent eagerly instead (the send copies them into the
+  // receiver's queue: about as fast, docs/SCALING.md), larger ones through the shared segment;
+  // such a rank then just waits until mpirun kills it. Covers Open MPI's ob1/vader path (not
+  // UCX). Values in the environment or from mpirun --mca are kept; an MCA file's are not.
   ::setenv("OMPI_MCA_btl_vader_eager_limit", "32768", 0);
   ::setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", 0);
   int provided = 0;

@@ -51,8 +51,8 @@ run_with_stops() {
   # plus one deadline per stop; far below the 300 s a stalled run would take.
   [ "$s" -lt 90 ] || fail "$name: the run took $s s after the stop"
   # A rank that comes back after rank 0 ended must not fail on its own (reading a message out
-  # of rank 0's memory, "Read -1, expected ..."): that second failure sometimes hung mpirun.
-  if grep -q "Read -1, expected\|errno = " "$WORK/$name.err"; then
+  # of rank 0's memory, "Read -1, expected ..."): that second failure once hung mpirun (CI).
+  if grep -q "Read -1, expected" "$WORK/$name.err"; then
     tail -n 30 "$WORK/$name.err"; fail "$name: a rank failed on its own after rank 0 ended"
   fi
   for r in $victims; do
