@@ -45,6 +45,20 @@ std::string trace_csv(const TrialRecording& rec) {
   return out;
 }
 
+// The validation set the fitness aggregates (randomize.trials > 0): how many of its trials the
+// robot survived, the share randomize.champion_survival compares, and each trial's outcome.
+nlohmann::ordered_json validation_json(const std::vector<TrialResult>& set) {
+  nlohmann::ordered_json trials = nlohmann::ordered_json::array();
+  int kept = 0;
+  for (const TrialResult& t : set) {
+    kept += survived(t) ? 1 : 0;
+    trials.push_back({{"fitness", t.fitness}, {"distance_m", t.distance_m}, {"fell", t.fell},
+                      {"fall_time_s", t.fall_time_s}, {"time_s", t.time_s}});
+  }
+  return {{"trials", set.size()}, {"survived", kept}, {"survival", double(kept) / double(set.size())},
+          {"results", trials}};
+}
+
 int run_eval(const EvalOptions& o, CLI::App& cmd) {
   GenomeFile genome;
   Config cfg;
@@ -95,12 +109,14 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
   TrialRecording rec;
   rec.want_trace = !o.trace_path.empty() || !o.replay_path.empty();
   rec.want_frames = !o.trajectory_path.empty() || !o.replay_path.empty();
-  const TrialResult r = evaluate(spec, genome.genes, cfg, rec.want_trace || rec.want_frames ? &rec : nullptr);
+  std::vector<TrialResult> set;
+  const TrialResult r = evaluate(spec, genome.genes, cfg, rec.want_trace || rec.want_frames ? &rec : nullptr, &set);
   if (!o.trace_path.empty()) write_file_atomic(o.trace_path, trace_csv(rec));
   if (!o.trajectory_path.empty()) write_file_atomic(o.trajectory_path, trajectory_json(spec, rec, r).dump() + "\n");
   if (!o.replay_path.empty()) write_genome_report(cfg, genome, o.replay_path, from_file && o.condition.empty() ? o.genome_path : "");
   nlohmann::ordered_json j = result_json(r);
   j["engine"] = cfg.trial.engine;  // a trial condition, named in the output (issue 15)
+  if (cfg.randomize.trials > 0) j["validation"] = validation_json(set);
   std::cout << j.dump() << std::endl;
   return kExitOk;
 }

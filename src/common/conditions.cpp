@@ -161,15 +161,20 @@ TrialResult aggregate_result(std::span<const TrialResult> trials, const Randomiz
 }
 
 TrialResult evaluate(const RobotSpec& spec, std::span<const double> genes, const Config& cfg,
-                     TrialRecording* recording) {
-  if (cfg.randomize.trials <= 0) return evaluate_plain(spec, genes, cfg, recording, true);
-  std::vector<TrialResult> trials;
-  // The plain validation trial, recorded: its configuration is task_config's (the randomised
-  // phase's fitness terms), as the master ran it.
-  trials.push_back(evaluate_plain(spec, genes, task_config(cfg, {TrialKind::Validation, 0, 0}), recording, true));
-  for (int v = 1; v < cfg.randomize.validation_trials; ++v)
-    trials.push_back(run_task(cfg, {TrialKind::Validation, 0, v}, genes));
-  return aggregate_result(trials, cfg.randomize);
+                     TrialRecording* recording, std::vector<TrialResult>* trials) {
+  std::vector<TrialResult> set;
+  if (cfg.randomize.trials <= 0) {
+    set.push_back(evaluate_plain(spec, genes, cfg, recording, true));
+  } else {
+    // The plain validation trial, recorded: its configuration is task_config's (the randomised
+    // phase's fitness terms), as the master ran it.
+    set.push_back(evaluate_plain(spec, genes, task_config(cfg, {TrialKind::Validation, 0, 0}), recording, true));
+    for (int v = 1; v < cfg.randomize.validation_trials; ++v)
+      set.push_back(run_task(cfg, {TrialKind::Validation, 0, v}, genes));
+  }
+  const TrialResult r = cfg.randomize.trials <= 0 ? set.front() : aggregate_result(set, cfg.randomize);
+  if (trials) *trials = std::move(set);
+  return r;
 }
 
 }  // namespace gaitevo

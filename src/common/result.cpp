@@ -148,6 +148,8 @@ nlohmann::ordered_json result_json(const TrialResult& r_in) {
   return j;
 }
 
+bool survived(const TrialResult& r) { return !r.fell && !r.diverged; }
+
 bool walks(const TrialResult& r, const WalkCriterion& c) {
   return r.gait.gait_class == "walk" && r.gait.steps_left >= c.min_steps_per_foot &&
          r.gait.steps_right >= c.min_steps_per_foot && r.gait.max_tilt_deg <= c.max_tilt_deg && !r.fell &&

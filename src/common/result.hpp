@@ -175,6 +175,9 @@ struct WalkCriterion {
   double target_speed_mps = 0.94;  // m/s, the paper's walking speed
 };
 bool walks(const TrialResult& r, const WalkCriterion& c = {});
+// The robot neither fell nor diverged: what the validation set's and the curriculum's
+// survival shares count.
+bool survived(const TrialResult& r);
 // "class walk, >= 6 steps per foot, tilt <= 30 deg, no fall, >= 0.94 m/s"
 std::string describe(const WalkCriterion& c);
 

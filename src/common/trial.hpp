@@ -82,9 +82,10 @@ TrialResult evaluate_plain(const RobotSpec& spec, std::span<const double> genes,
 // How a genome is judged, as its genome file records it: the plain evaluation, or with
 // randomize.trials > 0 the validation set (conditions.hpp; its first, plain trial is the one
 // recorded and whose metrics the result carries, with the set's aggregate fitness). The plain
-// trial measures the energy.
+// trial measures the energy. `trials`, when given, receives the set's trials in index order
+// (one, the plain evaluation, without randomisation).
 TrialResult evaluate(const RobotSpec& spec, std::span<const double> genes, const Config& cfg,
-                     TrialRecording* recording = nullptr);
+                     TrialRecording* recording = nullptr, std::vector<TrialResult>* trials = nullptr);
 
 // The plain evaluation for evaluators: builds the spec from cfg.
 TrialResult evaluate_genes(const Config& cfg, std::span<const double> genes);

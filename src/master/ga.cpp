@@ -278,12 +278,6 @@ GeneticAlgorithm::GeneticAlgorithm(const GaConfig& ga, int gene_count, GaState s
   }
 }
 
-namespace {
-
-bool survived(const TrialResult& r) { return !r.fell && !r.diverged; }
-
-}  // namespace
-
 GaConfig GeneticAlgorithm::breeding_config(int parents_gen, int bred_level, int attempt_start) const {
   GaConfig ga = ga_;
   if (ga.randomize_selection != "same" && randomised_generation(rz_, attempt_generation(parents_gen, attempt_start)) &&

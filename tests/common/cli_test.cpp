@@ -58,6 +58,22 @@ TEST(Cli, AGenomeFileAloneReproducesItsFitness) {
   EXPECT_NE(r.err.find("robot.friction"), std::string::npos) << r.err;
 }
 
+// A randomised genome's eval names its validation set: the trials, how many the robot survived
+// (neither fell nor diverged), the share randomize.champion_survival compares, and each trial.
+TEST(Cli, EvalOfARandomisedGenomeCountsTheValidationSetsSurvivors) {
+  auto r = run_gaitevo("eval --random-genome 4 --set randomize.trials=2 --set randomize.validation_trials=3 "
+                       "--set randomize.duration_max=4 --set randomize.duration_min=2 --set trial.duration=2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto v = nlohmann::json::parse(r.out).at("validation");
+  ASSERT_EQ(v.at("trials").get<int>(), 3);
+  ASSERT_EQ(v.at("results").size(), 3u);
+  int kept = 0;
+  for (const auto& t : v.at("results")) kept += t.at("fell").get<bool>() ? 0 : 1;
+  EXPECT_EQ(v.at("survived").get<int>(), kept);
+  EXPECT_DOUBLE_EQ(v.at("survival").get<double>(), kept / 3.0);
+  EXPECT_FALSE(nlohmann::json::parse(run_gaitevo("eval --random-genome 4 --duration 1").out).contains("validation"));
+}
+
 TEST(Cli, TraceHasOneRowPerControlStep) {
   const std::string dir = test::temp_dir();
   auto r = run_gaitevo("eval --random-genome 1 --duration 1 --set trial.stop_on_fall=false --trace " + dir + "/t.csv");

@@ -168,9 +168,16 @@ TEST(Conditions, EvaluateJudgesARandomisedGenomeOnTheValidationSet) {
   const Genes g = random_genes(topology_for(s).gene_count(), 8);
   std::vector<TrialResult> trials;
   for (int v = 0; v < 3; ++v) trials.push_back(run_task(c, {TrialKind::Validation, 0, v}, g));
-  const TrialResult judged = evaluate(s, g, c);
+  std::vector<TrialResult> set;
+  const TrialResult judged = evaluate(s, g, c, nullptr, &set);
   EXPECT_EQ(judged.fitness, aggregate_result(trials, c.randomize).fitness);
   EXPECT_EQ(judged.distance_m, run_trial(s, g, c).distance_m);
+  // The set handed back is the master's trials, in index order (what eval's survival counts).
+  ASSERT_EQ(set.size(), trials.size());
+  for (std::size_t v = 0; v < set.size(); ++v) {
+    EXPECT_EQ(set[v].fitness, trials[v].fitness) << v;
+    EXPECT_EQ(set[v].fell, trials[v].fell) << v;
+  }
 }
 
 // randomize.clearance_m: the swing-clearance target of the randomised phase. It sets
