@@ -5,6 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <boost/random/mersenne_twister.hpp>
 
@@ -95,6 +96,63 @@ void draw_condition(Config& c, const RandomizeConfig& rz, Draw& d, bool full_hor
   if (engine < rz.mujoco_share) c.trial.engine = "mujoco";
 }
 
+// The single-range validation set (randomize.validation_set = "single"): validation trial
+// v > 0 perturbs one condition only, the (v - 1)-th, cycling, of those whose range has a width
+// (friction down and up, slope down and up, a push, motor noise, sensor noise, a lighter and a
+// heavier torso, the start), on the full horizon. Its size is drawn in the outer half of the
+// range (u in [0.5, 1)), so that every trial tests something; the rest stays nominal. Every
+// value is drawn in a fixed order whatever the condition.
+void draw_single(Config& c, const RandomizeConfig& rz, int trial, Draw& d) {
+  const double u = d.uniform(0.5, 1.0);
+  const double at = d.uniform(0.0, 1.0);
+  const double dir = d.uniform(-180.0, 180.0);
+  const std::uint64_t noise_seed = d.word() & kSeedMask;
+  const std::uint64_t course_seed = d.word() % kHeldOutCourseSeed;
+  const double engine = d.uniform(0.0, 1.0);
+  c.trial.duration = std::max(1.0, std::round(rz.duration_max / c.trial.control_dt)) * c.trial.control_dt;
+  if (c.world.course == "random") c.world.course_seed = course_seed;
+  if (engine < rz.mujoco_share) c.trial.engine = "mujoco";
+
+  using Apply = void (*)(Config&, const RandomizeConfig&, double u, double at, double dir);
+  std::vector<Apply> on;
+  if (rz.friction_min < 1.0) on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double) {
+    k.robot.friction *= 1.0 + x * (r.friction_min - 1.0);
+  });
+  if (rz.friction_max > 1.0) on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double) {
+    k.robot.friction *= 1.0 + x * (r.friction_max - 1.0);
+  });
+  if (rz.slope_deg > 0.0) {
+    on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double) { k.world.slope_deg = -x * r.slope_deg; });
+    on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double) { k.world.slope_deg = x * r.slope_deg; });
+  }
+  if (rz.push_impulse > 0.0) on.push_back([](Config& k, const RandomizeConfig& r, double x, double t, double a) {
+    k.perturb.push_impulse = x * r.push_impulse;
+    k.perturb.push_time = 1.0 + t * std::max(0.0, k.trial.duration - 2.0);
+    k.perturb.push_dir_deg = a;
+  });
+  if (rz.motor_noise > 0.0) on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double) {
+    k.perturb.motor_noise = x * r.motor_noise;
+  });
+  if (rz.sensor_noise > 0.0) on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double) {
+    k.perturb.sensor_noise = x * r.sensor_noise;
+  });
+  if (rz.torso_mass > 0.0) {
+    on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double) {
+      k.perturb.torso_mass_scale = 1.0 - x * r.torso_mass;
+    });
+    on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double) {
+      k.perturb.torso_mass_scale = 1.0 + x * r.torso_mass;
+    });
+  }
+  if (rz.start_yaw_deg > 0.0 || rz.start_speed > 0.0) on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double a) {
+    k.perturb.start_yaw_deg = (a < 0.0 ? -x : x) * r.start_yaw_deg;
+    k.perturb.start_speed = x * r.start_speed;
+    k.perturb.start_dir_deg = a;
+  });
+  c.perturb.seed = noise_seed;
+  if (!on.empty()) on[std::size_t(trial - 1) % on.size()](c, rz, u, at, dir);
+}
+
 }  // namespace
 
 bool randomised_generation(const RandomizeConfig& rz, int generation) {
@@ -117,7 +175,10 @@ Config task_config(const Config& cfg, const TaskSpec& task) {
     scale_course(c.world, scale);
   } else if (task.kind == TrialKind::Validation && task.trial > 0) {
     Draw d(derive_seed({rz.validation_seed, std::uint64_t(task.trial), kValidationStream}));
-    draw_condition(c, rz, d, true);
+    if (rz.validation_set == "single")
+      draw_single(c, rz, task.trial, d);
+    else
+      draw_condition(c, rz, d, true);
   } else if (task.kind == TrialKind::Battery) {
     const std::vector<BatteryCondition> battery = robustness_battery(cfg);
     if (task.trial < 0 || task.trial >= int(battery.size()))

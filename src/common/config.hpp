@@ -595,6 +595,9 @@ struct RandomizeConfig {
   double start_speed = 0.0;         // m/s: perturb.start_speed uniform in [0, this], any direction
   int validation_trials = 8;        // conditions of the validation set (the first: plain)
   std::uint64_t validation_seed = 1000003;  // seed of the validation set's draws
+  std::string validation_set = "combined";  // its conditions: "combined" (every range drawn at
+                                    // once, as training does) or "single" (one range per trial,
+                                    // in its outer half; docs/MODEL.md)
   int validate_top = 3;             // best genomes of each generation judged on the validation set
   bool champion_must_walk = false;  // a champion whose plain validation trial walks (result.hpp,
                                     // walks()) beats any that does not, whatever their fitness
@@ -659,6 +662,9 @@ struct RandomizeConfig {
               &RandomizeConfig::validation_trials);
     t.seed(kConditionLater, "randomize.validation_seed", "seed of the validation set's draws",
            &RandomizeConfig::validation_seed);
+    t.choice(kConditionLater, "randomize.validation_set", {"combined", "single"},
+             "validation conditions: every range drawn at once, or one range per trial in its outer half",
+             &RandomizeConfig::validation_set);
     t.integer(kConditionLater, "randomize.validate_top", "", 1, 1000,
               "best genomes of each generation judged on the validation set",
               &RandomizeConfig::validate_top);

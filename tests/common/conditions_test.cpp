@@ -84,6 +84,62 @@ TEST(Conditions, TheValidationSetIsFixedAndStartsWithThePlainTrial) {
   EXPECT_DOUBLE_EQ(v.trial.duration, 30.0);  // validation horizons are the longest
 }
 
+// randomize.validation_set = "single": each validation trial after the plain one perturbs one
+// condition only, in the outer half of its range, on the full horizon; the ten conditions of
+// these ranges come in turn, so 10 trials visit each once.
+TEST(Conditions, TheSingleValidationSetPerturbsOneConditionAtATimeInItsOuterHalf) {
+  Config c = randomised();
+  c.randomize.validation_set = "single";
+  EXPECT_EQ(text(task_config(c, {TrialKind::Validation, 0, 0})), text(c));
+  const Config nominal = c;
+  std::multiset<std::string> seen;
+  for (int v = 1; v <= 20; ++v) {
+    const Config k = task_config(c, {TrialKind::Validation, 0, v});
+    EXPECT_DOUBLE_EQ(k.trial.duration, 30.0) << v;
+    const PerturbConfig& p = k.perturb;
+    std::vector<std::string> changed;
+    if (k.robot.friction < nominal.robot.friction) {
+      changed.push_back("friction-");
+      EXPECT_LE(k.robot.friction, nominal.robot.friction * 0.75) << v;
+    }
+    if (k.robot.friction > nominal.robot.friction) {
+      changed.push_back("friction+");
+      EXPECT_GE(k.robot.friction, nominal.robot.friction * 1.25) << v;
+    }
+    if (k.world.slope_deg != 0.0) {
+      changed.push_back(k.world.slope_deg < 0 ? "slope-" : "slope+");
+      EXPECT_GE(std::abs(k.world.slope_deg), 2.5) << v;
+    }
+    if (p.push_impulse != 0.0) {
+      changed.push_back("push");
+      EXPECT_GE(p.push_impulse, 15.0) << v;
+    }
+    if (p.motor_noise != 0.0) changed.push_back("motor");
+    if (p.sensor_noise != 0.0) changed.push_back("sensor");
+    if (p.torso_mass_scale != 1.0) {
+      changed.push_back(p.torso_mass_scale < 1 ? "mass-" : "mass+");
+      EXPECT_GE(std::abs(p.torso_mass_scale - 1.0), 0.05) << v;
+    }
+    if (p.start_yaw_deg != 0.0 || p.start_speed != 0.0) changed.push_back("start");
+    ASSERT_EQ(changed.size(), 1u) << "trial " << v << ": one condition, not " << changed.size();
+    seen.insert(changed.front());
+  }
+  const std::set<std::string> distinct(seen.begin(), seen.end());
+  EXPECT_EQ(distinct.size(), 10u);
+  for (const std::string& name : distinct) EXPECT_EQ(seen.count(name), 2u) << name;
+  // A range without width is skipped; with none the trial is the plain one on the full horizon.
+  c.randomize.slope_deg = 0;
+  for (int v = 1; v <= 8; ++v) EXPECT_EQ(task_config(c, {TrialKind::Validation, 0, v}).world.slope_deg, 0.0);
+  Config none;
+  none.randomize.trials = 1;
+  none.randomize.duration_max = 20;
+  none.randomize.validation_set = "single";
+  Config plain = none;
+  plain.trial.duration = 20;
+  plain.perturb.seed = task_config(none, {TrialKind::Validation, 0, 2}).perturb.seed;
+  EXPECT_EQ(text(task_config(none, {TrialKind::Validation, 0, 2})), text(plain));
+}
+
 // The adaptive schedule's level sets the width the way the ramp's step does: level L of a
 // generation draws what the ramp draws L generations after its start, from the same stream.
 TEST(Conditions, ALevelWidensTheRangesAsTheRampsStepDoes) {
