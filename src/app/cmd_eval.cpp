@@ -53,7 +53,7 @@ nlohmann::ordered_json validation_json(const std::vector<TrialResult>& set) {
   for (const TrialResult& t : set) {
     kept += survived(t) ? 1 : 0;
     trials.push_back({{"fitness", t.fitness}, {"distance_m", t.distance_m}, {"fell", t.fell},
-                      {"fall_time_s", t.fall_time_s}, {"time_s", t.time_s}});
+                      {"diverged", t.diverged}, {"fall_time_s", t.fall_time_s}, {"time_s", t.time_s}});
   }
   return {{"trials", set.size()}, {"survived", kept}, {"survival", double(kept) / double(set.size())},
           {"results", trials}};

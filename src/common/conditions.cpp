@@ -96,12 +96,69 @@ void draw_condition(Config& c, const RandomizeConfig& rz, Draw& d, bool full_hor
   if (engine < rz.mujoco_share) c.trial.engine = "mujoco";
 }
 
-// The single-range validation set (randomize.validation_set = "single"): validation trial
-// v > 0 perturbs one condition only, the (v - 1)-th, cycling, of those whose range has a width
-// (friction down and up, slope down and up, a push, motor noise, sensor noise, a lighter and a
-// heavier torso, the start), on the full horizon. Its size is drawn in the outer half of the
-// range (u in [0.5, 1)), so that every trial tests something; the rest stays nominal. Every
-// value is drawn in a fixed order whatever the condition.
+// The single-condition validation set (randomize.validation_set = "single"). A condition of
+// it: whether the ranges give it a width, and how it perturbs a configuration by its size
+// u in [0.5, 1) of the range (the outer half), a time `at` in [0, 1) of the horizon and a
+// direction `dir` in [-180, 180) degrees.
+struct SingleCondition {
+  bool (*on)(const RandomizeConfig& rz);
+  void (*apply)(Config& c, const RandomizeConfig& rz, double u, double at, double dir);
+};
+
+// Friction's two sides, each only where the range reaches past the nominal factor 1 (down:
+// [friction_min, min(1, friction_max)], up: [max(1, friction_min), friction_max]), each drawn
+// from its nominal end outwards.
+double friction_down_top(const RandomizeConfig& rz) { return std::min(1.0, rz.friction_max); }
+double friction_up_bottom(const RandomizeConfig& rz) { return std::max(1.0, rz.friction_min); }
+
+constexpr SingleCondition kSingleConditions[] = {
+    {[](const RandomizeConfig& rz) { return rz.friction_min < friction_down_top(rz); },
+     [](Config& c, const RandomizeConfig& rz, double u, double, double) {
+       c.robot.friction *= friction_down_top(rz) + u * (rz.friction_min - friction_down_top(rz));
+     }},
+    {[](const RandomizeConfig& rz) { return rz.friction_max > friction_up_bottom(rz); },
+     [](Config& c, const RandomizeConfig& rz, double u, double, double) {
+       c.robot.friction *= friction_up_bottom(rz) + u * (rz.friction_max - friction_up_bottom(rz));
+     }},
+    {[](const RandomizeConfig& rz) { return rz.slope_deg > 0.0; },
+     [](Config& c, const RandomizeConfig& rz, double u, double, double) { c.world.slope_deg = -u * rz.slope_deg; }},
+    {[](const RandomizeConfig& rz) { return rz.slope_deg > 0.0; },
+     [](Config& c, const RandomizeConfig& rz, double u, double, double) { c.world.slope_deg = u * rz.slope_deg; }},
+    {[](const RandomizeConfig& rz) { return rz.push_impulse > 0.0; },
+     [](Config& c, const RandomizeConfig& rz, double u, double at, double dir) {
+       c.perturb.push_impulse = u * rz.push_impulse;
+       c.perturb.push_time = 1.0 + at * std::max(0.0, c.trial.duration - 2.0);
+       c.perturb.push_dir_deg = dir;
+     }},
+    {[](const RandomizeConfig& rz) { return rz.motor_noise > 0.0; },
+     [](Config& c, const RandomizeConfig& rz, double u, double, double) { c.perturb.motor_noise = u * rz.motor_noise; }},
+    {[](const RandomizeConfig& rz) { return rz.sensor_noise > 0.0; },
+     [](Config& c, const RandomizeConfig& rz, double u, double, double) {
+       c.perturb.sensor_noise = u * rz.sensor_noise;
+     }},
+    {[](const RandomizeConfig& rz) { return rz.torso_mass > 0.0; },
+     [](Config& c, const RandomizeConfig& rz, double u, double, double) {
+       c.perturb.torso_mass_scale = 1.0 - u * rz.torso_mass;
+     }},
+    {[](const RandomizeConfig& rz) { return rz.torso_mass > 0.0; },
+     [](Config& c, const RandomizeConfig& rz, double u, double, double) {
+       c.perturb.torso_mass_scale = 1.0 + u * rz.torso_mass;
+     }},
+    // The start: a yaw turned to the side the start velocity points to (dir's sign), and the speed.
+    {[](const RandomizeConfig& rz) { return rz.start_yaw_deg > 0.0 || rz.start_speed > 0.0; },
+     [](Config& c, const RandomizeConfig& rz, double u, double, double dir) {
+       c.perturb.start_yaw_deg = (dir < 0.0 ? -u : u) * rz.start_yaw_deg;
+       c.perturb.start_speed = u * rz.start_speed;
+       c.perturb.start_dir_deg = dir;
+     }},
+};
+
+// Validation trial v > 0 of the single set: the (v - 1)-th, cycling, of the conditions the
+// ranges give a width (friction down and up, slope down and up, a push, motor noise, sensor
+// noise, a lighter and a heavier torso, the start), on the full horizon; the other conditions
+// stay nominal. As in draw_condition, the noise seed, the course (world.course = "random") and
+// the engine (randomize.mujoco_share) are drawn too. Every value is drawn in a fixed order
+// whatever the condition.
 void draw_single(Config& c, const RandomizeConfig& rz, int trial, Draw& d) {
   const double u = d.uniform(0.5, 1.0);
   const double at = d.uniform(0.0, 1.0);
@@ -110,47 +167,13 @@ void draw_single(Config& c, const RandomizeConfig& rz, int trial, Draw& d) {
   const std::uint64_t course_seed = d.word() % kHeldOutCourseSeed;
   const double engine = d.uniform(0.0, 1.0);
   c.trial.duration = std::max(1.0, std::round(rz.duration_max / c.trial.control_dt)) * c.trial.control_dt;
+  c.perturb.seed = noise_seed;
   if (c.world.course == "random") c.world.course_seed = course_seed;
   if (engine < rz.mujoco_share) c.trial.engine = "mujoco";
-
-  using Apply = void (*)(Config&, const RandomizeConfig&, double u, double at, double dir);
-  std::vector<Apply> on;
-  if (rz.friction_min < 1.0) on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double) {
-    k.robot.friction *= 1.0 + x * (r.friction_min - 1.0);
-  });
-  if (rz.friction_max > 1.0) on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double) {
-    k.robot.friction *= 1.0 + x * (r.friction_max - 1.0);
-  });
-  if (rz.slope_deg > 0.0) {
-    on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double) { k.world.slope_deg = -x * r.slope_deg; });
-    on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double) { k.world.slope_deg = x * r.slope_deg; });
-  }
-  if (rz.push_impulse > 0.0) on.push_back([](Config& k, const RandomizeConfig& r, double x, double t, double a) {
-    k.perturb.push_impulse = x * r.push_impulse;
-    k.perturb.push_time = 1.0 + t * std::max(0.0, k.trial.duration - 2.0);
-    k.perturb.push_dir_deg = a;
-  });
-  if (rz.motor_noise > 0.0) on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double) {
-    k.perturb.motor_noise = x * r.motor_noise;
-  });
-  if (rz.sensor_noise > 0.0) on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double) {
-    k.perturb.sensor_noise = x * r.sensor_noise;
-  });
-  if (rz.torso_mass > 0.0) {
-    on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double) {
-      k.perturb.torso_mass_scale = 1.0 - x * r.torso_mass;
-    });
-    on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double) {
-      k.perturb.torso_mass_scale = 1.0 + x * r.torso_mass;
-    });
-  }
-  if (rz.start_yaw_deg > 0.0 || rz.start_speed > 0.0) on.push_back([](Config& k, const RandomizeConfig& r, double x, double, double a) {
-    k.perturb.start_yaw_deg = (a < 0.0 ? -x : x) * r.start_yaw_deg;
-    k.perturb.start_speed = x * r.start_speed;
-    k.perturb.start_dir_deg = a;
-  });
-  c.perturb.seed = noise_seed;
-  if (!on.empty()) on[std::size_t(trial - 1) % on.size()](c, rz, u, at, dir);
+  std::vector<const SingleCondition*> on;
+  for (const SingleCondition& k : kSingleConditions)
+    if (k.on(rz)) on.push_back(&k);
+  if (!on.empty()) on[std::size_t(trial - 1) % on.size()]->apply(c, rz, u, at, dir);
 }
 
 }  // namespace

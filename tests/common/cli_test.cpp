@@ -61,16 +61,21 @@ TEST(Cli, AGenomeFileAloneReproducesItsFitness) {
 // A randomised genome's eval names its validation set: the trials, how many the robot survived
 // (neither fell nor diverged), the share randomize.champion_survival compares, and each trial.
 TEST(Cli, EvalOfARandomisedGenomeCountsTheValidationSetsSurvivors) {
-  auto r = run_gaitevo("eval --random-genome 4 --set randomize.trials=2 --set randomize.validation_trials=3 "
-                       "--set randomize.duration_max=4 --set randomize.duration_min=2 --set trial.duration=2");
+  // Starts at up to 3 m/s in any direction over 0.5 s: some trials fall, some do not.
+  auto r = run_gaitevo("eval --random-genome 4 --set randomize.trials=1 --set randomize.validation_trials=8 "
+                       "--set randomize.duration_min=0.5 --set randomize.duration_max=0.5 "
+                       "--set randomize.start_speed=3 --set trial.duration=0.2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto v = nlohmann::json::parse(r.out).at("validation");
-  ASSERT_EQ(v.at("trials").get<int>(), 3);
-  ASSERT_EQ(v.at("results").size(), 3u);
+  ASSERT_EQ(v.at("trials").get<int>(), 8);
+  ASSERT_EQ(v.at("results").size(), 8u);
   int kept = 0;
-  for (const auto& t : v.at("results")) kept += t.at("fell").get<bool>() ? 0 : 1;
+  for (const auto& t : v.at("results")) kept += t.at("fell").get<bool>() || t.at("diverged").get<bool>() ? 0 : 1;
+  ASSERT_GT(kept, 0);
+  ASSERT_LT(kept, 8) << "the set should mix falls and survivals, or the count proves nothing";
   EXPECT_EQ(v.at("survived").get<int>(), kept);
-  EXPECT_DOUBLE_EQ(v.at("survival").get<double>(), kept / 3.0);
+  EXPECT_DOUBLE_EQ(v.at("survival").get<double>(), kept / 8.0);
+  EXPECT_FALSE(v.at("results")[0].at("fell").get<bool>()) << "trial 0 is the plain 0.2-s trial";
   EXPECT_FALSE(nlohmann::json::parse(run_gaitevo("eval --random-genome 4 --duration 1").out).contains("validation"));
 }
 

@@ -114,19 +114,50 @@ TEST(Conditions, TheSingleValidationSetPerturbsOneConditionAtATimeInItsOuterHalf
       changed.push_back("push");
       EXPECT_GE(p.push_impulse, 15.0) << v;
     }
-    if (p.motor_noise != 0.0) changed.push_back("motor");
-    if (p.sensor_noise != 0.0) changed.push_back("sensor");
+    if (p.push_impulse != 0.0) {
+      EXPECT_GE(p.push_time, 1.0) << v;
+      EXPECT_LE(p.push_time, k.trial.duration - 1.0) << v;
+    }
+    if (p.motor_noise != 0.0) {
+      changed.push_back("motor");
+      EXPECT_GE(p.motor_noise, 0.025) << v;
+    }
+    if (p.sensor_noise != 0.0) {
+      changed.push_back("sensor");
+      EXPECT_GE(p.sensor_noise, 0.01) << v;
+    }
     if (p.torso_mass_scale != 1.0) {
       changed.push_back(p.torso_mass_scale < 1 ? "mass-" : "mass+");
       EXPECT_GE(std::abs(p.torso_mass_scale - 1.0), 0.05) << v;
     }
-    if (p.start_yaw_deg != 0.0 || p.start_speed != 0.0) changed.push_back("start");
+    if (p.start_yaw_deg != 0.0 || p.start_speed != 0.0) {
+      changed.push_back("start");
+      EXPECT_GE(std::abs(p.start_yaw_deg), 2.5) << v;
+      EXPECT_GE(p.start_speed, 0.15) << v;
+    }
     ASSERT_EQ(changed.size(), 1u) << "trial " << v << ": one condition, not " << changed.size();
     seen.insert(changed.front());
+    // In turn: trial 1 (and 11) friction down, trial 2 (and 12) friction up, ..., 10 the start.
+    const char* order[] = {"friction-", "friction+", "slope-", "slope+", "push", "motor", "sensor", "mass-", "mass+", "start"};
+    EXPECT_EQ(changed.front(), order[(v - 1) % 10]) << v;
   }
   const std::set<std::string> distinct(seen.begin(), seen.end());
   EXPECT_EQ(distinct.size(), 10u);
   for (const std::string& name : distinct) EXPECT_EQ(seen.count(name), 2u) << name;
+  // A friction range on one side of the nominal factor has only that side, and draws stay inside it.
+  Config high = c;
+  high.randomize.friction_min = 1.4;
+  high.randomize.friction_max = 1.5;
+  Config low = c;
+  low.randomize.friction_min = 0.5;
+  low.randomize.friction_max = 0.7;
+  for (int v = 1; v <= 18; ++v) {
+    const double fh = task_config(high, {TrialKind::Validation, 0, v}).robot.friction / c.robot.friction;
+    const double fl = task_config(low, {TrialKind::Validation, 0, v}).robot.friction / c.robot.friction;
+    if (fh != 1.0) EXPECT_TRUE(fh >= 1.4 && fh <= 1.5) << v << ": " << fh;
+    if (fl != 1.0) EXPECT_TRUE(fl >= 0.5 && fl <= 0.7) << v << ": " << fl;
+  }
+  EXPECT_GT(task_config(high, {TrialKind::Validation, 0, 1}).robot.friction, c.robot.friction) << "the up side first";
   // A range without width is skipped; with none the trial is the plain one on the full horizon.
   c.randomize.slope_deg = 0;
   for (int v = 1; v <= 8; ++v) EXPECT_EQ(task_config(c, {TrialKind::Validation, 0, v}).world.slope_deg, 0.0);
