@@ -56,6 +56,14 @@ void scale_course(WorldConfig& w, double scale) {
   w.course_obstacles = int(std::lround(double(w.course_obstacles) * scale));
 }
 
+// A horizon of h seconds as whole control periods (at least one).
+double whole_periods(double h, const TrialConfig& t) {
+  return std::max(1.0, std::round(h / t.control_dt)) * t.control_dt;
+}
+
+// A push's start at the fraction `at` of the horizon's span from 1 s to 1 s before its end.
+double push_time_at(double at, double duration) { return 1.0 + at * std::max(0.0, duration - 2.0); }
+
 // Every field is drawn in a fixed order whatever the ranges, so a range set to zero changes
 // no other field's draw.
 void draw_condition(Config& c, const RandomizeConfig& rz, Draw& d, bool full_horizon) {
@@ -76,14 +84,12 @@ void draw_condition(Config& c, const RandomizeConfig& rz, Draw& d, bool full_hor
   const std::uint64_t course_seed = d.word() % kHeldOutCourseSeed;
   const double engine = d.uniform(0.0, 1.0);  // after the course: earlier draws unchanged
 
-  // Horizons are whole control periods.
-  const double h = full_horizon ? rz.duration_max : horizon;
-  c.trial.duration = std::max(1.0, std::round(h / c.trial.control_dt)) * c.trial.control_dt;
+  c.trial.duration = whole_periods(full_horizon ? rz.duration_max : horizon, c.trial);
   c.robot.friction *= friction;
   c.world.slope_deg = slope;
   PerturbConfig& p = c.perturb;
   p.push_impulse = push;
-  p.push_time = 1.0 + push_at * std::max(0.0, c.trial.duration - 2.0);
+  p.push_time = push_time_at(push_at, c.trial.duration);
   p.push_dir_deg = push_dir;
   p.motor_noise = motor;
   p.sensor_noise = sensor;
@@ -127,7 +133,7 @@ constexpr SingleCondition kSingleConditions[] = {
     {[](const RandomizeConfig& rz) { return rz.push_impulse > 0.0; },
      [](Config& c, const RandomizeConfig& rz, double u, double at, double dir) {
        c.perturb.push_impulse = u * rz.push_impulse;
-       c.perturb.push_time = 1.0 + at * std::max(0.0, c.trial.duration - 2.0);
+       c.perturb.push_time = push_time_at(at, c.trial.duration);
        c.perturb.push_dir_deg = dir;
      }},
     {[](const RandomizeConfig& rz) { return rz.motor_noise > 0.0; },
@@ -166,7 +172,7 @@ void draw_single(Config& c, const RandomizeConfig& rz, int trial, Draw& d) {
   const std::uint64_t noise_seed = d.word() & kSeedMask;
   const std::uint64_t course_seed = d.word() % kHeldOutCourseSeed;
   const double engine = d.uniform(0.0, 1.0);
-  c.trial.duration = std::max(1.0, std::round(rz.duration_max / c.trial.control_dt)) * c.trial.control_dt;
+  c.trial.duration = whole_periods(rz.duration_max, c.trial);
   c.perturb.seed = noise_seed;
   if (c.world.course == "random") c.world.course_seed = course_seed;
   if (engine < rz.mujoco_share) c.trial.engine = "mujoco";
@@ -247,16 +253,18 @@ TrialResult aggregate_result(std::span<const TrialResult> trials, const Randomiz
 TrialResult evaluate(const RobotSpec& spec, std::span<const double> genes, const Config& cfg,
                      TrialRecording* recording, std::vector<TrialResult>* trials) {
   std::vector<TrialResult> set;
+  TrialResult r;
   if (cfg.randomize.trials <= 0) {
-    set.push_back(evaluate_plain(spec, genes, cfg, recording, true));
+    r = evaluate_plain(spec, genes, cfg, recording, true);
+    set.push_back(r);
   } else {
     // The plain validation trial, recorded: its configuration is task_config's (the randomised
     // phase's fitness terms), as the master ran it.
     set.push_back(evaluate_plain(spec, genes, task_config(cfg, {TrialKind::Validation, 0, 0}), recording, true));
     for (int v = 1; v < cfg.randomize.validation_trials; ++v)
       set.push_back(run_task(cfg, {TrialKind::Validation, 0, v}, genes));
+    r = aggregate_result(set, cfg.randomize);
   }
-  const TrialResult r = cfg.randomize.trials <= 0 ? set.front() : aggregate_result(set, cfg.randomize);
   if (trials) *trials = std::move(set);
   return r;
 }

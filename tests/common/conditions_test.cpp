@@ -113,8 +113,6 @@ TEST(Conditions, TheSingleValidationSetPerturbsOneConditionAtATimeInItsOuterHalf
     if (p.push_impulse != 0.0) {
       changed.push_back("push");
       EXPECT_GE(p.push_impulse, 15.0) << v;
-    }
-    if (p.push_impulse != 0.0) {
       EXPECT_GE(p.push_time, 1.0) << v;
       EXPECT_LE(p.push_time, k.trial.duration - 1.0) << v;
     }
@@ -154,8 +152,12 @@ TEST(Conditions, TheSingleValidationSetPerturbsOneConditionAtATimeInItsOuterHalf
   for (int v = 1; v <= 18; ++v) {
     const double fh = task_config(high, {TrialKind::Validation, 0, v}).robot.friction / c.robot.friction;
     const double fl = task_config(low, {TrialKind::Validation, 0, v}).robot.friction / c.robot.friction;
-    if (fh != 1.0) EXPECT_TRUE(fh >= 1.4 && fh <= 1.5) << v << ": " << fh;
-    if (fl != 1.0) EXPECT_TRUE(fl >= 0.5 && fl <= 0.7) << v << ": " << fl;
+    if (fh != 1.0) {
+      EXPECT_TRUE(fh >= 1.4 && fh <= 1.5) << v << ": " << fh;
+    }
+    if (fl != 1.0) {
+      EXPECT_TRUE(fl >= 0.5 && fl <= 0.7) << v << ": " << fl;
+    }
   }
   EXPECT_GT(task_config(high, {TrialKind::Validation, 0, 1}).robot.friction, c.robot.friction) << "the up side first";
   // A range without width is skipped; with none the trial is the plain one on the full horizon.
