@@ -95,7 +95,9 @@ int evolve_mpi(const EvolveOptions& o) {
   mpi::check_world_size(session.size(), o.expect_ranks);  // every rank alike, before any file
   if (session.rank() != 0) {
     try {
-      return run_worker(session.comm(), worker_trial());
+      const WorkerEnd end = run_worker(session.comm(), worker_trial());
+      if (!end.finalize) session.leave(end.code);
+      return end.code;
     } catch (const std::exception& e) {
       // Never MPI_Finalize here: the master would wait for this rank forever.
       std::cerr << "gaitevo: worker rank " << session.rank() << " failed: " << e.what() << "\n";
@@ -126,33 +128,36 @@ int evolve_mpi(const EvolveOptions& o) {
         run.restore_report();
       }
     }
-    stop_workers(session.comm(), hung_mask);
     // A hung rank never reaches MPI_Finalize, which would wait for it: the files are final,
-    // so the job ends here (docs/EVOLVE.md, "Hung workers").
-    // An interrupted run keeps 75 (resumable, requeued); a finished one gets 76 (not requeued
-    // onto the same node).
+    // so the job ends here, every rank with the same code, none in MPI_Finalize (docs/EVOLVE.md,
+    // "Hung workers"). The status is written before the workers go: mpirun may then kill
+    // rank 0 before it exits. An interrupted run keeps 75 (resumable, requeued); a finished
+    // one gets 76 (not requeued onto the same node).
     if (hung > 0) {
       const int end = code == kExitInterrupted ? kExitInterrupted : kExitHungRank;
       std::cerr << "gaitevo: warning: " << hung << " worker rank(s) stopped answering during the run; the run's "
                 << "files are complete; ending the job without MPI_Finalize, exit " << end << "\n";
       write_status(o.status_file, end);
+      release_workers(session.comm(), hung_mask, end);
       session.leave(end);
     }
+    stop_workers(session.comm(), hung_mask);
     return code;
   } catch (...) {
     // Refusals and errors: release the workers so that every rank ends, then report.
-    stop_workers(session.comm(), hung_mask);
-    if (hung > 0) {
-      try {
-        throw;
-      } catch (const std::exception& e) {
-        std::cerr << "gaitevo: " << e.what() << "\n";
-      } catch (...) {
-      }
-      write_status(o.status_file, kExitFailure);
-      session.leave(kExitFailure);  // MPI_Finalize would wait for the hung rank
+    if (hung == 0) {
+      stop_workers(session.comm(), hung_mask);
+      throw;
     }
-    throw;
+    try {
+      throw;
+    } catch (const std::exception& e) {
+      std::cerr << "gaitevo: " << e.what() << "\n";
+    } catch (...) {
+    }
+    write_status(o.status_file, kExitFailure);
+    release_workers(session.comm(), hung_mask, kExitFailure);
+    session.leave(kExitFailure);  // MPI_Finalize would wait for the hung rank
   }
 }
 

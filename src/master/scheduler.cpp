@@ -425,13 +425,22 @@ std::vector<TrialResult> MpiEvaluator::finish_batch(Batch& b) {
   return std::move(b.results);
 }
 
-void stop_workers(MPI_Comm comm, const std::vector<char>& skip) {
+namespace {
+
+// Tag::Stop to every worker not in `skip`: empty, or carrying the code to leave with.
+void send_stops(MPI_Comm comm, const std::vector<char>& skip, const int* code) {
   int size = 1;
   MPI_Comm_size(comm, &size);
   for (int w = 1; w < size; ++w) {
     if (static_cast<std::size_t>(w) < skip.size() && skip[static_cast<std::size_t>(w)]) continue;
-    MPI_Send(nullptr, 0, MPI_CHAR, w, static_cast<int>(Tag::Stop), comm);
+    MPI_Send(code, code ? 1 : 0, MPI_INT, w, static_cast<int>(Tag::Stop), comm);
   }
 }
+
+}  // namespace
+
+void stop_workers(MPI_Comm comm, const std::vector<char>& skip) { send_stops(comm, skip, nullptr); }
+
+void release_workers(MPI_Comm comm, const std::vector<char>& hung, int code) { send_stops(comm, hung, &code); }
 
 }  // namespace gaitevo

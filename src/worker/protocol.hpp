@@ -6,7 +6,9 @@
 //   master -> worker  Tag::Genome  double[]  job index, task kind, generation, trial index,
 //                                            level (a TaskSpec, conditions.hpp), then the genes
 //   worker -> master  Tag::Result  double[]  job index, then pack(TrialResult)
-//   master -> worker  Tag::Stop    (empty)   the worker leaves its loop and exits 0
+//   master -> worker  Tag::Stop    (empty)   the worker leaves its loop, MPI_Finalize, exit 0
+//                                 int[1]    the job ends without MPI_Finalize (a rank is
+//                                            hung): the worker exits with this code at once
 //   worker -> master  Tag::Usage   double[2] after Stop, `bench --scheduler` only: the
 //                                            worker's CPU seconds and seconds spent waiting
 //   worker -> master  Tag::Host    char[]    after Config: the worker's host name, for the

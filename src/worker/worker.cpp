@@ -35,7 +35,7 @@ long worker_poll_max_us() {
   return std::clamp(1000L * ((local + cores - 1) / cores), 1000L, 20000L);
 }
 
-int run_worker(MPI_Comm comm, const TrialFunction& trial, double* wait_s, double* busy_s) {
+WorkerEnd run_worker(MPI_Comm comm, const TrialFunction& trial, double* wait_s, double* busy_s) {
   using mpi::Tag;
   ignore_forwarded_signals();
   const TrialFunction run = trial ? trial : TrialFunction(&run_task);
@@ -86,9 +86,14 @@ int run_worker(MPI_Comm comm, const TrialFunction& trial, double* wait_s, double
                  static_cast<int>(Tag::Result), comm);
         break;
       }
-      case Tag::Stop:
-        MPI_Recv(nullptr, 0, MPI_CHAR, mpi::kMasterRank, status.MPI_TAG, comm, MPI_STATUS_IGNORE);
-        return 0;
+      case Tag::Stop: {
+        int count = 0;
+        MPI_Get_count(&status, MPI_INT, &count);
+        if (count != 0 && count != 1) throw std::runtime_error("worker: a stop message of " + std::to_string(count) + " values (0 or 1 expected)");
+        int code = 0;
+        MPI_Recv(&code, count, MPI_INT, mpi::kMasterRank, status.MPI_TAG, comm, MPI_STATUS_IGNORE);
+        return WorkerEnd{code, count == 0};
+      }
       default:
         throw std::runtime_error("worker: unexpected message tag " + std::to_string(status.MPI_TAG));
     }
