@@ -49,9 +49,8 @@ std::string trace_csv(const TrialRecording& rec) {
 // robot survived, the share randomize.champion_survival compares, and each trial's outcome.
 nlohmann::ordered_json validation_json(const std::vector<TrialResult>& set) {
   nlohmann::ordered_json trials = nlohmann::ordered_json::array();
-  int kept = 0;
+  const std::size_t kept = survivors(set);
   for (const TrialResult& t : set) {
-    kept += survived(t) ? 1 : 0;
     trials.push_back({{"fitness", t.fitness}, {"distance_m", t.distance_m}, {"fell", t.fell},
                       {"diverged", t.diverged}, {"fall_time_s", t.fall_time_s}, {"time_s", t.time_s}});
   }

@@ -1,5 +1,6 @@
 #include "result.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -149,6 +150,11 @@ nlohmann::ordered_json result_json(const TrialResult& r_in) {
 }
 
 bool survived(const TrialResult& r) { return !r.fell && !r.diverged; }
+
+std::size_t survivors(std::span<const TrialResult> trials, double min_speed_mps) {
+  return std::size_t(std::count_if(trials.begin(), trials.end(),
+                                   [&](const TrialResult& r) { return survived(r) && r.speed_mps >= min_speed_mps; }));
+}
 
 bool walks(const TrialResult& r, const WalkCriterion& c) {
   return r.gait.gait_class == "walk" && r.gait.steps_left >= c.min_steps_per_foot &&

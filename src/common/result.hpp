@@ -175,9 +175,12 @@ struct WalkCriterion {
   double target_speed_mps = 0.94;  // m/s, the paper's walking speed
 };
 bool walks(const TrialResult& r, const WalkCriterion& c = {});
-// The robot neither fell nor diverged: what the validation set's and the curriculum's
-// survival shares count.
+// The robot neither fell nor diverged.
 bool survived(const TrialResult& r);
+// How many of `trials` the robot survived (survived) at an average speed (speed_mps, distance
+// over time: never negative) of at least min_speed_mps: with 0, every survived trial, the
+// share randomize.champion_survival compares; the curriculum's counts at randomize.advance_speed.
+std::size_t survivors(std::span<const TrialResult> trials, double min_speed_mps = 0.0);
 // "class walk, >= 6 steps per foot, tilt <= 30 deg, no fall, >= 0.94 m/s"
 std::string describe(const WalkCriterion& c);
 

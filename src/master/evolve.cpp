@@ -73,7 +73,7 @@ void check_same_run(const Config& run_cfg, const Config& want, const std::string
 void write_statistics(const fs::path& dir, const Config& cfg, const GaState& st) {
   write_file_atomic((dir / "stats.csv").string(), stats_csv(st.history));
   if (cfg.randomize.trials > 0)
-    write_file_atomic((dir / "curriculum.csv").string(), curriculum_csv(st.history, cfg.ga.restart_after > 0));
+    write_file_atomic((dir / "curriculum.csv").string(), curriculum_csv(st.history, restarts_on(cfg.ga, cfg.randomize)));
 }
 
 }  // namespace

@@ -356,12 +356,11 @@ std::vector<Task> GeneticAlgorithm::validation_tasks(const std::vector<int>& can
 GeneticAlgorithm::Judged GeneticAlgorithm::aggregate(std::span<const TrialResult> trials, std::size_t count,
                                                      int k, double min_speed_mps) const {
   if (trials.size() != count * std::size_t(k)) throw std::logic_error("evaluator returned a wrong result count");
-  const auto kept_up = [&](const TrialResult& r) { return survived(r) && r.speed_mps >= min_speed_mps; };
   Judged out;
   for (std::size_t g = 0; g < count; ++g) {
     const auto mine = trials.subspan(g * std::size_t(k), std::size_t(k));
     out.results.push_back(aggregate_result(mine, rz_));
-    out.survival.push_back(double(std::count_if(mine.begin(), mine.end(), kept_up)) / double(k));
+    out.survival.push_back(double(survivors(mine, min_speed_mps)) / double(k));
   }
   return out;
 }

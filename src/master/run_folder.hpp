@@ -35,7 +35,8 @@ std::string stats_csv_header();
 // curriculum.csv of a randomised run: each randomised generation's level (range_scale = level /
 // randomize.ramp_generations; under the "generation" schedule the ramp's step) and the share
 // of the elite's training trials survived (docs/MODEL.md, "Randomised trials").
-// restarts (ga.restart_after > 0): a fourth column, each generation's attempt_start.
+// restarts (restarts_on: ga.restart_after > 0 under the adaptive schedule): a fourth column,
+// each generation's attempt_start.
 std::string curriculum_csv(const std::vector<GenerationStats>& history, bool restarts = false);
 std::string stats_csv_row(const GenerationStats& s);
 std::string stats_csv(const std::vector<GenerationStats>& history);

@@ -336,3 +336,21 @@ TEST(Config, ShippedJobConfigsLoad) {
   EXPECT_EQ(paper.ga.population, 100);
   EXPECT_EQ(paper.fitness.measure, "euclidean");
 }
+
+// Restarts (what curriculum.csv's attempt_start column and the GA's restart rule follow) need
+// ga.restart_after > 0, randomised trials and the adaptive schedule, all three.
+TEST(Config, RestartsNeedRestartAfterRandomisedTrialsAndTheAdaptiveSchedule) {
+  GaConfig ga;
+  RandomizeConfig rz;
+  ga.restart_after = 15;
+  rz.trials = 4;
+  rz.schedule = "adaptive";
+  EXPECT_TRUE(restarts_on(ga, rz));
+  EXPECT_FALSE(restarts_on(GaConfig{}, rz));
+  RandomizeConfig plain = rz;
+  plain.trials = 0;
+  EXPECT_FALSE(restarts_on(ga, plain));
+  RandomizeConfig by_generation = rz;
+  by_generation.schedule = "generation";
+  EXPECT_FALSE(restarts_on(ga, by_generation));
+}

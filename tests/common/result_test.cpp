@@ -3,8 +3,10 @@
 // at their defaults, and the eval JSON keeps its keys and order.
 #include "result.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <iterator>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -129,4 +131,22 @@ TEST(Result, WalkingNeedsEveryPartOfTheCriterion) {
   EXPECT_FALSE(without([](TrialResult& r) { r.speed_mps = 0.93; }));
   EXPECT_TRUE(walks(w, WalkCriterion{.target_speed_mps = 0.5}));
   EXPECT_EQ(describe(WalkCriterion{}), "class walk, >= 6 steps per foot, tilt <= 30 deg, no fall, >= 0.94 m/s");
+}
+
+// The validation set's and the curriculum's survivors: neither fell nor diverged, and kept at
+// least the speed; at 0 m/s, every trial survived.
+TEST(Result, SurvivorsNeitherFellNorDivergedAndKeptTheSpeed) {
+  std::vector<TrialResult> set(5);
+  set[0].speed_mps = 0.6;
+  set[1].speed_mps = 0.2;
+  set[2].speed_mps = 0.0;
+  set[3].speed_mps = 0.9;
+  set[3].fell = true;
+  set[4].speed_mps = 0.9;
+  set[4].diverged = true;
+  EXPECT_EQ(survivors(set), 3u);
+  EXPECT_EQ(survivors(set), std::size_t(std::count_if(set.begin(), set.end(), [](const TrialResult& r) { return survived(r); })));
+  EXPECT_EQ(survivors(set, 0.2), 2u);
+  EXPECT_EQ(survivors(set, 0.5), 1u);
+  EXPECT_EQ(survivors(std::span<const TrialResult>()), 0u);
 }
