@@ -95,9 +95,7 @@ int evolve_mpi(const EvolveOptions& o) {
   mpi::check_world_size(session.size(), o.expect_ranks);  // every rank alike, before any file
   if (session.rank() != 0) {
     try {
-      const WorkerEnd end = run_worker(session.comm(), worker_trial());
-      if (!end.finalize) session.leave(end.code);
-      return end.code;
+      return finish_worker(session, run_worker(session.comm(), worker_trial()));
     } catch (const std::exception& e) {
       // Never MPI_Finalize here: the master would wait for this rank forever.
       std::cerr << "gaitevo: worker rank " << session.rank() << " failed: " << e.what() << "\n";
@@ -129,8 +127,8 @@ int evolve_mpi(const EvolveOptions& o) {
       }
     }
     // A hung rank never reaches MPI_Finalize, which would wait for it: the files are final,
-    // so the job ends here, every rank with the same code, none in MPI_Finalize (docs/EVOLVE.md,
-    // "Hung workers"). The status is written before the workers go: mpirun may then kill
+    // so the job ends here, every answering rank with the same code, none in MPI_Finalize
+    // (mpirun kills the hung ones; docs/EVOLVE.md, "Hung workers"). The status is written before the workers go: mpirun may then kill
     // rank 0 before it exits. An interrupted run keeps 75 (resumable, requeued); a finished
     // one gets 76 (not requeued onto the same node).
     if (hung > 0) {

@@ -67,7 +67,7 @@ int run_robustness(const RobustnessOptions& o) {
   mpi::Session session;
   if (session.rank() != 0) {
     try {
-      return run_worker(session.comm()).code;
+      return finish_worker(session, run_worker(session.comm()));
     } catch (const std::exception& e) {
       std::cerr << "gaitevo: worker rank " << session.rank() << " failed: " << e.what() << "\n";
       session.abort(kExitFailure);

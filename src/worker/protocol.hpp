@@ -7,10 +7,11 @@
 //                                            level (a TaskSpec, conditions.hpp), then the genes
 //   worker -> master  Tag::Result  double[]  job index, then pack(TrialResult)
 //   master -> worker  Tag::Stop    (empty)   the worker leaves its loop, MPI_Finalize, exit 0
-//                                 int[1]    the job ends without MPI_Finalize (a rank is
-//                                            hung): the worker exits with this code at once
-//   worker -> master  Tag::Usage   double[2] after Stop, `bench --scheduler` only: the
-//                                            worker's CPU seconds and seconds spent waiting
+//                                  int[1]    the job ends without MPI_Finalize (a rank is
+//                                            hung): the worker exits with this code
+//   worker -> master  Tag::Usage   double[3] after Stop, `bench --scheduler` only: the
+//                                            worker's CPU seconds, seconds spent waiting and
+//                                            seconds in trials
 //   worker -> master  Tag::Host    char[]    after Config: the worker's host name, for the
 //                                            master's message about a rank that hangs
 //

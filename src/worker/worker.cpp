@@ -35,6 +35,11 @@ long worker_poll_max_us() {
   return std::clamp(1000L * ((local + cores - 1) / cores), 1000L, 20000L);
 }
 
+int finish_worker(const mpi::Session& session, const WorkerEnd& end) {
+  if (!end.finalize) session.leave(end.code);
+  return end.code;
+}
+
 WorkerEnd run_worker(MPI_Comm comm, const TrialFunction& trial, double* wait_s, double* busy_s) {
   using mpi::Tag;
   ignore_forwarded_signals();

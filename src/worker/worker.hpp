@@ -9,6 +9,7 @@
 
 #include "conditions.hpp"
 #include "config.hpp"
+#include "mpi_session.hpp"
 #include "trial.hpp"
 
 namespace gaitevo {
@@ -30,6 +31,10 @@ struct WorkerEnd {
 // `wait_s`, when given, receives the wall seconds spent waiting for the master's messages;
 // `busy_s` the wall seconds spent in trials.
 WorkerEnd run_worker(MPI_Comm comm, const TrialFunction& trial = {}, double* wait_s = nullptr, double* busy_s = nullptr);
+
+// Ends a worker as its loop ended: at once with end.code when the master ends the job without
+// MPI_Finalize, else returns end.code (the session then finalizes).
+int finish_worker(const mpi::Session& session, const WorkerEnd& end);
 
 // The longest sleep, in us, of a waiting worker between polls: 1 ms, times the ranks per core
 // of this node when they outnumber its cores, at most 20 ms.
