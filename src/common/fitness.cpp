@@ -15,6 +15,7 @@ double trial_fitness(const TrialResult& r, const FitnessConfig& fc, double durat
   // a completed course ends the trial early and counts as surviving all of it.
   const double span = duration + fc.hold_s;
   const double alive = r.fell ? r.fall_time_s : r.course.completed ? span : r.time_s;
+  const double measured = f;
   if (fc.survival_power > 0) f *= std::pow(std::clamp(alive / span, 0.0, 1.0), fc.survival_power);
   f += fc.survival_weight * alive;
   f *= 1.0 - fc.upright_weight + fc.upright_weight * r.upright;
@@ -23,6 +24,7 @@ double trial_fitness(const TrialResult& r, const FitnessConfig& fc, double durat
     const double lift = std::min(1.0, r.swing_clearance_m / fc.clearance_m);
     f *= fc.clearance_floor + (1.0 - fc.clearance_floor) * lift;
   }
+  if (fc.speed_target_mps > 0) f *= std::min(1.0, measured / std::max(1.0, alive) / fc.speed_target_mps);
   if (fc.heading_weight > 0) f *= std::exp(-fc.heading_weight * r.course.heading_error_deg * std::numbers::pi / 180.0);
   if (r.fell) f *= fc.fallen_factor;
   return std::isfinite(f) ? f : 0.0;

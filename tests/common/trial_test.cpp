@@ -391,3 +391,28 @@ TEST(Trial, TheClearanceFloorKeepsItsShareOfTheFitnessOfAGaitWithoutSteps) {
   stepper.swing_clearance_m = 0.10;
   EXPECT_EQ(trial_fitness(stepper, fc, 10.0), unshaped);
 }
+
+// fitness.speed_target: a gait below the target pace (distance over the time it was up, at
+// least 1 s) keeps the fraction pace / target of its fitness; at or above it nothing changes;
+// a fall counts only the time up to it, and a lunge that falls at once gains nothing.
+TEST(Trial, TheSpeedTargetScalesASlowGaitByItsPaceAndLeavesAFastOne) {
+  TrialResult slow;  // 6 m in 10 s, up: 0.6 m/s
+  slow.distance_m = 6.0;
+  slow.time_s = 10.0;
+  FitnessConfig fc;
+  const double unshaped = trial_fitness(slow, fc, 10.0);
+  fc.speed_target_mps = 0.8;
+  EXPECT_DOUBLE_EQ(trial_fitness(slow, fc, 10.0), unshaped * 0.75);
+  TrialResult fast = slow;  // 9 m in 10 s
+  fast.distance_m = 9.0;
+  EXPECT_EQ(trial_fitness(fast, fc, 10.0), trial_fitness(fast, FitnessConfig{}, 10.0));
+  TrialResult fell = slow;  // 3.2 m before a fall at 4 s: 0.8 m/s while up
+  fell.distance_m = 3.2;
+  fell.fell = true;
+  fell.fall_time_s = 4.0;
+  EXPECT_EQ(trial_fitness(fell, fc, 10.0), trial_fitness(fell, FitnessConfig{}, 10.0));
+  TrialResult lunge = fell;  // 0.4 m before a fall at 0.2 s: paced over 1 s
+  lunge.distance_m = 0.4;
+  lunge.fall_time_s = 0.2;
+  EXPECT_DOUBLE_EQ(trial_fitness(lunge, fc, 10.0), trial_fitness(lunge, FitnessConfig{}, 10.0) * 0.5);
+}
