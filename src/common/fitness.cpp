@@ -24,7 +24,12 @@ double trial_fitness(const TrialResult& r, const FitnessConfig& fc, double durat
     const double lift = std::min(1.0, r.swing_clearance_m / fc.clearance_m);
     f *= fc.clearance_floor + (1.0 - fc.clearance_floor) * lift;
   }
-  if (fc.speed_target_mps > 0) f *= std::min(1.0, measured / std::max(1.0, alive) / fc.speed_target_mps);
+  if (fc.speed_target_mps > 0) {
+    // The time the measured distance took: a completed course's finish, else the time up
+    // within the trial (a hold adds survival, not distance).
+    const double paced = r.course.completed ? r.time_s : std::min(alive, duration);
+    f *= std::min(1.0, measured / std::max(1.0, paced) / fc.speed_target_mps);
+  }
   if (fc.heading_weight > 0) f *= std::exp(-fc.heading_weight * r.course.heading_error_deg * std::numbers::pi / 180.0);
   if (r.fell) f *= fc.fallen_factor;
   return std::isfinite(f) ? f : 0.0;

@@ -392,9 +392,10 @@ TEST(Trial, TheClearanceFloorKeepsItsShareOfTheFitnessOfAGaitWithoutSteps) {
   EXPECT_EQ(trial_fitness(stepper, fc, 10.0), unshaped);
 }
 
-// fitness.speed_target: a gait below the target pace (distance over the time it was up, at
-// least 1 s) keeps the fraction pace / target of its fitness; at or above it nothing changes;
-// a fall counts only the time up to it, and a lunge that falls at once gains nothing.
+// fitness.speed_target: a gait below the target pace (the measured distance over the time it
+// took, at least 1 s) keeps the fraction pace / target of its fitness, whatever the other
+// terms; at or above it nothing changes; a fall counts only the time up to it, a hold adds
+// survival but no time to the pace, and a completed course is paced to its finish.
 TEST(Trial, TheSpeedTargetScalesASlowGaitByItsPaceAndLeavesAFastOne) {
   TrialResult slow;  // 6 m in 10 s, up: 0.6 m/s
   slow.distance_m = 6.0;
@@ -415,4 +416,25 @@ TEST(Trial, TheSpeedTargetScalesASlowGaitByItsPaceAndLeavesAFastOne) {
   lunge.distance_m = 0.4;
   lunge.fall_time_s = 0.2;
   EXPECT_DOUBLE_EQ(trial_fitness(lunge, fc, 10.0), trial_fitness(lunge, FitnessConfig{}, 10.0) * 0.5);
+  FitnessConfig shaped = fc;  // the pace is the distance's, not the shaped fitness's
+  shaped.survival_power = 2.0;
+  FitnessConfig shaped_off = shaped;
+  shaped_off.speed_target_mps = 0.0;
+  EXPECT_DOUBLE_EQ(trial_fitness(lunge, shaped, 10.0), trial_fitness(lunge, shaped_off, 10.0) * 0.5);
+  TrialResult held = slow;  // 6 m in the 10-s trial, up through a 10-s hold: still 0.6 m/s
+  held.time_s = 20.0;
+  FitnessConfig hold = fc;
+  hold.hold_s = 10.0;
+  FitnessConfig hold_off = hold;
+  hold_off.speed_target_mps = 0.0;
+  EXPECT_DOUBLE_EQ(trial_fitness(held, hold, 10.0), trial_fitness(held, hold_off, 10.0) * 0.75);
+  TrialResult course;  // a 12-m course completed at 12 s of 30: 1 m/s, above the target
+  course.course.progress_m = 12.0;
+  course.course.completed = true;
+  course.time_s = 12.0;
+  FitnessConfig on_course = fc;
+  on_course.measure = "course";
+  FitnessConfig on_course_off = on_course;
+  on_course_off.speed_target_mps = 0.0;
+  EXPECT_EQ(trial_fitness(course, on_course, 30.0), trial_fitness(course, on_course_off, 30.0));
 }
