@@ -197,9 +197,9 @@ double range_scale(const RandomizeConfig& rz, const TaskSpec& task) {
 Config task_config(const Config& cfg, const TaskSpec& task) {
   Config c = cfg;
   const RandomizeConfig& rz = cfg.randomize;
+  const double scale = task.kind == TrialKind::Training ? range_scale(rz, task) : 1.0;  // the ranges' width
   if (task.kind == TrialKind::Training && !(rz.include_plain && task.trial == 0)) {
     Draw d(derive_seed({cfg.ga.seed, std::uint64_t(task.generation), std::uint64_t(task.trial), kTrainingStream}));
-    const double scale = range_scale(rz, task);
     draw_condition(c, scaled(rz, scale), d, false);
     scale_course(c.world, scale);
   } else if (task.kind == TrialKind::Validation && task.trial > 0) {
@@ -217,6 +217,10 @@ Config task_config(const Config& cfg, const TaskSpec& task) {
   // The swing-clearance target of the randomised phase (the plain phase keeps the fitness's own).
   if ((task.kind == TrialKind::Training || task.kind == TrialKind::Validation) && rz.clearance_m > 0)
     c.fitness.clearance_m = rz.clearance_m;
+  // The pace asked of the wider levels and of the validation set (the rest keeps the fitness's).
+  if (((task.kind == TrialKind::Training && scale >= rz.speed_scale) || task.kind == TrialKind::Validation) &&
+      rz.speed_target > 0)
+    c.fitness.speed_target_mps = rz.speed_target;
   return c;
 }
 

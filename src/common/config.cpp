@@ -409,6 +409,9 @@ void validate(const Config& c) {
   if (restarts && c.ga.restart_level > rz.ramp_generations)
     fail("ga.restart_level", std::to_string(c.ga.restart_level) + " is above randomize.ramp_generations = " +
                                  std::to_string(rz.ramp_generations) + ", the widest level: every attempt would restart");
+  if (rz.speed_scale > 0 && rz.speed_target == 0)
+    fail("randomize.speed_scale", format_shortest(rz.speed_scale) +
+                                      " is the threshold of randomize.speed_target, which is off: set it > 0, or 0 here");
   if (c.fitness.clearance_floor > 0 && c.fitness.clearance_m == 0 && rz.clearance_m == 0)
     fail("fitness.clearance_floor", format_shortest(c.fitness.clearance_floor) +
                                         " shapes the clearance term, which is off: set fitness.clearance_m or "

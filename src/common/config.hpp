@@ -623,6 +623,11 @@ struct RandomizeConfig {
   double clearance_m = 0.0;         // m: fitness.clearance_m of the training trials of randomised
                                     // generations and of the validation trials; the plain phase
                                     // keeps fitness.clearance_m (0: fitness.clearance_m throughout)
+  double speed_target = 0.0;        // m/s: fitness.speed_target of the training trials whose range
+                                    // scale is at least speed_scale and of the validation trials
+                                    // (0: fitness.speed_target throughout)
+  double speed_scale = 0.0;         // 0..1: the range scale (level / ramp_generations) from which
+                                    // training trials get speed_target (0: every randomised one)
 
   // The keys of [randomize], in the order of the TOML files.
   static void keys(KeyTable<RandomizeConfig>& t) {
@@ -697,6 +702,14 @@ struct RandomizeConfig {
            "fitness.clearance_m of the randomised generations' training trials and of the validation trials "
            "(0: fitness.clearance_m throughout)",
            &RandomizeConfig::clearance_m);
+    t.real(kConditionLater, "randomize.speed_target", "m/s", 0, 10,
+           "fitness.speed_target of the training trials at range scale randomize.speed_scale or wider "
+           "and of the validation trials (0: fitness.speed_target throughout)",
+           &RandomizeConfig::speed_target);
+    t.real(kConditionLater, "randomize.speed_scale", "", 0, 1,
+           "range scale (curriculum level / ramp_generations) from which training trials get "
+           "randomize.speed_target (0: every randomised one)",
+           &RandomizeConfig::speed_scale);
   }
 };
 

@@ -6,6 +6,7 @@
 #include "battery.hpp"
 #include "conditions.hpp"
 #include "elman.hpp"
+#include "errors.hpp"
 #include <map>
 #include "genome.hpp"
 #include "trial.hpp"
@@ -312,6 +313,45 @@ TEST(Conditions, TheRandomisedClearanceTargetScalesOnlyTheRandomisedAndValidatio
   std::vector<TrialResult> trials;
   for (int v = 0; v < 2; ++v) trials.push_back(run_task(w, {TrialKind::Validation, 0, v}, walker.genes));
   EXPECT_EQ(evaluate(make_robot_spec(w), walker.genes, w).fitness, aggregate_result(trials, w.randomize).fitness);
+}
+
+// randomize.speed_target: the pace asked of the randomised phase's training trials from range
+// scale randomize.speed_scale on (level / ramp_generations) and of every validation trial; the
+// narrower levels, the plain phase and the battery keep fitness.speed_target; no condition
+// changes. A scale threshold without a target is refused, naming the key.
+TEST(Conditions, TheRandomisedSpeedTargetAppliesFromItsScaleAndToTheValidationSet) {
+  Config c = randomised();
+  c.randomize.start_generation = 5;
+  c.randomize.ramp_generations = 10;
+  c.randomize.schedule = "adaptive";
+  c.fitness.speed_target_mps = 0.3;
+  Config gated = c;
+  gated.randomize.speed_target = 0.94;
+  gated.randomize.speed_scale = 0.5;
+  const auto target = [&](const TaskSpec& t) { return task_config(gated, t).fitness.speed_target_mps; };
+  EXPECT_EQ(target({TrialKind::Training, 9, 1, 4}), 0.3);   // level 4 of 10: narrower
+  EXPECT_EQ(target({TrialKind::Training, 9, 1, 5}), 0.94);  // level 5: half the width
+  EXPECT_EQ(target({TrialKind::Training, 9, 1, 10}), 0.94);
+  EXPECT_EQ(target({TrialKind::Validation, 0, 0}), 0.94);
+  EXPECT_EQ(target({TrialKind::Validation, 0, 3}), 0.94);
+  EXPECT_EQ(target({TrialKind::Plain, 0, 0}), 0.3);
+  EXPECT_EQ(target({TrialKind::Battery, 0, 3}), 0.3);
+  Config got = task_config(gated, {TrialKind::Training, 9, 2, 7});
+  got.randomize = c.randomize;
+  got.fitness.speed_target_mps = 0.3;
+  EXPECT_EQ(text(got), text(task_config(c, {TrialKind::Training, 9, 2, 7})));  // the same draws
+  Config from_zero = gated;
+  from_zero.randomize.speed_scale = 0.0;
+  EXPECT_EQ(task_config(from_zero, {TrialKind::Training, 5, 0, 0}).fitness.speed_target_mps, 0.94);
+  Config threshold_only = c;
+  threshold_only.randomize.speed_scale = 0.5;
+  std::string refusal = "accepted";
+  try {
+    validate(threshold_only);
+  } catch (const ConfigError& e) {
+    refusal = e.what();
+  }
+  EXPECT_NE(refusal.find("randomize.speed_scale"), std::string::npos) << refusal;
 }
 
 TEST(Battery, ListsTheDocumentedConditions) {

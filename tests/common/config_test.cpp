@@ -105,6 +105,7 @@ Config default_for(const std::string& key) {
     c.world.course = "random";
   }
   if (key == "fitness.clearance_floor") c.fitness.clearance_m = 0.08;
+  if (key == "randomize.speed_scale") c.randomize.speed_target = 0.94;
   return c;
 }
 
