@@ -128,9 +128,9 @@ int evolve_mpi(const EvolveOptions& o) {
     }
     // A hung rank never reaches MPI_Finalize, which would wait for it: the files are final,
     // so the job ends here, every answering rank with the same code, none in MPI_Finalize
-    // (mpirun kills the hung ones; docs/EVOLVE.md, "Hung workers"). The status is written before the workers go: mpirun may then kill
-    // rank 0 before it exits. An interrupted run keeps 75 (resumable, requeued); a finished
-    // one gets 76 (not requeued onto the same node).
+    // (mpirun kills the hung ones; docs/EVOLVE.md, "Hung workers"). The status is written
+    // before the workers go: mpirun may then kill rank 0 before it exits. An interrupted run
+    // keeps 75 (resumable, requeued); a finished one gets 76 (not requeued onto the same node).
     if (hung > 0) {
       const int end = code == kExitInterrupted ? kExitInterrupted : kExitHungRank;
       std::cerr << "gaitevo: warning: " << hung << " worker rank(s) stopped answering during the run; the run's "

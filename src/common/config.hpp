@@ -438,7 +438,8 @@ struct FitnessConfig {
   double clearance_floor = 0.0;     // 0..1: the share of the fitness the clearance term keeps at zero
                                     // clearance (no step): f x (floor + (1 - floor) x min(1, c / target))
   double speed_target_mps = 0.0;    // m/s: fitness x min(1, pace / this), pace = the measured distance
-                                    // / max(1 s, time survived) (0 = off): below the target the
+                                    // / max(1 s, the time it took: the time up within the trial, or a
+                                    // completed course's finish) (0 = off): below the target the
                                     // fitness grows with the square of the pace, not linearly
 
   // The keys of [fitness], in the order of the TOML files.
@@ -474,7 +475,7 @@ struct FitnessConfig {
            "share of the fitness the clearance term keeps at zero clearance (0: none)",
            &FitnessConfig::clearance_floor);
     t.real(kModelLater, "fitness.speed_target", "m/s", 0, 10,
-           "fitness x min(1, distance / max(1 s, time survived) / this) (0: off)",
+           "fitness x min(1, distance / max(1 s, the time it took) / this) (0: off)",
            &FitnessConfig::speed_target_mps);
   }
 };

@@ -169,9 +169,9 @@ void stop_workers(MPI_Comm comm, const std::vector<char>& skip = {});
 
 // Ends the job without MPI_Finalize, for a run with hung ranks: every worker not in `hung`
 // exits with `code` once it has run the tasks sent before, as rank 0 then does
-// (mpi::Session::leave, finish_worker). A worker waiting in
-// MPI_Finalize's fence for a stopped rank while mpirun tears the job down once hung
-// Open MPI 4.1's mpirun (CI, mpi.hung_worker): no rank enters the fence.
+// (mpi::Session::leave, finish_worker). A worker waiting in MPI_Finalize's fence for a
+// stopped rank while mpirun tore the job down once hung Open MPI 4.1's mpirun (CI,
+// mpi.hung_worker, the likely cause): no rank enters the fence.
 void release_workers(MPI_Comm comm, const std::vector<char>& hung, int code);
 
 }  // namespace gaitevo

@@ -31,6 +31,14 @@ Config randomised() {
   rz.start_speed = 0.3;
   return c;
 }
+// randomised() under the adaptive schedule, from generation 5, over 10 levels.
+Config adaptive_randomised() {
+  Config c = randomised();
+  c.randomize.start_generation = 5;
+  c.randomize.ramp_generations = 10;
+  c.randomize.schedule = "adaptive";
+  return c;
+}
 std::string text(const Config& c) { return to_toml(c); }
 }  // namespace
 
@@ -275,10 +283,7 @@ TEST(Conditions, EvaluateJudgesARandomisedGenomeOnTheValidationSet) {
 // in every validation trial, so those fitnesses are scaled; the plain phase's trials and the
 // battery keep the configuration's own fitness, and no condition changes.
 TEST(Conditions, TheRandomisedClearanceTargetScalesOnlyTheRandomisedAndValidationTrials) {
-  Config c = randomised();
-  c.randomize.start_generation = 5;
-  c.randomize.ramp_generations = 10;
-  c.randomize.schedule = "adaptive";
+  Config c = adaptive_randomised();
   c.fitness.clearance_m = 0.03;
   Config gated = c;
   gated.randomize.clearance_m = 0.08;
@@ -320,10 +325,7 @@ TEST(Conditions, TheRandomisedClearanceTargetScalesOnlyTheRandomisedAndValidatio
 // narrower levels, the plain phase and the battery keep fitness.speed_target; no condition
 // changes. A scale threshold without a target is refused, naming the key.
 TEST(Conditions, TheRandomisedSpeedTargetAppliesFromItsScaleAndToTheValidationSet) {
-  Config c = randomised();
-  c.randomize.start_generation = 5;
-  c.randomize.ramp_generations = 10;
-  c.randomize.schedule = "adaptive";
+  Config c = adaptive_randomised();
   c.fitness.speed_target_mps = 0.3;
   Config gated = c;
   gated.randomize.speed_target = 0.94;
