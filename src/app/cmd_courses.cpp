@@ -82,6 +82,7 @@ nlohmann::ordered_json row(std::uint64_t seed, const TrialResult& r) {
           {"progress_m", r.course.progress_m},
           {"length_m", r.course.length_m},
           {"heading_error_deg", r.course.heading_error_deg},
+          {"obstacle_gap_m", r.course.obstacle_gap_m},
           {"time_s", time},
           {"speed_mps", time > 0 ? r.course.progress_m / time : 0.0},
           {"fell", r.fell},
@@ -89,14 +90,14 @@ nlohmann::ordered_json row(std::uint64_t seed, const TrialResult& r) {
 }
 
 std::string table(const nlohmann::ordered_json& j) {
-  std::string out = "course_seed  reached  completed  progress_m  length_m  heading_err  speed  fell_at\n";
+  std::string out = "course_seed  reached  completed  progress_m  length_m  heading_err  gap_m  speed  fell_at\n";
   char line[200];
   for (const auto& c : j["courses"]) {
-    std::snprintf(line, sizeof line, "%-11s  %3d/%-3d  %-9s  %10.2f  %8.2f  %11.1f  %5.2f  %s\n",
+    std::snprintf(line, sizeof line, "%-11s  %3d/%-3d  %-9s  %10.2f  %8.2f  %11.1f  %5.2f  %5.2f  %s\n",
                   std::to_string(c["course_seed"].get<std::uint64_t>()).c_str(), c["reached"].get<int>(),
                   c["waypoints"].get<int>(), c["completed"].get<bool>() ? "yes" : "no", c["progress_m"].get<double>(),
-                  c["length_m"].get<double>(), c["heading_error_deg"].get<double>(), c["speed_mps"].get<double>(),
-                  c["fell"].get<bool>() ? format_g(c["time_s"].get<double>(), 4).c_str() : "-");
+                  c["length_m"].get<double>(), c["heading_error_deg"].get<double>(), c["obstacle_gap_m"].get<double>(),
+                  c["speed_mps"].get<double>(), c["fell"].get<bool>() ? format_g(c["time_s"].get<double>(), 4).c_str() : "-");
     out += line;
   }
   std::snprintf(line, sizeof line, "completed %d/%d (%.1f%%) within %s s, fell %d; heading error %.1f deg, speed %.2f m/s (medians)",

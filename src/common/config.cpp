@@ -416,6 +416,12 @@ void validate(const Config& c) {
     fail("fitness.clearance_floor", format_shortest(c.fitness.clearance_floor) +
                                         " shapes the clearance term, which is off: set fitness.clearance_m or "
                                         "randomize.clearance_m > 0, or 0 here");
+  if (c.fitness.obstacle_gap_floor > 0 && c.fitness.obstacle_gap_m == 0)
+    fail("fitness.obstacle_gap_floor", format_shortest(c.fitness.obstacle_gap_floor) +
+                                           " shapes the obstacle-gap term, which is off: set fitness.obstacle_gap_m > 0, or 0 here");
+  if (c.fitness.obstacle_gap_m > 0 && c.world.course == "none")
+    fail("fitness.obstacle_gap_m", format_shortest(c.fitness.obstacle_gap_m) +
+                                       " m is a gap to a course's obstacles, and world.course is \"none\": set a course, or 0 here");
   if (rz.retreat_survival > rz.advance_survival)
     fail("randomize.retreat_survival", format_shortest(rz.retreat_survival) + " is above randomize.advance_survival = " + format_shortest(rz.advance_survival));
   if (c.world.course_leg_min_m > c.world.course_leg_max_m)

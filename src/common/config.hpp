@@ -437,6 +437,10 @@ struct FitnessConfig {
                                     // (0 = off): a gait that shuffles its feet trips at the first bump
   double clearance_floor = 0.0;     // 0..1: the share of the fitness the clearance term keeps at zero
                                     // clearance (no step): f x (floor + (1 - floor) x min(1, c / target))
+  double obstacle_gap_m = 0.0;      // m: fitness x min(1, the smallest gap kept to a tall obstacle / this)
+                                    // (0 = off; courses): a leg that brushes a box falls, a near miss
+                                    // would otherwise score as a clear pass
+  double obstacle_gap_floor = 0.0;  // 0..1: the share the gap term keeps at a gap of 0 (a touch)
   double speed_target_mps = 0.0;    // m/s: fitness x min(1, pace / this), pace = the measured distance
                                     // / max(1 s, the time it took: the time up within the trial, or a
                                     // completed course's finish) (0 = off): below the target the
@@ -474,6 +478,12 @@ struct FitnessConfig {
     t.real(kModelLater, "fitness.clearance_floor", "", 0, 1,
            "share of the fitness the clearance term keeps at zero clearance (0: none)",
            &FitnessConfig::clearance_floor);
+    t.real(kModelLater, "fitness.obstacle_gap_m", "m", 0, 1,
+           "fitness x min(1, smallest gap of a limb or the head to a tall obstacle / this) (0: off)",
+           &FitnessConfig::obstacle_gap_m);
+    t.real(kModelLater, "fitness.obstacle_gap_floor", "", 0, 1,
+           "share of the fitness the obstacle-gap term keeps at a gap of 0 (0: none)",
+           &FitnessConfig::obstacle_gap_floor);
     t.real(kModelLater, "fitness.speed_target", "m/s", 0, 10,
            "fitness x min(1, distance / max(1 s, the time it took) / this) (0: off)",
            &FitnessConfig::speed_target_mps);

@@ -5,6 +5,13 @@
 #include <numbers>
 
 namespace gaitevo {
+namespace {
+// The share a shaping term keeps of the fitness: `floor` at 0, rising linearly to 1 at the
+// target and staying there.
+double floored_share(double value, double target, double floor) {
+  return floor + (1.0 - floor) * std::min(1.0, value / target);
+}
+}  // namespace
 
 double trial_fitness(const TrialResult& r, const FitnessConfig& fc, double duration) {
   if (r.diverged) return 0.0;
@@ -20,10 +27,8 @@ double trial_fitness(const TrialResult& r, const FitnessConfig& fc, double durat
   f += fc.survival_weight * alive;
   f *= 1.0 - fc.upright_weight + fc.upright_weight * r.upright;
   if (fc.tilt_weight > 0) f *= std::exp(-fc.tilt_weight * r.excess_tilt);
-  if (fc.clearance_m > 0) {
-    const double lift = std::min(1.0, r.swing_clearance_m / fc.clearance_m);
-    f *= fc.clearance_floor + (1.0 - fc.clearance_floor) * lift;
-  }
+  if (fc.clearance_m > 0) f *= floored_share(r.swing_clearance_m, fc.clearance_m, fc.clearance_floor);
+  if (fc.obstacle_gap_m > 0) f *= floored_share(r.course.obstacle_gap_m, fc.obstacle_gap_m, fc.obstacle_gap_floor);
   if (fc.speed_target_mps > 0) {
     // The time the measured distance took: a completed course's finish, else the time up
     // within the trial (a hold adds survival, not distance).

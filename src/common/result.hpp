@@ -22,7 +22,7 @@ struct GaitSummary {
   double max_tilt_deg = 0.0;        // largest torso tilt from upright, degrees
 };
 
-// How a trial went on a course (issue 12; all zero without one).
+// How a trial went on a course (issue 12; all zero without one, but the gap).
 struct CourseSummary {
   int waypoints = 0;                // waypoints of the course (0: no course)
   int reached = 0;                  // waypoints reached in order, within 1 m
@@ -30,6 +30,9 @@ struct CourseSummary {
   double progress_m = 0.0;          // arc length of the CoM's projection onto the path
   double length_m = 0.0;            // length of the path, start to last waypoint
   double heading_error_deg = 0.0;   // mean |angle| between the CoM velocity (1 s) and the leg
+  double obstacle_gap_m = 1.0;      // m: the smallest gap between a limb or the head and a tall
+                                    // obstacle while up, at most 1 (obstacle_gap.hpp's cap; also
+                                    // without tall obstacles)
 };
 
 struct TrialResult {
@@ -127,6 +130,9 @@ inline constexpr ResultField kResultFields[] = {
     {"course.heading_error_deg", "deg",
      "mean absolute angle between the CoM velocity (over 1 s) and the current leg, from 3 s after each waypoint",
      24, "heading_error_deg", GAITEVO_RESULT_REF(course.heading_error_deg)},
+    {"course.obstacle_gap_m", "m",
+     "smallest gap between a limb or the head and a tall obstacle while up, at most 1 (fitness.obstacle_gap_m's input)",
+     26, "obstacle_gap_m", GAITEVO_RESULT_REF(course.obstacle_gap_m)},
     {"swing_clearance_m", "m",
      "mean over the completed steps of the swing foot's highest clearance above the terrain (fitness.clearance_m's input)",
      25, "", GAITEVO_RESULT_REF(swing_clearance_m)},

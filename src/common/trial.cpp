@@ -9,6 +9,7 @@
 #include "fitness.hpp"
 #include "hash.hpp"
 #include "metrics.hpp"
+#include "obstacle_gap.hpp"
 #include "perturb.hpp"
 #include "recorder.hpp"
 #include "sensors.hpp"
@@ -103,10 +104,12 @@ TrialResult replay_trial(TrialRun& run, const std::vector<std::vector<double>>& 
   return r;
 }
 
-// The stages that measure the trial: metrics, the course and, when asked, the recorder.
+// The stages that measure the trial: metrics, the course, the gap kept to its obstacles and,
+// when asked, the recorder.
 struct Observers {
   TrialMetrics& metrics;
   CourseTracker& course;
+  ObstacleGap& gap;
   TrialRecorder* recorder;
 };
 
@@ -122,7 +125,10 @@ bool end_of_period(TrialRun& run, long step, const Observers& o, const Controlle
     return false;
   }
   metrics.sample(s);
-  if (!metrics.has_fallen()) o.course.sample(run.state);  // the course ends at the fall
+  if (!metrics.has_fallen()) {  // the course ends at the fall
+    o.course.sample(run.state);
+    if (o.gap.active()) o.gap.sample(s);
+  }
   if (o.recorder) o.recorder->record(s, controller.outputs());
   if (metrics.fallen(s) && metrics.mark_fall(s) && run.cfg.trial.stop_on_fall) return false;
   return !o.course.completed();
@@ -140,6 +146,7 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
   if (rec) recorder.emplace(*rec, spec, run.scene);
   CourseTracker course(run.course, run.clock.control_period(), cfg.controller.heading_lookahead_m);
   course.start(s);
+  ObstacleGap gap(spec, run.course);
   const RangeFinder rays(spec, run.scene, cfg.controller);
   Perturber perturb(cfg, spec);
   const std::size_t n_axes = spec.axes.size();
@@ -147,7 +154,7 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
   std::vector<double> target(n_axes), applied(n_axes), speed(n_axes, 0.0);
   for (std::size_t i = 0; i < n_axes; ++i) applied[i] = target[i] = spec.axes[i].rest_rad;
   controller.reset();
-  const Observers observers{metrics, course, recorder ? &*recorder : nullptr};
+  const Observers observers{metrics, course, gap, recorder ? &*recorder : nullptr};
   std::uint64_t hash = kFnvOffset;
   long step = 0;
   for (; step < run.clock.total_steps; ++step) {
@@ -182,6 +189,7 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
   if (pose_hash) *pose_hash = hash;
   TrialResult r = metrics.result(int(step));
   course.fill(r, metrics.fall_or_end());
+  gap.fill(r);
   r.fitness = trial_fitness(r, cfg.fitness, cfg.trial.duration);
   return r;
 }

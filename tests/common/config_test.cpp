@@ -105,6 +105,8 @@ Config default_for(const std::string& key) {
     c.world.course = "random";
   }
   if (key == "fitness.clearance_floor") c.fitness.clearance_m = 0.08;
+  if (key == "fitness.obstacle_gap_m" || key == "fitness.obstacle_gap_floor") c.world.course = "random";
+  if (key == "fitness.obstacle_gap_floor") c.fitness.obstacle_gap_m = 0.1;
   if (key == "randomize.speed_scale") c.randomize.speed_target = 0.94;
   return c;
 }
@@ -128,11 +130,12 @@ TEST(Config, EveryKeyChangedTogetherRoundTrips) {
   Config c;
   std::size_t changed = 0;
   for (const KeyInfo& k : config_keys()) changed += change_key(c, k);
-  // All but five: randomize.trials (above), world.course and perturb.start_pitch_deg (both
+  // All but seven: randomize.trials (above), world.course and perturb.start_pitch_deg (both
   // refused on world.slope_deg's slope), controller.steer_yield_s (it needs two rays; the
-  // loop gives controller.range_rays 1) and fitness.heading_weight (it needs the course
-  // measure; the loop gives fitness.measure "forward").
-  EXPECT_GE(changed + 5, config_keys().size());
+  // loop gives controller.range_rays 1), fitness.heading_weight (it needs the course
+  // measure; the loop gives fitness.measure "forward"), fitness.obstacle_gap_m (it needs a
+  // course) and fitness.obstacle_gap_floor (it needs fitness.obstacle_gap_m).
+  EXPECT_GE(changed + 7, config_keys().size());
   const Config d = parse_config(to_toml(c), "test");
   EXPECT_EQ(to_toml(d), to_toml(c));
   EXPECT_EQ(model_toml(d), model_toml(c));
@@ -302,7 +305,7 @@ TEST(Config, EveryKeyDeclaresItsRule) {
 TEST(Config, LaterKeysAtTheirDefaultLeaveTheFingerprintAlone) {
   const Config def;
   for (const char* key : {"hold_s", "posture_kp", "posture_kd", "step_kv", "heading_weight", "clearance_m",
-                          "clearance_floor"})
+                          "clearance_floor", "obstacle_gap_m", "obstacle_gap_floor"})
     EXPECT_EQ(model_toml(def).find(std::string(key) + " ="), std::string::npos) << key;
   Config held = def;
   held.fitness.hold_s = 5.0;

@@ -396,10 +396,7 @@ TEST(Course, TheResultCarriesTheCourseOnlyWithACourse) {
 // error in rad): a straighter walk of the same progress scores more, 0 leaves it as it was;
 // without the course measure the key is refused by name.
 TEST(Course, TheHeadingWeightDiscountsProgressByTheHeadingError) {
-  TrialResult r;
-  r.time_s = 20.0;
-  r.course.waypoints = 3;
-  r.course.progress_m = 12.0;
+  TrialResult r = test::course_trial(12.0);
   FitnessConfig fc;
   fc.measure = "course";
   const auto fitness_at = [&](double error_deg, double weight) {
@@ -803,4 +800,16 @@ TEST(Course, TheTurnTowardTheWaypointYieldsToTheSideWhereAnObstacleWasSeen) {
   EXPECT_NEAR(left_hip_targets(*c, spec, right_goal, 1)[0], -0.3, 1e-12) << "no yield away from the seen side";
   c->reset();
   EXPECT_NEAR(left_hip_targets(*c, spec, clear, 1)[0], 0.3, 1e-12) << "a new trial has seen nothing";
+}
+
+// The term needs a course, and its floor needs the term: each refused with its key named.
+TEST(Course, TheObstacleGapKeysWithoutWhatTheyShapeAreRefusedByName) {
+  Config cfg;
+  cfg.fitness.obstacle_gap_m = 0.1;
+  EXPECT_NE(error_of(cfg).find("fitness.obstacle_gap_m"), std::string::npos);
+  cfg.world.course = "random";
+  EXPECT_EQ(error_of(cfg), "");
+  cfg.fitness.obstacle_gap_m = 0;
+  cfg.fitness.obstacle_gap_floor = 0.5;
+  EXPECT_NE(error_of(cfg).find("fitness.obstacle_gap_floor"), std::string::npos);
 }

@@ -43,6 +43,16 @@ inline GenomeFile genome_written_with(const Config& cfg, std::uint64_t seed) {
   return g;
 }
 
+// A course trial of 20 s without a fall that made `progress_m` along a 3-waypoint course,
+// for the course fitness terms' tests.
+inline TrialResult course_trial(double progress_m) {
+  TrialResult r;
+  r.time_s = 20.0;
+  r.course.waypoints = 3;
+  r.course.progress_m = progress_m;
+  return r;
+}
+
 // A trial result with every field away from its default (and exactly representable).
 inline TrialResult result_with_every_field() {
   TrialResult r;
