@@ -8,24 +8,28 @@ namespace gaitevo {
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 // Points sampled along a capsule's axis (its ends included): the gap is the smallest over
-// them. Between two points 1/16 of the axis apart (2-3 cm on the robot's limbs) a box's edge
-// can come closer than both by at most 1.3 cm at contact and under 2 mm at a 5-cm gap.
+// them. A box edge across the axis between two points h apart is overstated by at most
+// sqrt(r^2 + (h/2)^2) - r, about h^2 / (8 r): 1 mm on the robot's limbs (h 2-3 cm, r 4-10 cm).
 constexpr int kAxisPoints = 17;
 
-// m: no surface of the robot is farther than this from its CoM, horizontally, at the start:
-// each body's centre distance plus its size's diagonal; twice that bounds a moving robot.
-double robot_reach(const RobotSpec& spec) {
-  std::array<double, 2> com{0, 0};
-  double mass = 0;
-  for (const BodySpec& b : spec.bodies) {
-    com = {com[0] + b.mass * b.pos[0], com[1] + b.mass * b.pos[1]};
-    mass += b.mass;
+// m: the largest extent of a body: a box's diagonal, a capsule's length with both caps, a
+// sphere's diameter.
+double body_extent(const BodySpec& b) {
+  switch (b.shape) {
+    case Shape::Box: return std::hypot(b.size[0], b.size[1], b.size[2]);
+    case Shape::Capsule: return b.size[1] + 2 * b.size[0];
+    case Shape::Sphere: return 2 * b.size[0];
   }
-  double far = 0;
-  for (const BodySpec& b : spec.bodies)
-    far = std::max(far, std::hypot(b.pos[0] - com[0] / mass, b.pos[1] - com[1] / mass) +
-                            std::hypot(b.size[0], b.size[1], b.size[2]));
-  return 2 * far;
+  return 0.0;
+}
+
+// m: a bound on how far any point of the robot can be from its CoM, in any pose: the robot is
+// one connected chain of bodies and the CoM lies within their hull, so no two of its points
+// are farther apart than the sum of the bodies' extents.
+double robot_reach(const RobotSpec& spec) {
+  double sum = 0;
+  for (const BodySpec& b : spec.bodies) sum += body_extent(b);
+  return sum;
 }
 }  // namespace
 

@@ -38,7 +38,7 @@ class ObstacleGap {
 
   const RobotSpec& spec_;
   std::vector<CourseObstacle> boxes_;  // the tall obstacles
-  std::vector<double> reach_;          // per box: the horizontal CoM distance beyond which no limb can be within the cap
+  std::vector<double> reach_;          // per box: the CoM's horizontal distance beyond which no limb is within the cap
   std::vector<int> limbs_;             // capsule and sphere bodies that are not feet
   double gap_ = kObstacleGapCapM;
 };

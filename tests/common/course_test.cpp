@@ -806,10 +806,10 @@ TEST(Course, TheTurnTowardTheWaypointYieldsToTheSideWhereAnObstacleWasSeen) {
 TEST(Course, TheObstacleGapKeysWithoutWhatTheyShapeAreRefusedByName) {
   Config cfg;
   cfg.fitness.obstacle_gap_m = 0.1;
-  EXPECT_NE(error_of(cfg).find("fitness.obstacle_gap_m"), std::string::npos);
+  EXPECT_NE(error_of(cfg).find("fitness.obstacle_gap_m: 0.1 m"), std::string::npos);
   cfg.world.course = "random";
   EXPECT_EQ(error_of(cfg), "");
   cfg.fitness.obstacle_gap_m = 0;
   cfg.fitness.obstacle_gap_floor = 0.5;
-  EXPECT_NE(error_of(cfg).find("fitness.obstacle_gap_floor"), std::string::npos);
+  EXPECT_NE(error_of(cfg).find("fitness.obstacle_gap_floor: 0.5 "), std::string::npos);
 }

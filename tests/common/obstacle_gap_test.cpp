@@ -2,6 +2,9 @@
 // obstacles, and the fitness term that asks for a margin (fitness.obstacle_gap_m).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <string>
 
 #include "config.hpp"
@@ -43,6 +46,43 @@ TEST(ObstacleGap, BoxDistanceIsZeroInsideAndEuclideanOutsideATurnedBox) {
   EXPECT_NEAR(box_distance(o, {1, 3.4, 0.25}), 0.4, 1e-12);   // beyond the half-length (1) in y
   EXPECT_NEAR(box_distance(o, {1, 2, 0.8}), 0.3, 1e-12);      // above the top
   EXPECT_NEAR(box_distance(o, {1.8, 3.4, 0.25}), 0.5, 1e-12);  // the vertical edge: 0.3 and 0.4 across
+  // Turned by +30 deg (to the left): 0.5 m along the length axis from the end face is the
+  // point (cos 30, sin 30) x 1.5 m from the centre; turned the other way it would be 0.8 m off.
+  o.yaw_deg = 30;
+  const double c = std::cos(30 * std::numbers::pi / 180), s = std::sin(30 * std::numbers::pi / 180);
+  EXPECT_NEAR(box_distance(o, {1 + 1.5 * c, 2 + 1.5 * s, 0.25}), 0.5, 1e-12);
+  EXPECT_GT(box_distance(o, {1 + 1.5 * c, 2 - 1.5 * s, 0.25}), 0.6);
+}
+
+// The stage reads a capsule along its own axis (the body's z in the world: the rotation
+// matrix's third column, not its third row): a thigh turned to lie along y reaches a box on
+// the y side with its end cap, and a box on the x side sees only its side.
+TEST(ObstacleGap, ACapsuleIsMeasuredAlongItsAxis) {
+  Config cfg;
+  const RobotSpec spec = make_robot_spec(cfg);
+  const std::size_t thigh = std::size_t(std::find_if(spec.bodies.begin(), spec.bodies.end(),
+                                                      [](const BodySpec& b) { return b.name == "l_thigh"; }) -
+                                         spec.bodies.begin());
+  ASSERT_LT(thigh, spec.bodies.size());
+  const double r = spec.bodies[thigh].size[0], half = spec.bodies[thigh].size[1] / 2;
+  State s;
+  s.com = {0, 0, 0.5};
+  BodyState away;  // every other body far behind, beyond the cap
+  away.pos = {-20, 0, 0.5};
+  s.bodies.assign(spec.bodies.size(), away);
+  // R = Rz(90) Ry(90): the body's z (third column) points along +y, its third row along -x.
+  s.bodies[thigh].pos = {0, 0, 0.5};
+  s.bodies[thigh].rot = {0, -1, 0, 0, 0, 1, -1, 0, 0};
+  const auto gap_to_box_at = [&](double x, double y) {
+    Course course;
+    course.obstacles.push_back({x, y, 0, 0.2, 0.2, 1.0});  // 0.2 m square, 1 m tall
+    ObstacleGap gap(spec, course);
+    gap.sample(s);
+    return gap.gap_m();
+  };
+  EXPECT_NEAR(gap_to_box_at(0, half + r + 0.1 + 0.1), 0.1, 1e-9);  // its face 0.1 m beyond the end cap
+  EXPECT_NEAR(gap_to_box_at(r + 0.1 + 0.1, 0), 0.1, 1e-9);         // 0.1 m beside the middle
+  EXPECT_NEAR(gap_to_box_at(half + r + 0.1 + 0.1, 0), half + 0.1, 1e-9);
 }
 
 // A robot beside a tall box reports the gap from its nearest limb to the box: a box 0.3 m

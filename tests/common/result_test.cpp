@@ -61,6 +61,14 @@ TEST(Result, MissingTrailingSlotsKeepTheirDefaults) {
   EXPECT_EQ(r.fitness, 3.125);
 }
 
+// A result written before the obstacle gap (26 doubles) reads it as the cap, as a trial that
+// came near no tall obstacle: an old course champion is not scored as touching a box.
+TEST(Result, AResultFromBeforeTheObstacleGapReadsTheCap) {
+  const auto p = pack(sample());
+  EXPECT_EQ(unpack(p).course.obstacle_gap_m, 0.375);
+  EXPECT_EQ(unpack(std::span<const double>(p).first(26)).course.obstacle_gap_m, 1.0);
+}
+
 TEST(Result, StoredFormsOfAnotherLengthAreRefused) {
   const auto p = pack(sample());
   EXPECT_EQ(pack(unpack_stored(p)), p);

@@ -73,6 +73,7 @@ inline TrialResult result_with_every_field() {
   r.gait.double_support = 0.125;
   r.gait.flight = 0.25;
   r.gait.max_tilt_deg = 33.0;
+  r.course.obstacle_gap_m = 0.375;
   r.energy_j = 812.5;
   r.cost_of_transport = 0.375;
   return r;
