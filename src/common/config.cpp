@@ -416,6 +416,10 @@ void validate(const Config& c) {
     fail("fitness.clearance_floor", format_shortest(c.fitness.clearance_floor) +
                                         " shapes the clearance term, which is off: set fitness.clearance_m or "
                                         "randomize.clearance_m > 0, or 0 here");
+  if (rz.champion_order != "walk_first" && !(rz.champion_must_walk && rz.champion_survival > 0))
+    fail("randomize.champion_order", "\"" + rz.champion_order +
+                                         "\" orders two champion gates: set randomize.champion_must_walk = true and "
+                                         "randomize.champion_survival > 0, or \"walk_first\" here");
   if (c.fitness.obstacle_gap_floor > 0 && c.fitness.obstacle_gap_m == 0)
     fail("fitness.obstacle_gap_floor", format_shortest(c.fitness.obstacle_gap_floor) +
                                            " shapes the obstacle-gap term, which is off: set fitness.obstacle_gap_m > 0, or 0 here");

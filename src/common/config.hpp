@@ -621,6 +621,9 @@ struct RandomizeConfig {
   double champion_survival = 0.0;   // a champion that survives at least this share of its
                                     // validation trials beats any that does not (0: off); after
                                     // champion_must_walk, before fitness
+  std::string champion_order = "walk_first";  // which of the two gates ranks first when they
+                                    // disagree: "walk_first" (champion_must_walk, then
+                                    // champion_survival) or "survival_first"
   std::string schedule = "generation";  // how the ranges widen: "generation" (linearly over
                                     // ramp_generations) or "adaptive" (one of ramp_generations
                                     // steps up or down per generation, by the elite's survival)
@@ -696,6 +699,9 @@ struct RandomizeConfig {
     t.real(kConditionLater, "randomize.champion_survival", "", 0, 1,
            "share of validation trials a champion must survive to beat one that does not (0: off)",
            &RandomizeConfig::champion_survival);
+    t.choice(kConditionLater, "randomize.champion_order", {"walk_first", "survival_first"},
+             "which champion gate ranks first: champion_must_walk or champion_survival",
+             &RandomizeConfig::champion_order);
     t.choice(kConditionLater, "randomize.schedule", {"generation", "adaptive"},
              "ranges widen by generation count or by the elite's survival", &RandomizeConfig::schedule);
     t.real(kConditionLater, "randomize.advance_survival", "", 0, 1,

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -391,11 +392,16 @@ int GeneticAlgorithm::next_level(int level, double elite_survival) const {
 
 bool GeneticAlgorithm::better_champion(const TrialResult& a, double survival_a, const TrialResult& b,
                                        double survival_b) const {
-  if (rz_.champion_must_walk && walks(a) != walks(b)) return walks(a);
+  // Each gate: a over b (true), b over a (false), or no preference (nullopt).
+  std::optional<bool> walk, survive;
+  if (rz_.champion_must_walk && walks(a) != walks(b)) walk = walks(a);
   if (rz_.champion_survival > 0.0) {
     const bool sa = survival_a >= rz_.champion_survival, sb = survival_b >= rz_.champion_survival;
-    if (sa != sb) return sa;
+    if (sa != sb) survive = sa;
   }
+  const bool survival_first = rz_.champion_order == "survival_first";
+  if (const std::optional<bool> first = survival_first ? survive : walk) return *first;
+  if (const std::optional<bool> second = survival_first ? walk : survive) return *second;
   return a.fitness > b.fitness;
 }
 
@@ -471,7 +477,8 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
     evaluations += static_cast<int>(n_validation);
     best_judged = judged.results.front();
   }
-  // Walking (randomize.champion_must_walk), then survival (champion_survival), then fitness.
+  // Walking (randomize.champion_must_walk) and survival (champion_survival), in
+  // champion_order, then fitness.
   for (std::size_t c = 0; c < candidates.size(); ++c) {
     if (champion.generation == 0 ||
         better_champion(judged.results[c], judged.survival[c], champion.result, champion.survival)) {

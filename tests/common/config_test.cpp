@@ -107,6 +107,10 @@ Config default_for(const std::string& key) {
   if (key == "fitness.clearance_floor") c.fitness.clearance_m = 0.08;
   if (key == "fitness.obstacle_gap_m" || key == "fitness.obstacle_gap_floor") c.world.course = "random";
   if (key == "fitness.obstacle_gap_floor") c.fitness.obstacle_gap_m = 0.1;
+  if (key == "randomize.champion_order") {
+    c.randomize.champion_must_walk = true;
+    c.randomize.champion_survival = 0.8;
+  }
   if (key == "randomize.speed_scale") c.randomize.speed_target = 0.94;
   return c;
 }

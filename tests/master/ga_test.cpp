@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "conditions.hpp"
+#include "errors.hpp"
 #include "run_folder.hpp"
 #include "scheduler_bench.hpp"
 #include "test_support.hpp"
@@ -778,25 +779,74 @@ class SurvivalEvaluator : public test::PerGenomeEvaluator {
 
 // randomize.champion_survival: a champion must survive that share of its validation trials
 // to beat one that does not; fitness decides among equals. Off (0): fitness alone.
-TEST(Ga, ChampionSurvivalGateCrownsTheSurvivor) {
-  RandomizeConfig rz;
+// Randomised generations judged on 4 validation trials, every genome judged: the champion's
+// gene sum and validation survival after 3 generations.
+std::pair<double, double> champion_after_three(RandomizeConfig rz, Evaluator& ev) {
   rz.trials = 1;
   rz.validation_trials = 4;
   rz.validate_top = 20;
+  GeneticAlgorithm alg(small_ga(2), 6, rz);
+  for (int g = 0; g < 3; ++g) alg.step(ev);
+  const Champion& c = alg.state().champion;
+  return {std::accumulate(c.genes.begin(), c.genes.end(), 0.0), c.survival};
+}
+
+TEST(Ga, ChampionSurvivalGateCrownsTheSurvivor) {
   for (double gate : {0.0, 0.75}) {
+    RandomizeConfig rz;
     rz.champion_survival = gate;
-    GeneticAlgorithm alg(small_ga(2), 6, rz);
     SurvivalEvaluator ev;
-    for (int g = 0; g < 3; ++g) alg.step(ev);
-    const Champion& c = alg.state().champion;
-    const double sum = std::accumulate(c.genes.begin(), c.genes.end(), 0.0);
+    const auto [sum, survival] = champion_after_three(rz, ev);
     if (gate > 0) {
       EXPECT_LE(sum, 3.0);
-      EXPECT_EQ(c.survival, 1.0);
+      EXPECT_EQ(survival, 1.0);
     } else {
       EXPECT_GT(sum, 3.0);
-      EXPECT_EQ(c.survival, 0.25);
+      EXPECT_EQ(survival, 0.25);
     }
+  }
+}
+
+// A walker that falls: the fitter half (gene sum above 3) walks its plain validation trial by
+// the project's criterion and falls in the others; the rest stand through every trial.
+class WalkOrSurviveEvaluator : public SurvivalEvaluator {
+ protected:
+  using SurvivalEvaluator::score;
+  TrialResult score(const Genes& g, const TaskSpec& t) const override {
+    TrialResult r = SurvivalEvaluator::score(g, t);
+    const bool walker = std::accumulate(g.begin(), g.end(), 0.0) > 3.0;
+    r.gait.gait_class = walker ? "walk" : "stand";
+    r.gait.steps_left = r.gait.steps_right = walker ? 8 : 0;
+    r.speed_mps = walker ? 1.0 : 0.0;
+    return r;
+  }
+};
+
+// randomize.champion_order: with both gates, "walk_first" crowns the walker that falls,
+// "survival_first" the genome that survives; the order is refused without both gates.
+TEST(Ga, ChampionOrderSaysWhichGateRanksFirst) {
+  for (const std::string order : {"walk_first", "survival_first"}) {
+    RandomizeConfig rz;
+    rz.champion_must_walk = true;
+    rz.champion_survival = 0.75;
+    rz.champion_order = order;
+    WalkOrSurviveEvaluator ev;
+    const auto [sum, survival] = champion_after_three(rz, ev);
+    if (order == "walk_first") {
+      EXPECT_GT(sum, 3.0) << order;
+      EXPECT_EQ(survival, 0.25) << order;
+    } else {
+      EXPECT_LE(sum, 3.0) << order;
+      EXPECT_EQ(survival, 1.0) << order;
+    }
+  }
+  Config cfg;
+  cfg.randomize.champion_order = "survival_first";
+  try {
+    validate(cfg);
+    ADD_FAILURE() << "survival_first without the gates was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("randomize.champion_order"), std::string::npos) << e.what();
   }
 }
 
