@@ -361,10 +361,17 @@ void apply_override(Config& cfg, const std::string& assignment) {
   // related keys can be given in any order.
 }
 
-void validate(const Config& c) {
-  auto fail = [](const std::string& key, const std::string& msg) {
-    throw ConfigError(key + ": " + msg);
-  };
+namespace {
+[[noreturn]] void fail(const std::string& key, const std::string& msg) { throw ConfigError(key + ": " + msg); }
+
+// Whether value is off a whole multiple (0 included) of step by more than 1e-9 of a step.
+bool off_multiple(double value, double step) {
+  const double ratio = value / step;
+  return std::fabs(ratio - std::round(ratio)) > 1e-9;
+}
+
+// The robot's joint ranges and limbs, the trial's time steps, the engine.
+void validate_robot_and_trial(const Config& c) {
   auto ranges = [&](const char* name, const JointRange& r) {
     if (!(r.min_deg < r.max_deg))
       fail(std::string("robot.") + name + "_min_deg",
@@ -378,21 +385,36 @@ void validate(const Config& c) {
   ranges("ankle", c.robot.ankle);
   ranges("shoulder", c.robot.shoulder);
   ranges("elbow", c.robot.elbow);
-  double ratio = c.trial.control_dt / c.trial.dt;
-  if (std::fabs(ratio - std::round(ratio)) > 1e-9 || std::round(ratio) < 1)
+  if (off_multiple(c.trial.control_dt, c.trial.dt) || std::round(c.trial.control_dt / c.trial.dt) < 1)
     fail("trial.control_dt", format_shortest(c.trial.control_dt) + " s must be a whole multiple of trial.dt = " +
                                  format_shortest(c.trial.dt) + " s");
-  const double hold_ratio = c.fitness.hold_s / c.trial.control_dt;
-  if (std::fabs(hold_ratio - std::round(hold_ratio)) > 1e-9)
+  if (off_multiple(c.fitness.hold_s, c.trial.control_dt))
     fail("fitness.hold_s", format_shortest(c.fitness.hold_s) + " s must be a whole multiple of trial.control_dt = " +
                                format_shortest(c.trial.control_dt) + " s");
-  const double delay_ratio = c.perturb.motor_delay_s / c.trial.control_dt;
-  if (std::fabs(delay_ratio - std::round(delay_ratio)) > 1e-9)
+  if (off_multiple(c.perturb.motor_delay_s, c.trial.control_dt))
     fail("perturb.motor_delay_s", format_shortest(c.perturb.motor_delay_s) + " s must be a whole multiple of trial.control_dt = " +
                                       format_shortest(c.trial.control_dt) + " s");
   if (c.perturb.push_impulse > 0 && c.perturb.push_duration < c.trial.dt)
     fail("perturb.push_duration", format_shortest(c.perturb.push_duration) + " s is shorter than one step (trial.dt = " +
                                       format_shortest(c.trial.dt) + " s)");
+  if (c.trial.duration < c.trial.dt)
+    fail("trial.duration", format_shortest(c.trial.duration) + " s is shorter than one step (trial.dt)");
+  if (c.robot.leg_radius * 2 >= std::min(c.robot.thigh_length, c.robot.shank_length))
+    fail("robot.leg_radius", format_shortest(c.robot.leg_radius) + " m must be below half the thigh and shank length");
+  if (c.robot.arm_radius * 2 >= c.robot.arm_length)
+    fail("robot.arm_radius", format_shortest(c.robot.arm_radius) + " m must be below half robot.arm_length");
+  if (c.perturb.start_pitch_deg != 0 && c.world.slope_deg != 0)
+    fail("perturb.start_pitch_deg", "a tipped start stands on flat ground: set world.slope_deg = 0");
+  if (c.randomize.mujoco_share > 0 && !mujoco_built())
+    fail("randomize.mujoco_share", format_shortest(c.randomize.mujoco_share) +
+                                       " needs MuJoCo: this gaitevo was built without it; valid here: 0");
+  if (c.trial.engine == "mujoco" && !mujoco_built())
+    fail("trial.engine", "\"mujoco\": this gaitevo was built without MuJoCo (apt-get install libmujoco-dev libgl-dev "
+                         "libqhull-dev, then build with -DGAITEVO_MUJOCO=ON); valid here: \"ode\"");
+}
+
+// The randomised trials, the curriculum, restarts, the champion rule, selection and elitism.
+void validate_search(const Config& c) {
   const RandomizeConfig& rz = c.randomize;
   if (rz.duration_min > rz.duration_max)
     fail("randomize.duration_min", format_shortest(rz.duration_min) + " s is above randomize.duration_max = " + format_shortest(rz.duration_max) + " s");
@@ -412,22 +434,43 @@ void validate(const Config& c) {
   if (rz.speed_scale > 0 && rz.speed_target == 0)
     fail("randomize.speed_scale", format_shortest(rz.speed_scale) +
                                       " is the threshold of randomize.speed_target, which is off: set it > 0, or 0 here");
-  if (c.fitness.clearance_floor > 0 && c.fitness.clearance_m == 0 && rz.clearance_m == 0)
-    fail("fitness.clearance_floor", format_shortest(c.fitness.clearance_floor) +
-                                        " shapes the clearance term, which is off: set fitness.clearance_m or "
-                                        "randomize.clearance_m > 0, or 0 here");
   if (rz.champion_order != "walk_first" && !(rz.champion_must_walk && rz.champion_survival > 0))
     fail("randomize.champion_order", "\"" + rz.champion_order +
                                          "\" orders two champion gates: set randomize.champion_must_walk = true and "
                                          "randomize.champion_survival > 0, or \"walk_first\" here");
+  if (rz.retreat_survival > rz.advance_survival)
+    fail("randomize.retreat_survival", format_shortest(rz.retreat_survival) + " is above randomize.advance_survival = " + format_shortest(rz.advance_survival));
+  if ((c.ga.selection == "tournament" || c.ga.randomize_selection == "tournament") && c.ga.tournament_size > c.ga.population)
+    fail("ga.tournament_size", std::to_string(c.ga.tournament_size) + " is above ga.population = " + std::to_string(c.ga.population));
+  if (rz.trials > 0 && rz.push_impulse > 0 && rz.duration_min < 2.0)
+    fail("randomize.duration_min", format_shortest(rz.duration_min) + " s leaves no time for a push (at least 2 s when randomize.push_impulse > 0)");
+  int elite = int(std::floor(c.ga.elitism * c.ga.population + 1e-9));
+  if (elite >= c.ga.population)
+    fail("ga.elitism", format_shortest(c.ga.elitism) + " keeps the whole population; valid: below 1 - 1/population");
+}
+
+// Fitness terms that need another key (their target, a course).
+void validate_fitness_terms(const Config& c) {
+  const RandomizeConfig& rz = c.randomize;
+  if (c.fitness.clearance_floor > 0 && c.fitness.clearance_m == 0 && rz.clearance_m == 0)
+    fail("fitness.clearance_floor", format_shortest(c.fitness.clearance_floor) +
+                                        " shapes the clearance term, which is off: set fitness.clearance_m or "
+                                        "randomize.clearance_m > 0, or 0 here");
   if (c.fitness.obstacle_gap_floor > 0 && c.fitness.obstacle_gap_m == 0)
     fail("fitness.obstacle_gap_floor", format_shortest(c.fitness.obstacle_gap_floor) +
                                            " shapes the obstacle-gap term, which is off: set fitness.obstacle_gap_m > 0, or 0 here");
   if (c.fitness.obstacle_gap_m > 0 && c.world.course == "none")
     fail("fitness.obstacle_gap_m", format_shortest(c.fitness.obstacle_gap_m) +
                                        " m is a gap to a course's obstacles, and world.course is \"none\": set a course, or 0 here");
-  if (rz.retreat_survival > rz.advance_survival)
-    fail("randomize.retreat_survival", format_shortest(rz.retreat_survival) + " is above randomize.advance_survival = " + format_shortest(rz.advance_survival));
+  if (c.fitness.measure == "course" && c.world.course == "none")
+    fail("fitness.measure", "\"course\" needs a course: set world.course to \"random\" or a course file");
+  if (c.fitness.heading_weight > 0 && c.fitness.measure != "course")
+    fail("fitness.heading_weight", format_shortest(c.fitness.heading_weight) +
+                                       " weighs the heading error on a course: set fitness.measure = \"course\", or 0 here");
+}
+
+// Courses, the course sensors and the steering reflex.
+void validate_course_and_steering(const Config& c) {
   if (c.world.course_leg_min_m > c.world.course_leg_max_m)
     fail("world.course_leg_min_m", format_shortest(c.world.course_leg_min_m) + " m is above world.course_leg_max_m = " +
                                        format_shortest(c.world.course_leg_max_m) + " m");
@@ -456,32 +499,15 @@ void validate(const Config& c) {
   if (c.controller.range_height_m > 0 && c.controller.range_rays == 0)
     fail("controller.range_height_m", format_shortest(c.controller.range_height_m) +
                                           " m sets the height of range rays, but there are none: set controller.range_rays >= 1, or 0 here");
-  if (c.fitness.measure == "course" && c.world.course == "none")
-    fail("fitness.measure", "\"course\" needs a course: set world.course to \"random\" or a course file");
-  if (c.fitness.heading_weight > 0 && c.fitness.measure != "course")
-    fail("fitness.heading_weight", format_shortest(c.fitness.heading_weight) +
-                                       " weighs the heading error on a course: set fitness.measure = \"course\", or 0 here");
-  if ((c.ga.selection == "tournament" || c.ga.randomize_selection == "tournament") && c.ga.tournament_size > c.ga.population)
-    fail("ga.tournament_size", std::to_string(c.ga.tournament_size) + " is above ga.population = " + std::to_string(c.ga.population));
-  if (rz.trials > 0 && rz.push_impulse > 0 && rz.duration_min < 2.0)
-    fail("randomize.duration_min", format_shortest(rz.duration_min) + " s leaves no time for a push (at least 2 s when randomize.push_impulse > 0)");
-  if (c.trial.duration < c.trial.dt)
-    fail("trial.duration", format_shortest(c.trial.duration) + " s is shorter than one step (trial.dt)");
-  if (c.robot.leg_radius * 2 >= std::min(c.robot.thigh_length, c.robot.shank_length))
-    fail("robot.leg_radius", format_shortest(c.robot.leg_radius) + " m must be below half the thigh and shank length");
-  if (c.robot.arm_radius * 2 >= c.robot.arm_length)
-    fail("robot.arm_radius", format_shortest(c.robot.arm_radius) + " m must be below half robot.arm_length");
-  if (c.perturb.start_pitch_deg != 0 && c.world.slope_deg != 0)
-    fail("perturb.start_pitch_deg", "a tipped start stands on flat ground: set world.slope_deg = 0");
-  if (c.randomize.mujoco_share > 0 && !mujoco_built())
-    fail("randomize.mujoco_share", format_shortest(c.randomize.mujoco_share) +
-                                       " needs MuJoCo: this gaitevo was built without it; valid here: 0");
-  if (c.trial.engine == "mujoco" && !mujoco_built())
-    fail("trial.engine", "\"mujoco\": this gaitevo was built without MuJoCo (apt-get install libmujoco-dev libgl-dev "
-                         "libqhull-dev, then build with -DGAITEVO_MUJOCO=ON); valid here: \"ode\"");
-  int elite = int(std::floor(c.ga.elitism * c.ga.population + 1e-9));
-  if (elite >= c.ga.population)
-    fail("ga.elitism", format_shortest(c.ga.elitism) + " keeps the whole population; valid: below 1 - 1/population");
+}
+
+}  // namespace
+
+void validate(const Config& c) {
+  validate_robot_and_trial(c);
+  validate_search(c);
+  validate_fitness_terms(c);
+  validate_course_and_steering(c);
 }
 
 std::string to_toml(const Config& cfg) { return emit(cfg, false); }
