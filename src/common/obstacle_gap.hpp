@@ -26,8 +26,7 @@ double box_distance(const CourseObstacle& o, const std::array<double, 3>& p);
 class ObstacleGap {
  public:
   ObstacleGap(const RobotSpec& spec, const Course& course);
-  bool active() const { return !boxes_.empty(); }
-  // At the end of each control period while the robot is up.
+  // At the end of each control period while the robot is up (no work without tall obstacles).
   void sample(const State& s);
   // The smallest gap so far, at most kObstacleGapCapM.
   double gap_m() const { return gap_; }

@@ -127,7 +127,7 @@ bool end_of_period(TrialRun& run, long step, const Observers& o, const Controlle
   metrics.sample(s);
   if (!metrics.has_fallen()) {  // the course ends at the fall
     o.course.sample(run.state);
-    if (o.gap.active()) o.gap.sample(s);
+    o.gap.sample(s);  // nothing to do without tall obstacles
   }
   if (o.recorder) o.recorder->record(s, controller.outputs());
   if (metrics.fallen(s) && metrics.mark_fall(s) && run.cfg.trial.stop_on_fall) return false;
