@@ -499,6 +499,11 @@ void validate_course_and_steering(const Config& c) {
   if (c.controller.range_height_m > 0 && c.controller.range_rays == 0)
     fail("controller.range_height_m", format_shortest(c.controller.range_height_m) +
                                           " m sets the height of range rays, but there are none: set controller.range_rays >= 1, or 0 here");
+  if (c.controller.detour_rays > 0 && (!c.controller.heading_inputs || c.controller.range_height_m <= 0))
+    fail("controller.detour_rays", std::to_string(c.controller.detour_rays) +
+                                       " rays move the point the heading inputs read past obstacles, at the height of "
+                                       "the level rays: it needs controller.heading_inputs = true and "
+                                       "controller.range_height_m > 0, or 0 here");
 }
 
 }  // namespace

@@ -273,6 +273,16 @@ struct ControllerConfig {
   double steer_yield_s = 0.0;       // s: the heading term does not turn toward a side where a ray saw an
                                     // obstacle: scaled by 1 - that side's proximity, remembered with this
                                     // time constant (0: off)
+  // Detour planner (issue 12; 0 = off; docs/MODEL.md "Detour planner"): its own fan of level
+  // rays (at range_height_m, range_m long) remembers where they hit; when a remembered point
+  // stands within detour_margin_m of the straight line to what the heading inputs read (over at
+  // most detour_reach_m), that point turns aside, 5 deg at a time up to 90 deg, to the nearest
+  // clear bearing. It moves what the heading inputs and the steering reflex read; the network
+  // sees no new input.
+  int detour_rays = 0;              // rays of the planner's fan (0: no planner; needs heading_inputs, range_height_m > 0)
+  double detour_fov_deg = 180.0;    // deg: the planner fan's spread, centred on the torso's heading
+  double detour_margin_m = 0.5;     // m: the clearance asked between the line walked and any point seen
+  double detour_reach_m = 2.0;      // m: how far along the line the clearance is checked
 
   // The keys of [controller], in the order of the TOML files.
   static void keys(KeyTable<ControllerConfig>& t) {
@@ -344,6 +354,17 @@ struct ControllerConfig {
            "steering reflex: the turn toward the waypoint yields to the side where the rays saw an obstacle, "
            "remembered this long (0: off)",
            &ControllerConfig::steer_yield_s);
+    t.integer(kModelLater, "controller.detour_rays", "rays", 0, 361,
+              "detour planner: level rays that map obstacles; the heading inputs then point past them (0: off)",
+              &ControllerConfig::detour_rays);
+    t.real(kModelLater, "controller.detour_fov_deg", "deg", 0, 360, "detour planner: the spread of its rays",
+           &ControllerConfig::detour_fov_deg);
+    t.real(kModelLater, "controller.detour_margin_m", "m", 0.01, 5,
+           "detour planner: clearance between the line to the goal and any obstacle point seen",
+           &ControllerConfig::detour_margin_m);
+    t.real(kModelLater, "controller.detour_reach_m", "m", 0.1, 20,
+           "detour planner: how far ahead along the line to the goal the clearance is checked",
+           &ControllerConfig::detour_reach_m);
   }
 };
 

@@ -346,12 +346,10 @@ CourseTracker::CourseTracker(const Course& c, double control_period, double look
   }
 }
 
-void CourseTracker::start(State& s) const {
-  if (course_.empty()) {
-    s.goal = {1e3, 0};  // far ahead along +x: the heading inputs read a relative compass
-    return;
-  }
-  s.goal = goal_from({s.com[0], s.com[1]});
+void CourseTracker::start(State& s) {
+  // Without a course: far ahead along +x, so the heading inputs read a relative compass.
+  goal_ = course_.empty() ? Vec2{1e3, 0} : goal_from({s.com[0], s.com[1]});
+  s.goal = goal_;
 }
 
 // The point of the path (start, then the waypoints) at arc length arc_m from the start,
@@ -421,7 +419,8 @@ void CourseTracker::sample(State& s) {
     ++reached_;
     last_reach_time_ = s.time;
   }
-  s.goal = goal_from(com);
+  goal_ = goal_from(com);
+  s.goal = goal_;
 }
 
 void CourseTracker::fill(TrialResult& r, const std::array<double, 3>& end) const {

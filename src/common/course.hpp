@@ -78,9 +78,11 @@ class CourseTracker {
  public:
   CourseTracker(const Course& c, double control_period, double lookahead_m = 0.0);
   // Before the first step: sets s.goal.
-  void start(State& s) const;
+  void start(State& s);
   // At the end of each control period within the trial; updates s.goal.
   void sample(State& s);
+  // What s.goal was last set to (the detour planner starts from it).
+  const std::array<double, 2>& goal() const { return goal_; }
   bool completed() const { return !course_.empty() && reached_ == int(course_.waypoints.size()); }
   // The course fields of a result (left at their defaults without a course); `end` is the
   // centre of mass where the trial's distance ends (the fall or the end).
@@ -98,6 +100,7 @@ class CourseTracker {
   std::vector<double> done_m_;               // path length before each leg
   double control_period_;
   double lookahead_m_;
+  std::array<double, 2> goal_{1e3, 0};
   int reached_ = 0;
   double last_reach_time_ = 0.0;
   std::vector<std::array<double, 2>> recent_;  // CoM of the last second, per control period

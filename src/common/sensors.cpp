@@ -170,8 +170,8 @@ double RangeFinder::hit(const Box& b, const std::array<double, 3>& origin, const
   return t0;
 }
 
-void RangeFinder::scan(State& s) const {
-  s.ranges.assign(angles_.size(), -1.0);
+template <class F>
+void RangeFinder::cast(const State& s, F&& f) const {
   const BodyState& torso = s.bodies[torso_];
   const double yaw = yaw_of(torso.rot), c = std::cos(pitch_), z = -std::sin(pitch_);
   const std::array<double, 3> origin{torso.pos[0], torso.pos[1], height_ > 0 ? height_ : torso.pos[2]};
@@ -179,8 +179,21 @@ void RangeFinder::scan(State& s) const {
     const std::array<double, 3> dir{c * std::cos(yaw + angles_[k]), c * std::sin(yaw + angles_[k]), z};
     double t = length_;
     for (const Box& b : boxes_) t = std::min(t, hit(b, origin, dir));
-    if (t < length_) s.ranges[k] = 1.0 - 2.0 * t / length_;
+    f(k, t, origin, dir);
   }
+}
+
+void RangeFinder::scan(State& s) const {
+  s.ranges.assign(angles_.size(), -1.0);
+  cast(s, [&](std::size_t k, double t, const std::array<double, 3>&, const std::array<double, 3>&) {
+    if (t < length_) s.ranges[k] = 1.0 - 2.0 * t / length_;
+  });
+}
+
+void RangeFinder::hits(const State& s, std::vector<std::array<double, 2>>& out) const {
+  cast(s, [&](std::size_t, double t, const std::array<double, 3>& origin, const std::array<double, 3>& dir) {
+    if (t < length_) out.push_back({origin[0] + t * dir[0], origin[1] + t * dir[1]});
+  });
 }
 
 }  // namespace gaitevo

@@ -61,6 +61,8 @@ class RangeFinder {
   RangeFinder(const RobotSpec& spec, const WorldSpec& scene, const ControllerConfig& cc);
   bool active() const { return !angles_.empty(); }
   void scan(State& s) const;
+  // The world x, y of each ray's nearest hit (rays that hit nothing add none), ray 0 first.
+  void hits(const State& s, std::vector<std::array<double, 2>>& out) const;
 
  private:
   struct Box {
@@ -69,6 +71,9 @@ class RangeFinder {
     std::array<double, 3> half;  // half extents, m
   };
   double hit(const Box& b, const std::array<double, 3>& origin, const std::array<double, 3>& dir) const;
+  // Calls f(k, t, origin, dir) for each ray k: t the distance to its nearest hit, length_ for none.
+  template <class F>
+  void cast(const State& s, F&& f) const;
 
   std::vector<Box> boxes_;
   std::vector<double> angles_;   // rad, about vertical from the torso's heading

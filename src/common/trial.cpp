@@ -6,6 +6,7 @@
 
 #include "controller.hpp"
 #include "course.hpp"
+#include "detour.hpp"
 #include "fitness.hpp"
 #include "hash.hpp"
 #include "metrics.hpp"
@@ -148,6 +149,7 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
   course.start(s);
   ObstacleGap gap(spec, run.course);
   const RangeFinder rays(spec, run.scene, cfg.controller);
+  DetourPlanner detour(spec, run.scene, cfg.controller);
   Perturber perturb(cfg, spec);
   const std::size_t n_axes = spec.axes.size();
   Eigen::VectorXd inputs(Eigen::Index(spec.sensors.size()));
@@ -165,6 +167,7 @@ TrialResult run_trial(const RobotSpec& spec, Controller& controller, const Confi
     const bool control = run.clock.control(step);
     if (control) {
       if (rays.active()) rays.scan(s);
+      if (detour.active()) detour.steer(s, course.goal());
       read_sensors(spec.sensors, s, inputs);
       perturb.sense(inputs);
       controller.act({s, inputs}, target);

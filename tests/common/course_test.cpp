@@ -47,15 +47,7 @@ bool crosses(const CourseObstacle& o, const Vec2& a, const Vec2& b) {
   return false;
 }
 
-// What validate() says of a configuration ("" when it is accepted).
-std::string error_of(const Config& c) {
-  try {
-    validate(c);
-  } catch (const ConfigError& e) {
-    return std::string(e.what());
-  }
-  return std::string();
-}
+using gaitevo::test::error_of;
 
 std::string temp_file(const std::string& name, const std::string& text) {
   const auto path = std::filesystem::temp_directory_path() / ("gaitevo-course-test-" + name);

@@ -9,11 +9,22 @@
 
 #include "config.hpp"
 #include "elman.hpp"
+#include "errors.hpp"
 #include "genome.hpp"
 #include "result.hpp"
 #include "robot.hpp"
 
 namespace gaitevo::test {
+
+// What validate() says of a configuration ("" when it is accepted).
+inline std::string error_of(const Config& c) {
+  try {
+    validate(c);
+  } catch (const ConfigError& e) {
+    return std::string(e.what());
+  }
+  return std::string();
+}
 
 // The physics engines this build has (trial.engine values): "ode", and "mujoco" when built in.
 inline std::vector<std::string> engines() {

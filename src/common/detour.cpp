@@ -1,0 +1,82 @@
+#include "detour.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace gaitevo {
+namespace {
+
+constexpr double kRad = std::numbers::pi / 180.0;
+constexpr int kMaxSteps = int(kDetourMaxDeg / kDetourStepDeg);
+
+// The planner's rays: the network's level-ray geometry with the planner's count and spread.
+ControllerConfig planner_rays(ControllerConfig cc) {
+  cc.range_rays = cc.detour_rays;
+  cc.range_fov_deg = cc.detour_fov_deg;
+  return cc;
+}
+
+}  // namespace
+
+DetourPlanner::DetourPlanner(const RobotSpec& spec, const WorldSpec& scene, const ControllerConfig& cc)
+    : rays_(spec, scene, planner_rays(cc)), torso_(std::size_t(spec.torso)), margin_(cc.detour_margin_m),
+      reach_(cc.detour_reach_m) {}
+
+void DetourPlanner::remember(const State& s) {
+  scan_.clear();
+  rays_.hits(s, scan_);
+  for (const Vec2& p : scan_)
+    if (cells_.insert({std::lround(p[0] / kDetourCellM), std::lround(p[1] / kDetourCellM)}).second) seen_.push_back(p);
+}
+
+bool DetourPlanner::clear(const Vec2& from, double bearing, double length, const std::vector<Vec2>& near) const {
+  const double dx = std::cos(bearing), dy = std::sin(bearing);
+  for (const Vec2& p : near) {
+    const double rx = p[0] - from[0], ry = p[1] - from[1];
+    const double along = rx * dx + ry * dy, across = std::fabs(rx * dy - ry * dx);
+    if (along <= 0) continue;  // behind: being passed or passed
+    if (along <= length ? across < margin_ : std::hypot(along - length, across) < margin_) return false;
+  }
+  return true;
+}
+
+int DetourPlanner::first_clear(const Vec2& from, double bearing, double length, int side,
+                               const std::vector<Vec2>& near) const {
+  for (int k = 1; k <= kMaxSteps; ++k)
+    if (clear(from, bearing + side * k * kDetourStepDeg * kRad, length, near)) return k;
+  return kMaxSteps + 1;
+}
+
+void DetourPlanner::steer(State& s, const Vec2& goal) {
+  s.goal = goal;
+  remember(s);
+  const BodyState& torso = s.bodies[torso_];
+  const Vec2 from{torso.pos[0], torso.pos[1]};
+  const double distance = std::hypot(goal[0] - from[0], goal[1] - from[1]);
+  if (seen_.empty() || distance < 1e-9) return;
+  const double length = std::min(reach_, distance);
+  // Only points that can be within the margin of a line this long matter.
+  std::vector<Vec2> near;
+  for (const Vec2& p : seen_)
+    if (std::hypot(p[0] - from[0], p[1] - from[1]) < length + margin_) near.push_back(p);
+  const double bearing = std::atan2(goal[1] - from[1], goal[0] - from[0]);
+  if (clear(from, bearing, length, near)) {
+    side_ = 0;
+    return;
+  }
+  const int left = first_clear(from, bearing, length, +1, near), right = first_clear(from, bearing, length, -1, near);
+  if (std::min(left, right) > kMaxSteps) return;  // no clear bearing within 90 deg: the goal as it is
+  int side = left < right ? +1 : right < left ? -1 : 0;
+  const int kept = side_ > 0 ? left : right;
+  if (side_ != 0 && side != side_ && kept <= kMaxSteps && std::abs(left - right) < kDetourHysteresisSteps) side = side_;
+  if (side == 0) {
+    // A tie with no detour under way: the side the torso already faces.
+    const double facing = std::remainder(yaw_of(torso.rot) - bearing, 2 * std::numbers::pi);
+    side = facing >= 0 ? +1 : -1;
+  }
+  side_ = side;
+  const double turned = bearing + side * (side > 0 ? left : right) * kDetourStepDeg * kRad;
+  s.goal = {from[0] + length * std::cos(turned), from[1] + length * std::sin(turned)};
+}
+
+}  // namespace gaitevo

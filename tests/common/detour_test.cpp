@@ -1,0 +1,156 @@
+// The detour planner (issue 12, controller.detour_rays): it moves the point the heading inputs
+// read off the line to it only when what its rays have seen stands within the margin of that
+// line, to the nearest clear bearing, and remembers what it saw for the trial.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "config.hpp"
+#include "errors.hpp"
+#include "course.hpp"
+#include "detour.hpp"
+#include "elman.hpp"
+#include "genome.hpp"
+#include "terrain.hpp"
+#include "test_util.hpp"
+#include "trial.hpp"
+#include "world_spec.hpp"
+
+using namespace gaitevo;
+
+namespace {
+using gaitevo::test::error_of;
+
+Config planner_config() {
+  Config cfg;
+  cfg.controller.output_mapping = "rest";
+  cfg.controller.heading_inputs = true;
+  cfg.controller.range_rays = 1;
+  cfg.controller.range_height_m = 0.3;
+  cfg.controller.detour_rays = 37;
+  cfg.controller.detour_margin_m = 0.5;
+  cfg.controller.detour_reach_m = 4.0;
+  return cfg;
+}
+
+// The torso at (x, y), heading yaw (rad).
+State torso_at(const RobotSpec& spec, double x, double y, double yaw = 0) {
+  State s;
+  s.bodies.resize(spec.bodies.size());
+  BodyState& b = s.bodies[std::size_t(spec.torso)];
+  b.pos = {x, y, 2};
+  b.rot = {std::cos(yaw), -std::sin(yaw), 0, std::sin(yaw), std::cos(yaw), 0, 0, 0, 1};
+  return s;
+}
+
+Course course_with(std::vector<CourseObstacle> obstacles) {
+  Course c;
+  c.waypoints = {{10, 0}};
+  c.obstacles = std::move(obstacles);
+  return c;
+}
+
+double bearing_of(const State& s, const RobotSpec& spec) {
+  const auto& p = s.bodies[std::size_t(spec.torso)].pos;
+  return std::atan2(s.goal[1] - p[1], s.goal[0] - p[0]) * 180 / std::numbers::pi;
+}
+}  // namespace
+
+// Nothing seen, or what is seen kept at more than the margin from the line: the goal stays
+// the course's, bit for bit.
+TEST(Detour, AClearLineLeavesTheGoalBitForBit) {
+  const Config cfg = planner_config();
+  const RobotSpec spec = make_robot_spec(cfg);
+  const std::array<double, 2> goal{10.0 / 3.0, 0.1};
+  for (const Course& c : {course_with({}), course_with({{3.0, 1.5, 0, 0.4, 0.6, 1.0}})}) {
+    DetourPlanner planner(spec, make_world_spec(cfg, c), cfg.controller);
+    State s = torso_at(spec, 0, 0);
+    planner.steer(s, goal);
+    EXPECT_EQ(s.goal, goal) << c.obstacles.size() << " obstacles";
+  }
+}
+
+// A box on the line, a little to the right of it: the goal turns left, by a whole number of
+// 5-deg steps, to the first bearing whose line clears every point seen by the margin; the same
+// box a little to the left turns it right.
+TEST(Detour, ABoxOnTheLineTurnsTheGoalToTheNearestClearSide) {
+  const Config cfg = planner_config();
+  const RobotSpec spec = make_robot_spec(cfg);
+  for (const double offset : {-0.1, 0.1}) {
+    const Course c = course_with({{3.0, offset, 0, 0.4, 0.6, 1.0}});
+    DetourPlanner planner(spec, make_world_spec(cfg, c), cfg.controller);
+    State s = torso_at(spec, 0, 0);
+    planner.steer(s, {10, 0});
+    const double turned = bearing_of(s, spec);
+    EXPECT_GT(turned * -offset, 0) << "box at y = " << offset << ": turns away from it, got " << turned << " deg";
+    EXPECT_NEAR(std::remainder(turned, kDetourStepDeg), 0.0, 1e-9) << turned;
+    const double b = turned * std::numbers::pi / 180;
+    ASSERT_FALSE(planner.seen().empty());
+    for (const auto& p : planner.seen()) {
+      const double along = p[0] * std::cos(b) + p[1] * std::sin(b), across = std::fabs(p[0] * std::sin(b) - p[1] * std::cos(b));
+      if (along > 0) {
+        EXPECT_GE(across, cfg.controller.detour_margin_m - 1e-9) << p[0] << ", " << p[1];
+      }
+    }
+    // One step less is blocked: the turn is the smallest clear one.
+    const double less = (std::fabs(turned) - kDetourStepDeg) * (turned > 0 ? 1 : -1) * std::numbers::pi / 180;
+    bool blocked = false;
+    for (const auto& p : planner.seen()) {
+      const double along = p[0] * std::cos(less) + p[1] * std::sin(less), across = std::fabs(p[0] * std::sin(less) - p[1] * std::cos(less));
+      blocked = blocked || (along > 0 && along <= 4.0 && across < cfg.controller.detour_margin_m);
+    }
+    EXPECT_TRUE(blocked) << "a turn of " << turned << " deg minus one step is already clear";
+  }
+}
+
+// What the rays saw is remembered: once the torso faces away, its rays no longer see the box,
+// but a goal behind the box still turns; a new planner (a new trial) has seen nothing.
+TEST(Detour, WhatTheRaysSawIsRememberedForTheTrialOnly) {
+  const Config cfg = planner_config();
+  const RobotSpec spec = make_robot_spec(cfg);
+  const Course c = course_with({{3.0, 0.0, 0, 0.4, 0.6, 1.0}});
+  const WorldSpec scene = make_world_spec(cfg, c);
+  DetourPlanner planner(spec, scene, cfg.controller);
+  State facing = torso_at(spec, 0, 0);
+  planner.steer(facing, {10, 0});
+  const std::size_t seen = planner.seen().size();
+  ASSERT_GT(seen, 0u);
+  State away = torso_at(spec, 0, 0, std::numbers::pi);  // facing -x: the fan (180 deg) misses the box
+  planner.steer(away, {10, 0});
+  EXPECT_EQ(planner.seen().size(), seen) << "the back of the robot sees nothing new";
+  EXPECT_NE(away.goal, (std::array<double, 2>{10, 0})) << "the remembered box still blocks the line";
+  DetourPlanner fresh(spec, scene, cfg.controller);
+  State again = torso_at(spec, 0, 0, std::numbers::pi);
+  fresh.steer(again, {10, 0});
+  EXPECT_EQ(again.goal, (std::array<double, 2>{10, 0}));
+}
+
+// Without tall obstacles the planner changes no trial: the fitness and the course fields of a
+// trial with it equal those without, bit for bit (the course's low boards stand under its rays).
+TEST(Detour, ATrialWithNothingToAvoidIsTheTrialWithoutThePlanner) {
+  Config with = planner_config();
+  with.trial.duration = 2.0;
+  with.world.course = "course-1; start 0 0 0; waypoints 8 0; obstacles 2.0 0.0 0 0.3 1.0 0.04";
+  Config without = with;
+  without.controller.detour_rays = 0;
+  const RobotSpec spec = make_robot_spec(with);
+  const Genes genes = random_genes(topology_for(spec).gene_count(), 7);
+  const TrialResult a = run_trial(spec, genes, with), b = run_trial(spec, genes, without);
+  EXPECT_EQ(a.fitness, b.fitness);
+  EXPECT_EQ(a.distance_m, b.distance_m);
+  EXPECT_EQ(a.course.progress_m, b.course.progress_m);
+}
+
+// The planner needs the heading inputs (what it moves) and level rays (its height): each
+// refused with the key named.
+TEST(Detour, ThePlannerWithoutHeadingInputsOrLevelRaysIsRefusedByName) {
+  Config cfg = planner_config();
+  EXPECT_EQ(error_of(cfg), "");
+  cfg.controller.heading_inputs = false;
+  EXPECT_NE(error_of(cfg).find("controller.detour_rays: 37"), std::string::npos) << error_of(cfg);
+  cfg = planner_config();
+  cfg.controller.range_height_m = 0;
+  EXPECT_NE(error_of(cfg).find("controller.detour_rays: 37"), std::string::npos) << error_of(cfg);
+}
