@@ -483,6 +483,10 @@ void validate_course_and_steering(const Config& c) {
     fail("controller.heading_lookahead_m", format_shortest(c.controller.heading_lookahead_m) +
                                                " m moves the point the heading inputs read, but there are none: set "
                                                "controller.heading_inputs = true, or 0 here");
+  if (c.controller.heading_reference != "torso" && !c.controller.heading_inputs)
+    fail("controller.heading_reference", "\"" + c.controller.heading_reference +
+                                             "\" sets what the heading inputs measure from, but there are none: set "
+                                             "controller.heading_inputs = true, or \"torso\" here");
   if (c.controller.avoid_gain > 0 && c.controller.range_rays == 0)
     fail("controller.avoid_gain", format_shortest(c.controller.avoid_gain) +
                                       " steers by the range rays: set controller.range_rays >= 1, or 0 for no avoidance");

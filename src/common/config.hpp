@@ -253,6 +253,8 @@ struct ControllerConfig {
   bool heading_inputs = false;      // sin and cos of the heading error to the next waypoint
   double heading_lookahead_m = 0.0; // m: the heading inputs point at the course path this far ahead of
                                     // the CoM's projection on the current leg (pure pursuit; 0: the waypoint)
+  std::string heading_reference = "torso";  // what the heading inputs measure the goal's bearing from: "torso"
+                                    // (its heading) or "walk" (the CoM's direction over the last second)
   int range_rays = 0;               // range sensors from the torso (0 = off), spread over range_fov_deg
   double range_fov_deg = 120.0;     // deg: the rays' horizontal spread, centred on the heading
   double range_m = 4.0;             // m: a ray reaches the ground this far ahead (input -1 = nothing)
@@ -326,6 +328,9 @@ struct ControllerConfig {
     t.real(kModelLater, "controller.heading_lookahead_m", "m", 0, 10,
            "the heading inputs point at the course path this far ahead, not at the next waypoint (0: the waypoint)",
            &ControllerConfig::heading_lookahead_m);
+    t.choice(kModelLater, "controller.heading_reference", {"torso", "walk"},
+             "the heading inputs' bearing is measured from the torso's heading or the direction walked in the last second",
+             &ControllerConfig::heading_reference);
     t.integer(kModelLater, "controller.range_rays", "rays", 0, 32, "range sensors from the torso (0: off)",
               &ControllerConfig::range_rays);
     t.real(kModelLater, "controller.range_fov_deg", "deg", 0, 180, "horizontal spread of the range rays",

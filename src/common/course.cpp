@@ -398,11 +398,11 @@ double CourseTracker::along(std::size_t leg, const Vec2& com) const {
 }
 
 void CourseTracker::sample(State& s) {
-  if (course_.empty()) return;
   const std::size_t window = std::size_t(std::lround(kVelocityWindowS / control_period_));
   recent_.push_back({s.com[0], s.com[1]});
   if (recent_.size() > window + 1) recent_.erase(recent_.begin());
-  if (completed()) return;
+  s.walk = {recent_.back()[0] - recent_.front()[0], recent_.back()[1] - recent_.front()[1]};
+  if (course_.empty() || completed()) return;
   const Vec2 com{s.com[0], s.com[1]};
   const std::size_t leg = std::size_t(reached_);
   // The heading error of the leg being walked, from 3 s after its start.

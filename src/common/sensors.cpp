@@ -102,10 +102,14 @@ std::vector<SensorSpec> make_sensor_table(const RobotSpec& spec, const Controlle
   }
   if (cc.heading_inputs) {
     // The compass made relative: the bearing of the goal (s.goal: the next waypoint, or the
-    // lookahead point on the path) from the torso's heading, + to the left; sin flips in the mirror.
-    auto error = [torso](const State& s) {
+    // lookahead point on the path) from the torso's heading, or with heading_reference "walk"
+    // from the direction walked in the last second, + to the left; sin flips in the mirror.
+    const bool by_walk = cc.heading_reference == "walk";
+    auto error = [torso, by_walk](const State& s) {
       const BodyState& b = s.bodies[torso];
-      return std::atan2(s.goal[1] - b.pos[1], s.goal[0] - b.pos[0]) - yaw_of(b.rot);
+      const bool walking = by_walk && std::hypot(s.walk[0], s.walk[1]) >= kWalkMinMoveM;
+      const double reference = walking ? std::atan2(s.walk[1], s.walk[0]) : yaw_of(b.rot);
+      return std::atan2(s.goal[1] - b.pos[1], s.goal[0] - b.pos[0]) - reference;
     };
     t.push_back(row("goal_sin", [error](const State& s) { return std::sin(error(s)); }, {"goal_sin"}, -1.0));
     t.push_back(row("goal_cos", [error](const State& s) { return std::cos(error(s)); }, {"goal_cos"}));

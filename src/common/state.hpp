@@ -37,9 +37,15 @@ struct State {
   std::array<double, 2> goal{1e3, 0};  // m: what the heading inputs point at: the next waypoint, or with
                                        // controller.heading_lookahead_m the path ahead (course.hpp's tracker sets it)
   std::vector<double> ranges;        // range sensors' readings, one per ray (sensors.hpp)
+  std::array<double, 2> walk{0, 0};  // m: the CoM's horizontal displacement over the last second (the course
+                                     // stage sets it at the end of each control period; the walk direction)
   double joint_power = 0.0;          // W: sum over the actuated joints of |mechanical power|
                                      // in the step just taken (for the energy and cost of transport)
 };
+
+// Below this displacement in the last second (m) the robot has no walking direction: the
+// heading inputs with controller.heading_reference = "walk" read the torso's heading instead.
+inline constexpr double kWalkMinMoveM = 0.05;
 
 // Orientation of a body from its rotation matrix R (row-major), radians.
 // Tilt: the angle of its up axis from vertical.

@@ -93,7 +93,8 @@ TEST(Config, TomlRoundTripsBitForBit) {
 // by) is changed on a default that has the other set.
 Config default_for(const std::string& key) {
   Config c;
-  if (key == "controller.steer_gain" || key == "controller.heading_lookahead_m") c.controller.heading_inputs = true;
+  if (key == "controller.steer_gain" || key == "controller.heading_lookahead_m" || key == "controller.heading_reference")
+    c.controller.heading_inputs = true;
   if (key == "controller.steer_rate_deg_s" || key == "controller.steer_yield_s") {
     c.controller.heading_inputs = true;
     c.controller.steer_gain = 0.5;

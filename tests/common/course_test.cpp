@@ -294,6 +294,49 @@ TEST(Course, CourseSensorsReadTheBearingAndMirrorAsTheIssueSays) {
   EXPECT_NEAR(spec.sensors[index("goal_sin")].read(s), 0.0, 1e-12);
 }
 
+// controller.heading_reference = "walk": the bearing is measured from the direction walked in
+// the last second (State::walk), not the torso's heading; with under 5 cm walked it falls back
+// on the torso's heading, and "torso" ignores the walk.
+TEST(Course, TheWalkReferenceMeasuresTheBearingFromTheDirectionWalked) {
+  Config cfg;
+  cfg.controller.heading_inputs = true;
+  auto goal_sin = [&](const std::string& reference, const std::array<double, 2>& walk) {
+    cfg.controller.heading_reference = reference;
+    const RobotSpec spec = make_robot_spec(cfg);
+    State s = at(0, 0, 0, 30 * kDeg);  // the torso faces 30 deg left
+    s.goal = {3, 3};                   // the goal at 45 deg
+    s.walk = walk;
+    for (const SensorSpec& row : spec.sensors)
+      if (row.name == "goal_sin") return row.read(s);
+    ADD_FAILURE() << "no goal_sin";
+    return 0.0;
+  };
+  EXPECT_NEAR(goal_sin("torso", {0.5, 0.0}), std::sin(15 * kDeg), 1e-12);
+  EXPECT_NEAR(goal_sin("walk", {0.5, 0.0}), std::sin(45 * kDeg), 1e-12) << "walking along +x";
+  EXPECT_NEAR(goal_sin("walk", {0.0, -0.5}), std::sin(135 * kDeg), 1e-12) << "walking along -y";
+  EXPECT_NEAR(goal_sin("walk", {0.03, 0.0}), std::sin(15 * kDeg), 1e-12) << "3 cm: the torso's heading";
+}
+
+// The course stage sets State::walk to the CoM's displacement over the last second, with or
+// without a course.
+TEST(Course, TheCourseStageSetsTheDisplacementOfTheLastSecond) {
+  for (const Course& c : {Course{}, [] {
+         Course k;
+         k.waypoints = {{10, 0}};
+         return k;
+       }()}) {
+    CourseTracker t(c, 0.1);
+    State s = at(0, 0, 0);
+    t.start(s);
+    for (int k = 0; k <= 15; ++k) {
+      s.com = {0.1 * k, 0.02 * k, 1};
+      t.sample(s);
+    }
+    EXPECT_NEAR(s.walk[0], 1.0, 1e-12) << c.waypoints.size() << " waypoints";  // 10 periods of 0.1 s
+    EXPECT_NEAR(s.walk[1], 0.2, 1e-12);
+  }
+}
+
 // The rays see obstacles, not the ground: nothing reads -1, a box ahead shortens the middle
 // ray, a box on the left only the left ray.
 TEST(Course, RangeRaysSeeObstaclesAheadAndToTheSide) {
