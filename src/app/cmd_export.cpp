@@ -126,6 +126,11 @@ nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& c
   // goal_sin/cos: the path this far ahead of the CoM's projection on the leg (docs/MODEL.md, "Lookahead")
   if (cc.heading_lookahead_m > 0)
     j["input_settings"]["heading_lookahead_m"] = cc.heading_lookahead_m;
+  // goal_sin/cos measured from the direction walked in the last second (docs/MODEL.md, "Reference")
+  if (cc.heading_reference != "torso") j["input_settings"]["heading_reference"] = cc.heading_reference;
+  // goal_sin/cos turned past what the detour planner's rays saw (docs/MODEL.md, "Detour planner"): the trace's
+  // goal inputs are the planner's; the planner itself is not exported
+  if (cc.detour_rays > 0) j["input_settings"]["detour_rays"] = cc.detour_rays;
   j["network"] = {{"hidden", topo.hidden},
                   {"sigmoid", "s(c) = 2 / (1 + exp(-alpha c)) - 1"},
                   {"alpha", cc.sigmoid_alpha},

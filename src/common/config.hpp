@@ -362,7 +362,7 @@ struct ControllerConfig {
     t.integer(kModelLater, "controller.detour_rays", "rays", 0, 361,
               "detour planner: level rays that map obstacles; the heading inputs then point past them (0: off)",
               &ControllerConfig::detour_rays);
-    t.real(kModelLater, "controller.detour_fov_deg", "deg", 0, 360, "detour planner: the spread of its rays",
+    t.real(kModelLater, "controller.detour_fov_deg", "deg", 0, 350, "detour planner: the spread of its rays",
            &ControllerConfig::detour_fov_deg);
     t.real(kModelLater, "controller.detour_margin_m", "m", 0.01, 5,
            "detour planner: clearance between the line to the goal and any obstacle point seen",

@@ -27,7 +27,7 @@ constexpr double kMaxCoordM = 1e4;      // m
 constexpr double kClearM = 1.5;         // m: generated obstacles stay this far from both leg ends
 constexpr double kHeadingDelayS = 3.0;  // s after each waypoint before the heading error counts
 constexpr double kVelocityWindowS = 1.0;  // s over which the CoM velocity is averaged
-constexpr double kMinMoveM = 0.05;        // m in that second below which no heading counts
+constexpr double kMinMoveM = kWalkMinMoveM;  // m in that second below which no heading counts
 
 using Vec2 = std::array<double, 2>;
 
@@ -406,7 +406,7 @@ void CourseTracker::sample(State& s) {
   const Vec2 com{s.com[0], s.com[1]};
   const std::size_t leg = std::size_t(reached_);
   // The heading error of the leg being walked, from 3 s after its start.
-  const double vx = recent_.back()[0] - recent_.front()[0], vy = recent_.back()[1] - recent_.front()[1];
+  const double vx = s.walk[0], vy = s.walk[1];
   // A robot that barely moves (under 5 cm in the second) has no heading to compare.
   if (s.time - last_reach_time_ >= kHeadingDelayS && recent_.size() == window + 1 && std::hypot(vx, vy) >= kMinMoveM) {
     const Vec2 &a = path_[leg], &b = path_[leg + 1];

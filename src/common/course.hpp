@@ -79,7 +79,8 @@ class CourseTracker {
   CourseTracker(const Course& c, double control_period, double lookahead_m = 0.0);
   // Before the first step: sets s.goal.
   void start(State& s);
-  // At the end of each control period within the trial; updates s.goal.
+  // At the end of each control period within the trial while the robot is up; updates s.goal
+  // and s.walk (both keep their last values in the hold and after a fall).
   void sample(State& s);
   // What s.goal was last set to (the detour planner starts from it).
   const std::array<double, 2>& goal() const { return goal_; }

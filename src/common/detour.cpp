@@ -56,27 +56,30 @@ void DetourPlanner::steer(State& s, const Vec2& goal) {
   if (seen_.empty() || distance < 1e-9) return;
   const double length = std::min(reach_, distance);
   // Only points that can be within the margin of a line this long matter.
-  std::vector<Vec2> near;
+  near_.clear();
   for (const Vec2& p : seen_)
-    if (std::hypot(p[0] - from[0], p[1] - from[1]) < length + margin_) near.push_back(p);
+    if (std::hypot(p[0] - from[0], p[1] - from[1]) < length + margin_) near_.push_back(p);
   const double bearing = std::atan2(goal[1] - from[1], goal[0] - from[0]);
-  if (clear(from, bearing, length, near)) {
+  if (clear(from, bearing, length, near_)) {
     side_ = 0;
     return;
   }
-  const int left = first_clear(from, bearing, length, +1, near), right = first_clear(from, bearing, length, -1, near);
+  const int left = first_clear(from, bearing, length, +1, near_), right = first_clear(from, bearing, length, -1, near_);
   if (std::min(left, right) > kMaxSteps) return;  // no clear bearing within 90 deg: the goal as it is
-  int side = left < right ? +1 : right < left ? -1 : 0;
-  const int kept = side_ > 0 ? left : right;
-  if (side_ != 0 && side != side_ && kept <= kMaxSteps && std::abs(left - right) < kDetourHysteresisSteps) side = side_;
-  if (side == 0) {
-    // A tie with no detour under way: the side the torso already faces.
-    const double facing = std::remainder(yaw_of(torso.rot) - bearing, 2 * std::numbers::pi);
-    side = facing >= 0 ? +1 : -1;
-  }
-  side_ = side;
-  const double turned = bearing + side * (side > 0 ? left : right) * kDetourStepDeg * kRad;
+  side_ = detour_side(left, right, side_, std::remainder(yaw_of(torso.rot) - bearing, 2 * std::numbers::pi));
+  const double turned = bearing + side_ * (side_ > 0 ? left : right) * kDetourStepDeg * kRad;
   s.goal = {from[0] + length * std::cos(turned), from[1] + length * std::sin(turned)};
+}
+
+int detour_side(int left, int right, int current, double facing) {
+  const int fewer = left < right ? +1 : right < left ? -1 : 0;
+  const int kept = current > 0 ? left : right;
+  // A detour under way keeps its side unless the other is clear kDetourHysteresisSteps sooner.
+  if (current != 0 && fewer != current && kept <= kMaxSteps && std::abs(left - right) < kDetourHysteresisSteps)
+    return current;
+  if (fewer != 0) return fewer;
+  // A tie with no side kept: the side the torso already faces.
+  return facing >= 0 ? +1 : -1;
 }
 
 }  // namespace gaitevo

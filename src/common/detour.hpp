@@ -22,10 +22,17 @@ namespace gaitevo {
 // The planner's bearing step and its widest turn from the goal's bearing.
 inline constexpr double kDetourStepDeg = 5.0;
 inline constexpr double kDetourMaxDeg = 90.0;
-// Points closer than this to one already remembered are not stored again, m.
+// The memory's grid, m: a point is stored when no stored point lies in its cell of this size.
 inline constexpr double kDetourCellM = 0.05;
 // A side kept is left for the other only when the other is clear this many steps sooner.
 inline constexpr int kDetourHysteresisSteps = 2;
+
+// The side a blocked line turns to (+1 left, -1 right), from the steps each side needs to be
+// clear (past kDetourMaxDeg / kDetourStepDeg: none), the side of the detour under way (0: none)
+// and the torso's heading relative to the goal's bearing (rad, + left): the side needing fewer
+// steps; a side under way is kept unless the other is clear kDetourHysteresisSteps sooner or
+// the kept one is not clear at all; a tie with no side under way goes to the side faced.
+int detour_side(int left_steps, int right_steps, int current_side, double facing_rad);
 
 class DetourPlanner {
  public:
@@ -52,6 +59,7 @@ class DetourPlanner {
   std::set<std::pair<long, long>> cells_;  // the kDetourCellM cells holding a remembered point
   std::vector<Vec2> seen_;
   std::vector<Vec2> scan_;                 // this step's hits (kept to reuse its storage)
+  std::vector<Vec2> near_;                 // this step's points within reach (likewise)
   int side_ = 0;                           // +1 left, -1 right: the side of the current detour (0: none)
 };
 

@@ -38,7 +38,8 @@ struct State {
                                        // controller.heading_lookahead_m the path ahead (course.hpp's tracker sets it)
   std::vector<double> ranges;        // range sensors' readings, one per ray (sensors.hpp)
   std::array<double, 2> walk{0, 0};  // m: the CoM's horizontal displacement over the last second (the course
-                                     // stage sets it at the end of each control period; the walk direction)
+                                     // stage sets it at the end of each control period while the robot is up
+                                     // within the trial; in the hold and after a fall it keeps its last value)
   double joint_power = 0.0;          // W: sum over the actuated joints of |mechanical power|
                                      // in the step just taken (for the energy and cost of transport)
 };

@@ -101,10 +101,11 @@ Config default_for(const std::string& key) {
   }
   if (key == "controller.steer_yield_s") c.controller.range_rays = 2;
   if (key == "controller.avoid_gain" || key == "controller.range_height_m") c.controller.range_rays = 1;
-  if (key == "controller.detour_rays") {
+  if (key.starts_with("controller.detour_")) {
     c.controller.heading_inputs = true;
     c.controller.range_rays = 1;
     c.controller.range_height_m = 0.3;
+    if (key != "controller.detour_rays") c.controller.detour_rays = 9;
   }
   if (key == "fitness.heading_weight") {
     c.fitness.measure = "course";

@@ -69,6 +69,7 @@ TEST(Detour, AClearLineLeavesTheGoalBitForBit) {
     State s = torso_at(spec, 0, 0);
     planner.steer(s, goal);
     EXPECT_EQ(s.goal, goal) << c.obstacles.size() << " obstacles";
+    EXPECT_EQ(planner.seen().empty(), c.obstacles.empty()) << "the box beside the line is seen";
   }
 }
 
@@ -143,6 +144,34 @@ TEST(Detour, ATrialWithNothingToAvoidIsTheTrialWithoutThePlanner) {
   EXPECT_EQ(a.course.progress_m, b.course.progress_m);
 }
 
+// The side: fewer steps wins; a detour under way keeps its side against one step, not against
+// two, nor when its side is not clear at all; a tie goes to the side the torso faces.
+TEST(Detour, TheSideNeedingFewerStepsWinsAndADetourKeepsItsSideAgainstOneStep) {
+  const int none = int(kDetourMaxDeg / kDetourStepDeg) + 1;
+  EXPECT_EQ(detour_side(3, 5, 0, 0.0), +1);
+  EXPECT_EQ(detour_side(5, 3, 0, 0.0), -1);
+  EXPECT_EQ(detour_side(4, 3, +1, 0.0), +1) << "the right one step sooner: keep left";
+  EXPECT_EQ(detour_side(5, 3, +1, 0.0), -1) << "two steps sooner: switch";
+  EXPECT_EQ(detour_side(3, 4, -1, 0.0), -1);
+  EXPECT_EQ(detour_side(none, none - 1, +1, 0.0), -1) << "the kept side is not clear at all";
+  EXPECT_EQ(detour_side(4, 4, 0, 0.1), +1);
+  EXPECT_EQ(detour_side(4, 4, 0, -0.1), -1);
+}
+
+// A wall across every bearing within 90 deg (closer to the torso than the margin on the
+// sides): no clear bearing, so the goal stays the course's.
+TEST(Detour, WithNoClearBearingTheGoalStaysTheCourses) {
+  Config cfg = planner_config();
+  cfg.controller.detour_margin_m = 1.0;
+  const RobotSpec spec = make_robot_spec(cfg);
+  const Course c = course_with({{1.0, 0.0, 0, 0.4, 10.0, 1.0}});
+  DetourPlanner planner(spec, make_world_spec(cfg, c), cfg.controller);
+  State s = torso_at(spec, 0, 0);
+  planner.steer(s, {10, 0});
+  ASSERT_FALSE(planner.seen().empty());
+  EXPECT_EQ(s.goal, (std::array<double, 2>{10, 0}));
+}
+
 // The planner needs the heading inputs (what it moves) and level rays (its height): each
 // refused with the key named.
 TEST(Detour, ThePlannerWithoutHeadingInputsOrLevelRaysIsRefusedByName) {
@@ -153,4 +182,8 @@ TEST(Detour, ThePlannerWithoutHeadingInputsOrLevelRaysIsRefusedByName) {
   cfg = planner_config();
   cfg.controller.range_height_m = 0;
   EXPECT_NE(error_of(cfg).find("controller.detour_rays: 37"), std::string::npos) << error_of(cfg);
+  // Its other keys without it change nothing, so they are refused too.
+  cfg = planner_config();
+  cfg.controller.detour_rays = 0;
+  EXPECT_EQ(error_of(cfg), "controller.detour_reach_m: 4 sets the detour planner, which is off: set controller.detour_rays >= 1, or 2 here");
 }
