@@ -9,7 +9,6 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
-#include <array>
 #include <utility>
 #include <variant>
 
@@ -509,16 +508,15 @@ void validate_course_and_steering(const Config& c) {
                                        " rays move the point the heading inputs read past obstacles, at the height of "
                                        "the level rays: it needs controller.heading_inputs = true and "
                                        "controller.range_height_m > 0, or 0 here");
+  // The planner's other keys change nothing without it.
   const ControllerConfig off;
-  const std::array<std::pair<const char*, double>, 3> planner{{{"controller.detour_fov_deg", c.controller.detour_fov_deg},
-                                                              {"controller.detour_margin_m", c.controller.detour_margin_m},
-                                                              {"controller.detour_reach_m", c.controller.detour_reach_m}}};
-  const std::array<double, 3> defaults{off.detour_fov_deg, off.detour_margin_m, off.detour_reach_m};
-  for (std::size_t k = 0; k < planner.size(); ++k)
-    if (c.controller.detour_rays == 0 && planner[k].second != defaults[k])
-      fail(planner[k].first, format_shortest(planner[k].second) + " sets the detour planner, which is off: set "
-                                                                  "controller.detour_rays >= 1, or " +
-                                 format_shortest(defaults[k]) + " here");
+  for (const auto& [key, field] : {std::pair{"controller.detour_fov_deg", &ControllerConfig::detour_fov_deg},
+                                   std::pair{"controller.detour_margin_m", &ControllerConfig::detour_margin_m},
+                                   std::pair{"controller.detour_reach_m", &ControllerConfig::detour_reach_m}})
+    if (c.controller.detour_rays == 0 && c.controller.*field != off.*field)
+      fail(key, format_shortest(c.controller.*field) + " sets the detour planner, which is off: set "
+                                                       "controller.detour_rays >= 1, or " +
+                    format_shortest(off.*field) + " here");
 }
 
 }  // namespace

@@ -27,7 +27,6 @@ constexpr double kMaxCoordM = 1e4;      // m
 constexpr double kClearM = 1.5;         // m: generated obstacles stay this far from both leg ends
 constexpr double kHeadingDelayS = 3.0;  // s after each waypoint before the heading error counts
 constexpr double kVelocityWindowS = 1.0;  // s over which the CoM velocity is averaged
-constexpr double kMinMoveM = kWalkMinMoveM;  // m in that second below which no heading counts
 
 using Vec2 = std::array<double, 2>;
 
@@ -400,7 +399,7 @@ double CourseTracker::along(std::size_t leg, const Vec2& com) const {
 void CourseTracker::sample(State& s) {
   const std::size_t window = std::size_t(std::lround(kVelocityWindowS / control_period_));
   recent_.push_back({s.com[0], s.com[1]});
-  if (recent_.size() > window + 1) recent_.erase(recent_.begin());
+  if (recent_.size() > window + 1) recent_.pop_front();
   s.walk = {recent_.back()[0] - recent_.front()[0], recent_.back()[1] - recent_.front()[1]};
   if (course_.empty() || completed()) return;
   const Vec2 com{s.com[0], s.com[1]};
@@ -408,7 +407,7 @@ void CourseTracker::sample(State& s) {
   // The heading error of the leg being walked, from 3 s after its start.
   const double vx = s.walk[0], vy = s.walk[1];
   // A robot that barely moves (under 5 cm in the second) has no heading to compare.
-  if (s.time - last_reach_time_ >= kHeadingDelayS && recent_.size() == window + 1 && std::hypot(vx, vy) >= kMinMoveM) {
+  if (s.time - last_reach_time_ >= kHeadingDelayS && recent_.size() == window + 1 && std::hypot(vx, vy) >= kWalkMinMoveM) {
     const Vec2 &a = path_[leg], &b = path_[leg + 1];
     const double want = std::atan2(b[1] - a[1], b[0] - a[0]);
     const double err = std::remainder(std::atan2(vy, vx) - want, 2 * std::numbers::pi);

@@ -6,6 +6,7 @@
 // as its canonical text (course_text) so that a run or a genome file never refers to a path.
 // The course stage (CourseTracker) follows the robot along the waypoint polyline during a trial.
 #include <array>
+#include <deque>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -104,7 +105,7 @@ class CourseTracker {
   std::array<double, 2> goal_{1e3, 0};
   int reached_ = 0;
   double last_reach_time_ = 0.0;
-  std::vector<std::array<double, 2>> recent_;  // CoM of the last second, per control period
+  std::deque<std::array<double, 2>> recent_;   // CoM of the last second, per control period
   double heading_sum_deg_ = 0.0;
   long heading_samples_ = 0;
 };

@@ -56,16 +56,7 @@ std::string temp_file(const std::string& name, const std::string& text) {
 }
 
 // A state with the CoM (and torso) at (x, y), heading yaw.
-State at(double x, double y, double time, double yaw = 0) {
-  State s;
-  s.time = time;
-  s.com = {x, y, 1};
-  BodyState b;
-  b.pos = {x, y, 2};
-  b.rot = {std::cos(yaw), -std::sin(yaw), 0, std::sin(yaw), std::cos(yaw), 0, 0, 0, 1};
-  s.bodies.assign(12, b);
-  return s;
-}
+State at(double x, double y, double time, double yaw = 0) { return test::state_at(x, y, time, yaw); }
 }  // namespace
 
 // The generated course is what the issue asks for, on many seeds: legs of 4-8 m, turns within

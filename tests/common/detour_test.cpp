@@ -35,16 +35,6 @@ Config planner_config() {
   return cfg;
 }
 
-// The torso at (x, y), heading yaw (rad).
-State torso_at(const RobotSpec& spec, double x, double y, double yaw = 0) {
-  State s;
-  s.bodies.resize(spec.bodies.size());
-  BodyState& b = s.bodies[std::size_t(spec.torso)];
-  b.pos = {x, y, 2};
-  b.rot = {std::cos(yaw), -std::sin(yaw), 0, std::sin(yaw), std::cos(yaw), 0, 0, 0, 1};
-  return s;
-}
-
 Course course_with(std::vector<CourseObstacle> obstacles) {
   Course c;
   c.waypoints = {{10, 0}};
@@ -66,7 +56,7 @@ TEST(Detour, AClearLineLeavesTheGoalBitForBit) {
   const std::array<double, 2> goal{10.0 / 3.0, 0.1};
   for (const Course& c : {course_with({}), course_with({{3.0, 1.5, 0, 0.4, 0.6, 1.0}})}) {
     DetourPlanner planner(spec, make_world_spec(cfg, c), cfg.controller);
-    State s = torso_at(spec, 0, 0);
+    State s = test::state_at(0, 0, 0);
     planner.steer(s, goal);
     EXPECT_EQ(s.goal, goal) << c.obstacles.size() << " obstacles";
     EXPECT_EQ(planner.seen().empty(), c.obstacles.empty()) << "the box beside the line is seen";
@@ -82,7 +72,7 @@ TEST(Detour, ABoxOnTheLineTurnsTheGoalToTheNearestClearSide) {
   for (const double offset : {-0.1, 0.1}) {
     const Course c = course_with({{3.0, offset, 0, 0.4, 0.6, 1.0}});
     DetourPlanner planner(spec, make_world_spec(cfg, c), cfg.controller);
-    State s = torso_at(spec, 0, 0);
+    State s = test::state_at(0, 0, 0);
     planner.steer(s, {10, 0});
     const double turned = bearing_of(s, spec);
     EXPECT_GT(turned * -offset, 0) << "box at y = " << offset << ": turns away from it, got " << turned << " deg";
@@ -114,16 +104,16 @@ TEST(Detour, WhatTheRaysSawIsRememberedForTheTrialOnly) {
   const Course c = course_with({{3.0, 0.0, 0, 0.4, 0.6, 1.0}});
   const WorldSpec scene = make_world_spec(cfg, c);
   DetourPlanner planner(spec, scene, cfg.controller);
-  State facing = torso_at(spec, 0, 0);
+  State facing = test::state_at(0, 0, 0);
   planner.steer(facing, {10, 0});
   const std::size_t seen = planner.seen().size();
   ASSERT_GT(seen, 0u);
-  State away = torso_at(spec, 0, 0, std::numbers::pi);  // facing -x: the fan (180 deg) misses the box
+  State away = test::state_at(0, 0, 0, std::numbers::pi);  // facing -x: the fan (180 deg) misses the box
   planner.steer(away, {10, 0});
   EXPECT_EQ(planner.seen().size(), seen) << "the back of the robot sees nothing new";
   EXPECT_NE(away.goal, (std::array<double, 2>{10, 0})) << "the remembered box still blocks the line";
   DetourPlanner fresh(spec, scene, cfg.controller);
-  State again = torso_at(spec, 0, 0, std::numbers::pi);
+  State again = test::state_at(0, 0, 0, std::numbers::pi);
   fresh.steer(again, {10, 0});
   EXPECT_EQ(again.goal, (std::array<double, 2>{10, 0}));
 }
@@ -166,7 +156,7 @@ TEST(Detour, WithNoClearBearingTheGoalStaysTheCourses) {
   const RobotSpec spec = make_robot_spec(cfg);
   const Course c = course_with({{1.0, 0.0, 0, 0.4, 10.0, 1.0}});
   DetourPlanner planner(spec, make_world_spec(cfg, c), cfg.controller);
-  State s = torso_at(spec, 0, 0);
+  State s = test::state_at(0, 0, 0);
   planner.steer(s, {10, 0});
   ASSERT_FALSE(planner.seen().empty());
   EXPECT_EQ(s.goal, (std::array<double, 2>{10, 0}));

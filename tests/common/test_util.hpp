@@ -1,6 +1,7 @@
 #pragma once
 // Helpers for the core tests: genomes with chosen output biases, running the CLI.
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <sys/wait.h>
@@ -13,8 +14,22 @@
 #include "genome.hpp"
 #include "result.hpp"
 #include "robot.hpp"
+#include "state.hpp"
 
 namespace gaitevo::test {
+
+// A state of the 12-body robot with the CoM at (x, y, 1) and every body (the torso among them)
+// at (x, y, 2), heading yaw (rad, + left), at `time` s.
+inline State state_at(double x, double y, double time, double yaw = 0) {
+  State s;
+  s.time = time;
+  s.com = {x, y, 1};
+  BodyState b;
+  b.pos = {x, y, 2};
+  b.rot = {std::cos(yaw), -std::sin(yaw), 0, std::sin(yaw), std::cos(yaw), 0, 0, 0, 1};
+  s.bodies.assign(12, b);
+  return s;
+}
 
 // What validate() says of a configuration ("" when it is accepted).
 inline std::string error_of(const Config& c) {
