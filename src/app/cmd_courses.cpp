@@ -126,6 +126,10 @@ bool heading_courses(const Config& c) {
 
 int run_courses(const CoursesOptions& o) {
   auto [genome, cfg] = genome_and_config(o.genome_path, o.config);
+  // Every row would be the same file course under another seed's label.
+  if (cfg.world.course != "none" && cfg.world.course != "random")
+    throw ConfigError("gaitevo courses walks generated courses, but world.course is a course file's (" +
+                      cfg.world.course.substr(0, 60) + "...): walk it with `gaitevo eval`, or add --set world.course=random");
   const RobotSpec spec = make_robot_spec(cfg);
   const std::vector<std::string> lesioned = lesioned_inputs(o.lesion, spec);
   if (!lesioned.empty()) genome.genes = lesion_inputs(genome.genes, topology_for(spec), spec.input_names, lesioned);

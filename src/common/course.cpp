@@ -68,11 +68,11 @@ std::string course_problem(const Course& c) {
   if (c.waypoints.empty()) return "a course needs at least one waypoint";
   if (c.waypoints.size() > kMaxWaypoints) return "more than " + std::to_string(kMaxWaypoints) + " waypoints";
   if (c.obstacles.size() > kMaxObstacles) return "more than " + std::to_string(kMaxObstacles) + " obstacles";
-  if (!finite_all({c.start[0], c.start[1], c.start[2]})) return "start is not three finite numbers (x m, y m, heading deg)";
+  if (!finite_all({c.start[0], c.start[1], c.start[2]})) return "start is not three finite numbers within 10 km (x m, y m, heading deg)";
   Vec2 at{c.start[0], c.start[1]};
   for (std::size_t i = 0; i < c.waypoints.size(); ++i) {
     const Vec2& w = c.waypoints[i];
-    if (!finite_all({w[0], w[1]})) return "waypoint " + std::to_string(i + 1) + " is not two finite numbers";
+    if (!finite_all({w[0], w[1]})) return "waypoint " + std::to_string(i + 1) + " is not two finite numbers within 10 km";
     if (dist(at, w) < kMinLegM)
       return "waypoint " + std::to_string(i + 1) + " is " + format_shortest(dist(at, w)) +
              " m from the point before it; legs are at least " + format_shortest(kMinLegM) + " m";
@@ -81,7 +81,7 @@ std::string course_problem(const Course& c) {
   for (std::size_t i = 0; i < c.obstacles.size(); ++i) {
     const CourseObstacle& o = c.obstacles[i];
     const std::string name = "obstacle " + std::to_string(i + 1);
-    if (!finite_all({o.x, o.y, o.yaw_deg, o.length, o.width, o.height})) return name + " has a value that is not finite";
+    if (!finite_all({o.x, o.y, o.yaw_deg, o.length, o.width, o.height})) return name + " has a value that is not finite or beyond 10 km";
     if (!(o.length > 0 && o.width > 0 && o.height > 0 && o.length <= 100 && o.width <= 100 && o.height <= 100))
       return name + ": length, width and height must be in (0, 100] m";
   }
@@ -244,7 +244,8 @@ std::string resolve_course(const std::string& value, const std::string& origin) 
   }
   if (value.empty() || !fs::is_regular_file(path, ec))
     throw ConfigError(origin + ": world.course = \"" + value +
-                      "\" is invalid; valid: \"none\", \"random\", a course file's path or an embedded course (no such file)");
+                      "\" is invalid; valid: \"none\", \"random\", a course file's path or an embedded course (" +
+                      (fs::exists(path, ec) ? "not a regular file" : "no such file") + ")");
   if (fs::file_size(path, ec) > kMaxCourseFileBytes)
     throw ConfigError(origin + ": world.course = \"" + value + "\": the course file is larger than 1 MiB");
   std::string text;

@@ -10,6 +10,7 @@
 
 #include "errors.hpp"
 #include "fsutil.hpp"
+#include "robot.hpp"
 
 namespace gaitevo {
 
@@ -123,6 +124,16 @@ GenomeFile genome_from_json_checked(const std::string& text, const std::string& 
 
 GenomeFile read_genome_file(const std::string& path) { return genome_from_json(read_file(path), path); }
 
+std::vector<std::string> recorded_inputs(const GenomeFile& g, const std::string& origin) {
+  if (!g.inputs.empty() || !g.config_toml) return g.inputs;
+  // Files written before genomes listed their inputs: the inputs their own configuration gives.
+  try {
+    return make_robot_spec(parse_config(*g.config_toml, origin + " (embedded config)")).input_names;
+  } catch (const ConfigError& e) {
+    throw DataError(e.what());
+  }
+}
+
 void check_genome_fits(const GenomeFile& g, const ControllerLayout& layout, const std::string& origin) {
   if (g.topology != layout.topology)
     throw DataError(origin + ": genome topology " + g.topology + " does not match the configured controller " +
@@ -130,11 +141,12 @@ void check_genome_fits(const GenomeFile& g, const ControllerLayout& layout, cons
   if (int(g.genes.size()) != layout.gene_count)
     throw DataError(origin + ": genome has " + std::to_string(g.genes.size()) + " genes, the controller needs " +
                     std::to_string(layout.gene_count));
-  if (g.inputs.empty() || g.inputs == layout.inputs) return;
+  const std::vector<std::string> inputs = recorded_inputs(g, origin);
+  if (inputs.empty() || inputs == layout.inputs) return;
   std::size_t i = 0;
-  while (i < g.inputs.size() && i < layout.inputs.size() && g.inputs[i] == layout.inputs[i]) ++i;
+  while (i < inputs.size() && i < layout.inputs.size() && inputs[i] == layout.inputs[i]) ++i;
   const auto name = [i](const std::vector<std::string>& v) { return i < v.size() ? v[i] : std::string("(none)"); };
-  throw DataError(origin + ": the genome's input " + std::to_string(i + 1) + " is " + name(g.inputs) +
+  throw DataError(origin + ": the genome's input " + std::to_string(i + 1) + " is " + name(inputs) +
                   ", the configured controller's is " + name(layout.inputs) +
                   " (its inputs differ: see controller.foot_angle_inputs, heading_inputs, range_rays)");
 }

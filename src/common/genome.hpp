@@ -31,6 +31,9 @@ GenomeFile read_genome_file(const std::string& path);
 GenomeFile genome_from_json(const std::string& text, const std::string& origin);
 // Checks topology, gene count and (when the file records them) the input names against the
 // configured controller's; throws DataError naming the first difference.
+// The genome's input names: those it lists, or for files written before genomes listed them,
+// those its embedded configuration gives (empty without either).
+std::vector<std::string> recorded_inputs(const GenomeFile& g, const std::string& origin);
 void check_genome_fits(const GenomeFile& g, const ControllerLayout& layout, const std::string& origin);
 
 // What to tell the user before genome g (read from `origin`) is evaluated with cfg, one

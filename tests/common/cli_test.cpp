@@ -252,6 +252,13 @@ TEST(Cli, CoursesRunsTheHeldOutSeedsLikeEval) {
                              "--set controller.range_rays=2");
   EXPECT_EQ(refused.exit_code, 3) << refused.err;
   EXPECT_NE(refused.err.find("input 19 is goal_sin"), std::string::npos) << refused.err;
+  // A course file is one course: walking it "per seed" would label the same row many times.
+  {
+    std::ofstream(dir + "/c.toml") << "waypoints = [[5.0, 0.0]]\n";
+  }
+  auto file = run_gaitevo("courses --genome " + dir + "/g.genome --count 2 --set world.course=" + dir + "/c.toml");
+  EXPECT_EQ(file.exit_code, 2) << file.err;
+  EXPECT_NE(file.err.find("walk it with `gaitevo eval`"), std::string::npos) << file.err;
 }
 
 // `courses --lesion` reaches the steering reflex: a genome whose reflex steers by the heading

@@ -178,7 +178,11 @@ TEST(Course, BadCourseFilesAndKeysAreRefusedWithTheProblemNamed) {
   const std::string bad_size = temp_file("d.toml", "waypoints = [[5.0, 0.0]]\n[[obstacle]]\ncenter = [1, 1]\nsize = [1, 1]\n");
   EXPECT_NE(refusal("world.course=" + bad_size).find("obstacle 1.size"), std::string::npos);
   EXPECT_NE(refusal("fitness.measure=course").find("needs a course"), std::string::npos);
-  for (const std::string& p : {unknown, short_leg, bad_size}) std::filesystem::remove(p);
+  const std::string far = temp_file("f.toml", "waypoints = [[50000.0, 0.0]]\n");
+  EXPECT_NE(refusal("world.course=" + far).find("within 10 km"), std::string::npos);
+  const std::string dir = std::filesystem::path(far).parent_path().string();
+  EXPECT_NE(refusal("world.course=" + dir).find("not a regular file"), std::string::npos);
+  for (const std::string& p : {unknown, short_leg, bad_size, far}) std::filesystem::remove(p);
 }
 
 // The course stage: progress is the arc length of the CoM's projection on the path, a

@@ -93,6 +93,31 @@ TEST(Genome, RecordedInputsMustMatchTheConfiguredOnes) {
                                    "inputs":[1],"genes":[0.5]})", "g"), DataError);
 }
 
+// A file written before genomes listed their inputs (the flat and robust champions) is held to
+// the inputs its embedded configuration gives: foot angles in the slots of its clock and tilt
+// inputs (the same count, another meaning) are refused, not run.
+TEST(Genome, AGenomeWithoutAnInputListIsHeldToItsConfigurationsInputs) {
+  Config own;
+  own.controller.clock_inputs = true;
+  own.controller.tilt_inputs = true;
+  const GenomeFile g = test::genome_written_with(own, 3);
+  ASSERT_TRUE(g.inputs.empty());
+  EXPECT_EQ(recorded_inputs(g, "g"), make_robot_spec(own).input_names);
+  EXPECT_NO_THROW(check_genome_fits(g, controller_layout(make_robot_spec(own)), "g"));
+  Config other = own;
+  other.controller.clock_inputs = false;
+  other.controller.tilt_inputs = false;
+  other.controller.foot_angle_inputs = true;
+  const ControllerLayout layout = controller_layout(make_robot_spec(other));
+  ASSERT_EQ(layout.topology, g.topology) << "the test needs the same input count";
+  try {
+    check_genome_fits(g, layout, "g");
+    FAIL() << "inputs differ";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("its inputs differ"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Genome, MissingFileIsADataError) { EXPECT_THROW(read_genome_file("/nonexistent/x.genome"), DataError); }
 
 // ---- evaluation_warnings: what differs between a genome's configuration and an evaluation's
