@@ -112,7 +112,7 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
   const TrialResult r = evaluate(spec, genome.genes, cfg, rec.want_trace || rec.want_frames ? &rec : nullptr, &set);
   if (!o.trace_path.empty()) write_file_atomic(o.trace_path, trace_csv(rec));
   if (!o.trajectory_path.empty()) write_file_atomic(o.trajectory_path, trajectory_json(spec, rec, r).dump() + "\n");
-  if (!o.replay_path.empty()) write_genome_report(cfg, genome, o.replay_path, from_file && o.condition.empty() ? o.genome_path : "");
+  if (!o.replay_path.empty()) write_genome_report(cfg, genome, o.replay_path, from_file && o.condition.empty() ? o.genome_path : "", o.condition);
   nlohmann::ordered_json j = result_json(r);
   j["engine"] = cfg.trial.engine;  // a trial condition, named in the output (issue 15)
   if (cfg.randomize.trials > 0) j["validation"] = validation_json(set);

@@ -8,6 +8,7 @@
 #include <boost/random/uniform_01.hpp>
 #include <nlohmann/json.hpp>
 
+#include "conditions.hpp"
 #include "errors.hpp"
 #include "fsutil.hpp"
 #include "robot.hpp"
@@ -151,6 +152,25 @@ void check_genome_fits(const GenomeFile& g, const ControllerLayout& layout, cons
                   " (its inputs differ: see controller.foot_angle_inputs, heading_inputs, range_rays)");
 }
 
+namespace {
+// The condition keys among `keys` that the validation set's drawn trials (after the plain one)
+// set for themselves, so that an override of them reaches the plain trial only (robot.friction
+// is scaled by the draws, so its override reaches every trial).
+std::vector<std::string> redrawn_keys(const Config& cfg, const std::vector<std::string>& keys) {
+  std::vector<std::string> out;
+  if (cfg.randomize.trials <= 0) return out;
+  for (const std::string& key : keys) {
+    if (key == "robot.friction" || config_key(key).rule.role != KeyRole::Condition) continue;
+    for (int v = 1; v < cfg.randomize.validation_trials; ++v)
+      if (config_value_text(task_config(cfg, {TrialKind::Validation, 0, v}), key) != config_value_text(cfg, key)) {
+        out.push_back(key);
+        break;
+      }
+  }
+  return out;
+}
+}  // namespace
+
 std::vector<std::string> evaluation_warnings(const GenomeFile& g, const Config& cfg,
                                              const std::string& origin) {
   std::vector<std::string> out;
@@ -175,7 +195,8 @@ std::vector<std::string> evaluation_warnings(const GenomeFile& g, const Config& 
                   "edited; its recorded fitness may not reproduce");
   std::string changes;
   std::vector<std::string> model_keys;
-  for (const std::string& key : differing_keys(own, cfg, true)) {
+  const std::vector<std::string> differing = differing_keys(own, cfg, true);
+  for (const std::string& key : differing) {
     const bool condition = config_key(key).rule.role == KeyRole::Condition;
     if (!condition) model_keys.push_back(key);
     changes += (changes.empty() ? " " : ", ") + key + " " + config_value_text(own, key) + " -> " +
@@ -190,6 +211,13 @@ std::vector<std::string> evaluation_warnings(const GenomeFile& g, const Config& 
            "): its recorded fitness does not apply";
   }
   out.push_back(msg);
+  if (const std::vector<std::string> redrawn = redrawn_keys(cfg, differing); !redrawn.empty()) {
+    std::string names;
+    for (const std::string& key : redrawn) names += (names.empty() ? "" : ", ") + key;
+    out.push_back("the genome's fitness is its validation set's (randomize.trials > 0), whose trials after the plain "
+                  "one draw their own " + names + ": the override reaches the plain trial only; add --set "
+                  "randomize.trials=0 for one trial under it");
+  }
   return out;
 }
 

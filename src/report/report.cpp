@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 
 #include "battery.hpp"
@@ -326,6 +327,36 @@ std::string fill_report_template(const std::string& template_html, const json& d
   return out;
 }
 
+namespace {
+
+// The champion's recorded fitness against stats.csv: its last champion_fitness (the validation
+// aggregate under randomised trials, where best_fitness is the training one), or in files
+// without that column the best best_fitness of all generations.
+std::optional<std::string> champion_mismatch(const json& stats, const GenomeFile& genome) {
+  if (!genome.fitness || stats["rows"].empty()) return std::nullopt;
+  const auto& columns = stats["columns"];
+  const auto at = [&columns](const char* name) {
+    for (std::size_t k = 0; k < columns.size(); ++k)
+      if (columns[k] == name) return std::optional<std::size_t>(k);
+    return std::optional<std::size_t>();
+  };
+  double recorded = -1e300;
+  std::string what = "best fitness";
+  if (const auto c = at("champion_fitness")) {
+    recorded = stats["rows"].back()[*c].get<double>();
+    what = "last champion_fitness";
+  } else if (const auto b = at("best_fitness")) {
+    for (const auto& row : stats["rows"]) recorded = std::max(recorded, row[*b].get<double>());
+  } else {
+    return std::nullopt;
+  }
+  if (std::abs(recorded - *genome.fitness) <= 1e-6 * std::max(1.0, std::abs(recorded))) return std::nullopt;
+  return "stats.csv's " + what + " " + format_shortest(recorded) + " differs from the champion's " +
+         format_shortest(*genome.fitness);
+}
+
+}  // namespace
+
 void write_run_report(const std::string& run_dir, const std::string& out_html) {
   if (!fs::is_directory(run_dir)) throw DataError(run_dir + ": no such run folder");
   const fs::path dir(run_dir);
@@ -354,15 +385,7 @@ void write_run_report(const std::string& run_dir, const std::string& out_html) {
   const std::string page = read_file(report_template_path());  // before the trial is re-run
   json data = trial_report_data(cfg, genome, "gaitevo run " + name, genome_path);
 
-  // The champion should be the best of all generations.
-  const auto& columns = stats["columns"];
-  std::size_t best_at = 0;
-  while (columns[best_at] != "best_fitness") ++best_at;
-  double best = -1e300;
-  for (const auto& row : stats["rows"]) best = std::max(best, row[best_at].get<double>());
-  if (genome.fitness && std::abs(best - *genome.fitness) > 1e-6 * std::max(1.0, std::abs(best)))
-    data["warnings"].push_back("stats.csv's best fitness " + format_shortest(best) +
-                               " differs from the champion's " + format_shortest(*genome.fitness));
+  if (const auto w = champion_mismatch(stats, genome)) data["warnings"].push_back(*w);
   data["stats"] = std::move(stats);
   attach_robustness(data, cfg, genome, genome_path);
   write_file_atomic(out_html, fill_report_template(page, data));
@@ -377,10 +400,11 @@ void attach_robustness(json& data, const Config& cfg, const GenomeFile& genome, 
 }
 
 void write_genome_report(const Config& cfg, const GenomeFile& genome, const std::string& out_html,
-                         const std::string& genome_path) {
+                         const std::string& genome_path, const std::string& condition) {
   std::string title = "gaitevo genome";
   if (genome.generation) title += ", generation " + std::to_string(*genome.generation);
-  if (genome.fitness) title += ", fitness " + format_g(*genome.fitness, 6);
+  if (genome.fitness) title += ", fitness " + format_g(*genome.fitness, 6) + (condition.empty() ? "" : " (recorded)");
+  if (!condition.empty()) title += ", battery condition " + condition;
   const std::string page = read_file(report_template_path());  // before the trial is run
   json data = trial_report_data(cfg, genome, title, "the genome");
   attach_robustness(data, cfg, genome, genome_path);

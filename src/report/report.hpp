@@ -71,9 +71,10 @@ void write_run_report(const std::string& run_dir, const std::string& out_html);
 // `gaitevo eval --genome G --replay FILE.html`: the same page for one genome, without a run.
 // Throws ConfigError when the template is missing, before the trial is run.
 // genome_path, when given, is where the genome was read: its robustness battery cache beside it
-// (FILE.robustness.json, battery.hpp) is shown when it matches.
+// (FILE.robustness.json, battery.hpp) is shown when it matches. condition, when given, is the
+// battery condition cfg holds (`eval --condition`), named in the page's title.
 void write_genome_report(const Config& cfg, const GenomeFile& genome, const std::string& out_html,
-                         const std::string& genome_path = "");
+                         const std::string& genome_path = "", const std::string& condition = "");
 
 // The page's "robustness" section: the cached battery beside genome_path when it matches the
 // genome, its configuration and the engine (else nothing is added).

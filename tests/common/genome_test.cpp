@@ -164,6 +164,29 @@ TEST(EvaluationWarnings, AnotherModelIsNamedAsSuch) {
   EXPECT_NE(w[0].find("the model differs"), std::string::npos) << w[0];
 }
 
+// A genome judged on a validation set: a condition its drawn trials set for themselves (the
+// slope, the push, the horizon) reaches the plain trial only, and eval says so with the way
+// to one trial under it; a friction override, which the draws scale, reaches every trial.
+TEST(EvaluationWarnings, AConditionTheValidationDrawsReplaceIsNamed) {
+  Config own;
+  own.randomize.trials = 2;
+  own.randomize.validation_trials = 3;
+  own.randomize.slope_deg = 3.0;
+  Config sloped = own;
+  sloped.world.slope_deg = 5.0;
+  sloped.robot.friction = 0.5;
+  const auto w = evaluation_warnings(written_with(own), sloped, "g");
+  ASSERT_EQ(w.size(), 2u) << joined(w);
+  EXPECT_NE(w[1].find("draw their own world.slope_deg: the override reaches the plain trial only"), std::string::npos)
+      << w[1];
+  EXPECT_NE(w[1].find("randomize.trials=0"), std::string::npos) << w[1];
+  Config slippery = own;
+  slippery.robot.friction = 0.5;
+  EXPECT_EQ(evaluation_warnings(written_with(own), slippery, "g").size(), 1u);
+  sloped.randomize.trials = 0;  // one trial under the slope: nothing redrawn
+  EXPECT_EQ(evaluation_warnings(written_with(own), sloped, "g").size(), 1u);
+}
+
 // A fingerprint that the genome's own configuration does not give: another model version
 // wrote it (or the file was edited); nothing the evaluation changed explains it.
 TEST(EvaluationWarnings, AFingerprintItsOwnConfigurationDoesNotGive) {

@@ -458,6 +458,30 @@ TEST(RunReport, ATenSecondTrialStaysUnder5MB) {
   EXPECT_TRUE(d["warnings"].empty()) << d["warnings"].dump();
 }
 
+// Under randomised trials best_fitness is the training aggregate and the champion's fitness
+// the validation one: the page compares the champion with champion_fitness, and warns only
+// when that differs.
+TEST(RunReport, TheChampionIsComparedWithTheChampionFitnessColumn) {
+  if (!have_template()) GTEST_SKIP() << "built without the viewer (GAITEVO_VIEWER=OFF)";
+  const std::string dir = make_run_folder(3, short_config(1.0));
+  const double f = *read_genome_file(dir + "/champion.genome").fitness;
+  const auto stats = [&](double champion) {
+    char line[300];
+    std::string csv = "generation,best_fitness,mean_fitness,champion_fitness,best_gait\n";
+    for (int k = 1; k <= 3; ++k) {
+      std::snprintf(line, sizeof line, "%d,%.17g,%.17g,%.17g,lunge\n", k, 3 * f + 1, f, champion);
+      csv += line;
+    }
+    write_text(dir + "/stats.csv", csv);
+    write_run_report(dir, dir + "/report.html");
+    return page_data(read_file(dir + "/report.html"))["warnings"];
+  };
+  EXPECT_TRUE(stats(f).empty()) << stats(f).dump();
+  const json w = stats(f + 1);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].get<std::string>().find("champion_fitness"), std::string::npos) << w.dump();
+}
+
 TEST(RunReport, GenomeReportHasNoStats) {
   if (!have_template()) GTEST_SKIP() << "built without the viewer (GAITEVO_VIEWER=OFF)";
   const Config cfg = short_config(2.0);
@@ -471,6 +495,9 @@ TEST(RunReport, GenomeReportHasNoStats) {
   const json d = page_data(read_file(out));
   EXPECT_FALSE(d.contains("stats"));
   EXPECT_EQ(d["genome"]["generation"], 4);
+  // `eval --condition C --replay`: the page names the condition it replays.
+  write_genome_report(cfg, g, out, "", "slope-5deg");
+  EXPECT_EQ(page_data(read_file(out))["title"], "gaitevo genome, generation 4, battery condition slope-5deg");
 }
 
 // ---- gaitevo report -----------------------------------------------------------------
