@@ -128,7 +128,7 @@ int run_courses(const CoursesOptions& o) {
   auto [genome, cfg] = genome_and_config(o.genome_path, o.config);
   // Every row would be the same file course under another seed's label.
   if (cfg.world.course != "none" && cfg.world.course != "random")
-    throw ConfigError("gaitevo courses walks generated courses, but world.course is a course file's (" +
+    throw ConfigError("gaitevo courses walks generated courses, but world.course holds a course read from a file (" +
                       cfg.world.course.substr(0, 60) + "...): walk it with `gaitevo eval`, or add --set world.course=random");
   const RobotSpec spec = make_robot_spec(cfg);
   const std::vector<std::string> lesioned = lesioned_inputs(o.lesion, spec);
