@@ -92,7 +92,7 @@ int run_eval(const EvalOptions& o, CLI::App& cmd) {
   const ControllerLayout layout = controller_layout(spec);
   if (from_file) {
     check_genome_fits(genome, layout, o.genome_path);
-    for (const std::string& w : evaluation_warnings(genome, judged, o.genome_path))
+    for (const std::string& w : evaluation_warnings(genome, judged, o.genome_path, !o.condition.empty()))
       std::cerr << "gaitevo eval: warning: " << w << "\n";
   } else {
     genome.genes = random_genes(layout.gene_count, o.random_seed);

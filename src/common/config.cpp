@@ -397,10 +397,6 @@ void validate_robot_and_trial(const Config& c) {
   if (c.perturb.push_impulse > 0 && c.perturb.push_duration < c.trial.dt)
     fail("perturb.push_duration", format_shortest(c.perturb.push_duration) + " s is shorter than one step (trial.dt = " +
                                       format_shortest(c.trial.dt) + " s)");
-  if (const double end = c.trial.duration + c.fitness.hold_s; c.perturb.push_impulse > 0 && c.perturb.push_time >= end)
-    fail("perturb.push_time", format_shortest(c.perturb.push_time) + " s is not before the trial's end (trial.duration + "
-                                  "fitness.hold_s = " + format_shortest(end) + " s): the push would never act; valid: [0, " +
-                                  format_shortest(end) + ")");
   if (c.trial.duration < c.trial.dt)
     fail("trial.duration", format_shortest(c.trial.duration) + " s is shorter than one step (trial.dt)");
   if (c.robot.leg_radius * 2 >= std::min(c.robot.thigh_length, c.robot.shank_length))

@@ -130,8 +130,8 @@ std::vector<std::string> recorded_inputs(const GenomeFile& g, const std::string&
   // Files written before genomes listed their inputs: the inputs their own configuration gives.
   try {
     return make_robot_spec(parse_config(*g.config_toml, origin + " (embedded config)")).input_names;
-  } catch (const ConfigError& e) {
-    throw DataError(e.what());
+  } catch (const ConfigError&) {
+    return {};  // a configuration this gaitevo no longer reads names nothing: the topology check stands
   }
 }
 
@@ -159,20 +159,20 @@ namespace {
 std::vector<std::string> redrawn_keys(const Config& cfg, const std::vector<std::string>& keys) {
   std::vector<std::string> out;
   if (cfg.randomize.trials <= 0) return out;
+  std::vector<Config> drawn;
+  for (int v = 1; v < cfg.randomize.validation_trials; ++v) drawn.push_back(task_config(cfg, {TrialKind::Validation, 0, v}));
   for (const std::string& key : keys) {
     if (key == "robot.friction" || config_key(key).rule.role != KeyRole::Condition) continue;
-    for (int v = 1; v < cfg.randomize.validation_trials; ++v)
-      if (config_value_text(task_config(cfg, {TrialKind::Validation, 0, v}), key) != config_value_text(cfg, key)) {
-        out.push_back(key);
-        break;
-      }
+    const std::string set = config_value_text(cfg, key);
+    if (std::any_of(drawn.begin(), drawn.end(), [&](const Config& c) { return config_value_text(c, key) != set; }))
+      out.push_back(key);
   }
   return out;
 }
 }  // namespace
 
-std::vector<std::string> evaluation_warnings(const GenomeFile& g, const Config& cfg,
-                                             const std::string& origin) {
+std::vector<std::string> evaluation_warnings(const GenomeFile& g, const Config& cfg, const std::string& origin,
+                                             bool single_trial) {
   std::vector<std::string> out;
   const std::string fp = model_fingerprint(cfg);
   if (!g.config_toml) {
@@ -211,7 +211,8 @@ std::vector<std::string> evaluation_warnings(const GenomeFile& g, const Config& 
            "): its recorded fitness does not apply";
   }
   out.push_back(msg);
-  if (const std::vector<std::string> redrawn = redrawn_keys(cfg, differing); !redrawn.empty()) {
+  if (const std::vector<std::string> redrawn = single_trial ? std::vector<std::string>{} : redrawn_keys(cfg, differing);
+      !redrawn.empty()) {
     std::string names;
     for (const std::string& key : redrawn) names += (names.empty() ? "" : ", ") + key;
     out.push_back("the genome's fitness is its validation set's (randomize.trials > 0), whose trials after the plain "

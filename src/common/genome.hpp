@@ -32,7 +32,8 @@ GenomeFile genome_from_json(const std::string& text, const std::string& origin);
 // Checks topology, gene count and (when the file records them) the input names against the
 // configured controller's; throws DataError naming the first difference.
 // The genome's input names: those it lists, or for files written before genomes listed them,
-// those its embedded configuration gives (empty without either).
+// those its embedded configuration gives (empty without either, or when this gaitevo cannot
+// read that configuration).
 std::vector<std::string> recorded_inputs(const GenomeFile& g, const std::string& origin);
 void check_genome_fits(const GenomeFile& g, const ControllerLayout& layout, const std::string& origin);
 
@@ -43,9 +44,12 @@ void check_genome_fits(const GenomeFile& g, const ControllerLayout& layout, cons
 //   keys, KeyRole::Condition, are what a trial runs under, not a different model);
 // - a model fingerprint that the genome's own configuration does not give (the simulation
 //   code changed since, or the file was edited), or, without an embedded configuration,
-//   one that cfg does not give.
-std::vector<std::string> evaluation_warnings(const GenomeFile& g, const Config& cfg,
-                                             const std::string& origin);
+//   one that cfg does not give;
+// - condition keys cfg overrides that its validation set's drawn trials set for themselves
+//   (randomize.trials > 0), unless single_trial (the evaluation runs one trial of its own,
+//   `eval --condition`).
+std::vector<std::string> evaluation_warnings(const GenomeFile& g, const Config& cfg, const std::string& origin,
+                                             bool single_trial = false);
 
 // Uniform random genes in [0,1] from a seed (Boost.Random, portable).
 Genes random_genes(int count, std::uint64_t seed);

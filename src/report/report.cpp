@@ -343,10 +343,13 @@ std::optional<std::string> champion_mismatch(const json& stats, const GenomeFile
   double recorded = -1e300;
   std::string what = "best fitness";
   if (const auto c = at("champion_fitness")) {
-    recorded = stats["rows"].back()[*c].get<double>();
+    const json& cell = stats["rows"].back()[*c];
+    if (!cell.is_number()) return "stats.csv's last champion_fitness is not a number: the champion cannot be checked";
+    recorded = cell.get<double>();
     what = "last champion_fitness";
   } else if (const auto b = at("best_fitness")) {
-    for (const auto& row : stats["rows"]) recorded = std::max(recorded, row[*b].get<double>());
+    for (const auto& row : stats["rows"])
+      if (row[*b].is_number()) recorded = std::max(recorded, row[*b].get<double>());
   } else {
     return std::nullopt;
   }

@@ -240,11 +240,6 @@ TEST(Config, CrossFieldRulesAreChecked) {
   EXPECT_NE(error_of([&] { parse_config(adaptive + "[ga]\nrestart_after = 2\n", "f"); })
                 .find("ga.restart_after: 2 generations are too few to reach ga.restart_level = 3"),
             std::string::npos);
-  // A push at or after the trial's end (the hold included) would never act.
-  EXPECT_NE(error_of([] { parse_config("[perturb]\npush_impulse = 20.0\npush_time = 10.0\n", "f"); })
-                .find("perturb.push_time: 10 s is not before the trial's end"),
-            std::string::npos);
-  EXPECT_NO_THROW(parse_config("[perturb]\npush_impulse = 20.0\npush_time = 10.0\n[fitness]\nhold_s = 5.0\n", "f"));
   // A floor for a clearance term that is off changes no trial.
   EXPECT_NE(error_of([] { parse_config("[fitness]\nclearance_floor = 0.5\n", "f"); }).find("fitness.clearance_floor"),
             std::string::npos);

@@ -172,6 +172,8 @@ TEST(EvaluationWarnings, AConditionTheValidationDrawsReplaceIsNamed) {
   own.randomize.trials = 2;
   own.randomize.validation_trials = 3;
   own.randomize.slope_deg = 3.0;
+  own.randomize.friction_min = 0.8;  // the draws scale the friction: its override still reaches them
+  own.randomize.friction_max = 1.2;
   Config sloped = own;
   sloped.world.slope_deg = 5.0;
   sloped.robot.friction = 0.5;
