@@ -121,13 +121,13 @@ bool passes_heading_step(const TrialResult& r, double speed_mps) {
 
 // Whether the courses are the heading step's: generated, without obstacles.
 bool heading_courses(const Config& c) {
-  return (c.world.course == "none" || c.world.course == "random") && c.world.course_obstacles == 0;
+  return !course_from_file(c.world) && c.world.course_obstacles == 0;
 }
 
 int run_courses(const CoursesOptions& o) {
   auto [genome, cfg] = genome_and_config(o.genome_path, o.config);
   // Every row would be the same file course under another seed's label.
-  if (cfg.world.course != "none" && cfg.world.course != "random")
+  if (course_from_file(cfg.world))
     throw ConfigError("gaitevo courses walks generated courses, but world.course holds a course read from a file (" +
                       cfg.world.course.substr(0, 60) + "...): walk it with `gaitevo eval`, or add --set world.course=random");
   const RobotSpec spec = make_robot_spec(cfg);

@@ -296,13 +296,15 @@ Course generate_course(const WorldConfig& wc) {
 }
 
 Config course_check_config(Config c, std::uint64_t seed, double duration_s) {
-  if (c.world.course == "none" || c.world.course == "random") c.world.course = "random";
+  if (!course_from_file(c.world)) c.world.course = "random";
   c.world.course_seed = seed;
   c.trial.duration = duration_s;
   c.randomize.trials = 0;
   validate(c);
   return c;
 }
+
+bool course_from_file(const WorldConfig& wc) { return wc.course != "none" && wc.course != "random"; }
 
 Course course_of(const WorldConfig& wc) {
   if (wc.course == "none") return {};

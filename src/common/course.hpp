@@ -50,6 +50,10 @@ inline constexpr std::string_view kCourseTextPrefix = "course-1;";
 // trial of duration_s, no randomised trials. Validated.
 Config course_check_config(Config c, std::uint64_t seed, double duration_s);
 
+// Whether world.course holds a course read from a file (its canonical text), not "none" or
+// "random".
+bool course_from_file(const WorldConfig& wc);
+
 // The course a configuration asks for (empty for "none"). A pure function of world.*.
 Course course_of(const WorldConfig& wc);
 // The generated course of world.course = "random" (docs/MODEL.md, "Courses").

@@ -157,12 +157,14 @@ namespace {
 // set for themselves, so that an override of them reaches the plain trial only (robot.friction
 // is scaled by the draws, so its override reaches every trial).
 std::vector<std::string> redrawn_keys(const Config& cfg, const std::vector<std::string>& keys) {
-  std::vector<std::string> out;
+  std::vector<std::string> candidates, out;
   if (cfg.randomize.trials <= 0) return out;
+  for (const std::string& key : keys)
+    if (key != "robot.friction" && config_key(key).rule.role == KeyRole::Condition) candidates.push_back(key);
+  if (candidates.empty()) return out;  // no trial built for a search or model key
   std::vector<Config> drawn;
   for (int v = 1; v < cfg.randomize.validation_trials; ++v) drawn.push_back(task_config(cfg, {TrialKind::Validation, 0, v}));
-  for (const std::string& key : keys) {
-    if (key == "robot.friction" || config_key(key).rule.role != KeyRole::Condition) continue;
+  for (const std::string& key : candidates) {
     const std::string set = config_value_text(cfg, key);
     if (std::any_of(drawn.begin(), drawn.end(), [&](const Config& c) { return config_value_text(c, key) != set; }))
       out.push_back(key);

@@ -29,12 +29,12 @@ std::string genome_to_json(const GenomeFile& g);
 // Reads and checks structure (genes finite and in [0,1]). Throws DataError naming the problem.
 GenomeFile read_genome_file(const std::string& path);
 GenomeFile genome_from_json(const std::string& text, const std::string& origin);
-// Checks topology, gene count and (when the file records them) the input names against the
-// configured controller's; throws DataError naming the first difference.
 // The genome's input names: those it lists, or for files written before genomes listed them,
 // those its embedded configuration gives (empty without either, or when this gaitevo cannot
 // read that configuration).
 std::vector<std::string> recorded_inputs(const GenomeFile& g, const std::string& origin);
+// Checks topology, gene count and the input names (recorded_inputs, when there are any)
+// against the configured controller's; throws DataError naming the first difference.
 void check_genome_fits(const GenomeFile& g, const ControllerLayout& layout, const std::string& origin);
 
 // What to tell the user before genome g (read from `origin`) is evaluated with cfg, one

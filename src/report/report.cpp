@@ -1,6 +1,7 @@
 // The HTML report: page data from a trial, the template filled, run folders read.
 #include "report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -329,29 +330,26 @@ std::string fill_report_template(const std::string& template_html, const json& d
 
 namespace {
 
-// The champion's recorded fitness against stats.csv: its last champion_fitness (the validation
-// aggregate under randomised trials, where best_fitness is the training one), or in files
-// without that column the best best_fitness of all generations.
+// The champion's recorded fitness against stats.csv (as read_stats_csv gives it: best_fitness
+// finite in every row, at least one row): its last champion_fitness (the validation aggregate
+// under randomised trials, where best_fitness is the training one), or in files without that
+// column the best best_fitness of all generations.
 std::optional<std::string> champion_mismatch(const json& stats, const GenomeFile& genome) {
-  if (!genome.fitness || stats["rows"].empty()) return std::nullopt;
+  if (!genome.fitness) return std::nullopt;
   const auto& columns = stats["columns"];
-  const auto at = [&columns](const char* name) {
-    for (std::size_t k = 0; k < columns.size(); ++k)
-      if (columns[k] == name) return std::optional<std::size_t>(k);
-    return std::optional<std::size_t>();
+  const auto index = [&columns](const char* name) {
+    return std::size_t(std::find(columns.begin(), columns.end(), name) - columns.begin());
   };
   double recorded = -1e300;
   std::string what = "best fitness";
-  if (const auto c = at("champion_fitness")) {
-    const json& cell = stats["rows"].back()[*c];
+  if (const std::size_t c = index("champion_fitness"); c < columns.size()) {
+    const json& cell = stats["rows"].back()[c];
     if (!cell.is_number()) return "stats.csv's last champion_fitness is not a number: the champion cannot be checked";
     recorded = cell.get<double>();
     what = "last champion_fitness";
-  } else if (const auto b = at("best_fitness")) {
-    for (const auto& row : stats["rows"])
-      if (row[*b].is_number()) recorded = std::max(recorded, row[*b].get<double>());
   } else {
-    return std::nullopt;
+    const std::size_t b = index("best_fitness");
+    for (const auto& row : stats["rows"]) recorded = std::max(recorded, row[b].get<double>());
   }
   if (std::abs(recorded - *genome.fitness) <= 1e-6 * std::max(1.0, std::abs(recorded))) return std::nullopt;
   return "stats.csv's " + what + " " + format_shortest(recorded) + " differs from the champion's " +
