@@ -517,6 +517,10 @@ void validate_course_and_steering(const Config& c) {
       fail(key, format_shortest(c.controller.*field) + " sets the detour planner, which is off: set "
                                                        "controller.detour_rays >= 1, or " +
                     format_shortest(off.*field) + " here");
+  if (c.controller.detour_rays == 0 && c.controller.detour_choice != off.detour_choice)
+    fail("controller.detour_choice", "\"" + c.controller.detour_choice +
+                                         "\" sets the detour planner, which is off: set controller.detour_rays >= 1, "
+                                         "or \"" + off.detour_choice + "\" here");
 }
 
 }  // namespace

@@ -285,6 +285,9 @@ struct ControllerConfig {
   double detour_fov_deg = 180.0;    // deg: the planner fan's spread, centred on the torso's heading
   double detour_margin_m = 0.5;     // m: the clearance asked between the line walked and any point seen
   double detour_reach_m = 2.0;      // m: how far along the line the clearance is checked
+  std::string detour_choice = "fewer_steps";  // the side a blocked line turns to: "fewer_steps" (the one clear
+                                    // after fewer 5-deg steps) or "least_turn" (the one whose clear bearing
+                                    // is nearest the torso's heading: the smaller turn for the gait)
 
   // The keys of [controller], in the order of the TOML files.
   static void keys(KeyTable<ControllerConfig>& t) {
@@ -370,6 +373,10 @@ struct ControllerConfig {
     t.real(kModelLater, "controller.detour_reach_m", "m", 0.1, 20,
            "detour planner: how far ahead along the line to the goal the clearance is checked",
            &ControllerConfig::detour_reach_m);
+    t.choice(kModelLater, "controller.detour_choice", {"fewer_steps", "least_turn"},
+             "detour planner: a blocked line turns to the side clear after fewer steps, or to the side whose clear "
+             "bearing needs the smaller turn from the torso's heading",
+             &ControllerConfig::detour_choice);
   }
 };
 

@@ -1,6 +1,7 @@
 #include "detour.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace gaitevo {
@@ -20,7 +21,7 @@ ControllerConfig planner_rays(ControllerConfig cc) {
 
 DetourPlanner::DetourPlanner(const RobotSpec& spec, const WorldSpec& scene, const ControllerConfig& cc)
     : rays_(spec, scene, planner_rays(cc)), torso_(std::size_t(spec.torso)), margin_(cc.detour_margin_m),
-      reach_(cc.detour_reach_m) {}
+      reach_(cc.detour_reach_m), least_turn_(cc.detour_choice == "least_turn") {}
 
 void DetourPlanner::remember(const State& s) {
   scan_.clear();
@@ -66,16 +67,24 @@ void DetourPlanner::steer(State& s, const Vec2& goal) {
   }
   const int left = first_clear(from, bearing, length, +1, near_), right = first_clear(from, bearing, length, -1, near_);
   if (std::min(left, right) > kMaxSteps) return;  // no clear bearing within 90 deg: the goal as it is
-  side_ = detour_side(left, right, side_, std::remainder(yaw_of(torso.rot) - bearing, 2 * std::numbers::pi));
+  const double facing = std::remainder(yaw_of(torso.rot) - bearing, 2 * std::numbers::pi);
+  // What turning to a side costs, deg: the steps from the goal's bearing, or the turn from the heading.
+  const auto cost = [&](int steps, int side) {
+    if (steps > kMaxSteps) return std::numeric_limits<double>::infinity();
+    const double turn = side * steps * kDetourStepDeg;
+    return least_turn_ ? std::fabs(std::remainder(turn * kRad - facing, 2 * std::numbers::pi)) / kRad : std::fabs(turn);
+  };
+  side_ = detour_side(cost(left, +1), cost(right, -1), side_, facing);
   const double turned = bearing + side_ * (side_ > 0 ? left : right) * kDetourStepDeg * kRad;
   s.goal = {from[0] + length * std::cos(turned), from[1] + length * std::sin(turned)};
 }
 
-int detour_side(int left, int right, int current, double facing) {
+int detour_side(double left, double right, int current, double facing) {
   const int fewer = left < right ? +1 : right < left ? -1 : 0;
-  const int kept = current > 0 ? left : right;
-  // A detour under way keeps its side unless the other is clear kDetourHysteresisSteps sooner.
-  if (current != 0 && fewer != current && kept <= kMaxSteps && std::abs(left - right) < kDetourHysteresisSteps)
+  const double kept = current > 0 ? left : right;
+  // A detour under way keeps its side unless the other costs kDetourHysteresisSteps steps less.
+  if (current != 0 && fewer != current && std::isfinite(kept) &&
+      std::fabs(left - right) < kDetourHysteresisSteps * kDetourStepDeg)
     return current;
   if (fewer != 0) return fewer;
   // A tie with no side kept: the side the torso already faces.

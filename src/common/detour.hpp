@@ -27,12 +27,14 @@ inline constexpr double kDetourCellM = 0.05;
 // A side kept is left for the other only when the other is clear this many steps sooner.
 inline constexpr int kDetourHysteresisSteps = 2;
 
-// The side a blocked line turns to (+1 left, -1 right), from the steps each side needs to be
-// clear (past kDetourMaxDeg / kDetourStepDeg: none), the side of the detour under way (0: none)
-// and the torso's heading relative to the goal's bearing (rad, + left): the side needing fewer
-// steps; a side under way is kept unless the other is clear kDetourHysteresisSteps sooner or
-// the kept one is not clear at all; a tie with no side under way goes to the side faced.
-int detour_side(int left_steps, int right_steps, int current_side, double facing_rad);
+// The side a blocked line turns to (+1 left, -1 right), from what each side costs (deg: the
+// turn from the goal's bearing to its first clear bearing, with controller.detour_choice =
+// "least_turn" the turn from the torso's heading to it; infinite: no clear bearing), the side of
+// the detour under way (0: none) and the torso's heading relative to the goal's bearing (rad,
+// + left): the cheaper side; a side under way is kept unless the other costs
+// kDetourHysteresisSteps steps less or the kept one is not clear at all; a tie with no side
+// under way goes to the side faced.
+int detour_side(double left_deg, double right_deg, int current_side, double facing_rad);
 
 class DetourPlanner {
  public:
@@ -56,6 +58,7 @@ class DetourPlanner {
   RangeFinder rays_;
   std::size_t torso_;
   double margin_, reach_;
+  bool least_turn_;                        // controller.detour_choice = "least_turn"
   std::set<std::pair<long, long>> cells_;  // the kDetourCellM cells holding a remembered point
   std::vector<Vec2> seen_;
   std::vector<Vec2> scan_;                 // this step's hits (kept to reuse its storage)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -134,18 +135,42 @@ TEST(Detour, ATrialWithNothingToAvoidIsTheTrialWithoutThePlanner) {
   EXPECT_EQ(a.course.progress_m, b.course.progress_m);
 }
 
-// The side: fewer steps wins; a detour under way keeps its side against one step, not against
-// two, nor when its side is not clear at all; a tie goes to the side the torso faces.
-TEST(Detour, TheSideNeedingFewerStepsWinsAndADetourKeepsItsSideAgainstOneStep) {
-  const int none = int(kDetourMaxDeg / kDetourStepDeg) + 1;
-  EXPECT_EQ(detour_side(3, 5, 0, 0.0), +1);
-  EXPECT_EQ(detour_side(5, 3, 0, 0.0), -1);
-  EXPECT_EQ(detour_side(4, 3, +1, 0.0), +1) << "the right one step sooner: keep left";
-  EXPECT_EQ(detour_side(5, 3, +1, 0.0), -1) << "two steps sooner: switch";
-  EXPECT_EQ(detour_side(3, 4, -1, 0.0), -1);
-  EXPECT_EQ(detour_side(none, none - 1, +1, 0.0), -1) << "the kept side is not clear at all";
-  EXPECT_EQ(detour_side(4, 4, 0, 0.1), +1);
-  EXPECT_EQ(detour_side(4, 4, 0, -0.1), -1);
+// The side: the cheaper wins; a detour under way keeps its side against one step (5 deg), not
+// against two, nor when its side is not clear at all; a tie goes to the side the torso faces.
+TEST(Detour, TheCheaperSideWinsAndADetourKeepsItsSideAgainstOneStep) {
+  const double none = std::numeric_limits<double>::infinity(), step = kDetourStepDeg;
+  EXPECT_EQ(detour_side(3 * step, 5 * step, 0, 0.0), +1);
+  EXPECT_EQ(detour_side(5 * step, 3 * step, 0, 0.0), -1);
+  EXPECT_EQ(detour_side(4 * step, 3 * step, +1, 0.0), +1) << "the right one step cheaper: keep left";
+  EXPECT_EQ(detour_side(5 * step, 3 * step, +1, 0.0), -1) << "two steps cheaper: switch";
+  EXPECT_EQ(detour_side(3 * step, 4 * step, -1, 0.0), -1);
+  EXPECT_EQ(detour_side(none, 18 * step, +1, 0.0), -1) << "the kept side is not clear at all";
+  EXPECT_EQ(detour_side(4 * step, 4 * step, 0, 0.1), +1);
+  EXPECT_EQ(detour_side(4 * step, 4 * step, 0, -0.1), -1);
+}
+
+// controller.detour_choice: a box a little right of the line, the torso already turned 45 deg
+// to the right. "fewer_steps" turns the goal left (that side is clear sooner, though the gait
+// must turn through 45 deg and more to follow); "least_turn" turns it right, the side whose
+// clear bearing is nearest the way the torso faces.
+TEST(Detour, LeastTurnPicksTheSideNearestTheTorsosHeading) {
+  for (const std::string choice : {"fewer_steps", "least_turn"}) {
+    Config cfg = planner_config();
+    cfg.controller.detour_choice = choice;
+    const RobotSpec spec = make_robot_spec(cfg);
+    const Course c = course_with({{3.0, -0.1, 0, 0.4, 0.6, 1.0}});
+    DetourPlanner planner(spec, make_world_spec(cfg, c), cfg.controller);
+    State s = test::state_at(0, 0, 0, -std::numbers::pi / 4);
+    planner.steer(s, {10, 0});
+    ASSERT_FALSE(planner.seen().empty()) << choice;
+    const double turned = bearing_of(s, spec);
+    if (choice == "fewer_steps") {
+      EXPECT_GT(turned, 0) << "fewer steps: left of the box, got " << turned << " deg";
+    } else {
+      EXPECT_LT(turned, 0) << "least turn: right of the box, got " << turned << " deg";
+      EXPECT_GE(turned, -90.0);
+    }
+  }
 }
 
 // A wall across every bearing within 90 deg (closer to the torso than the margin on the
@@ -176,4 +201,9 @@ TEST(Detour, ThePlannerWithoutHeadingInputsOrLevelRaysIsRefusedByName) {
   cfg = planner_config();
   cfg.controller.detour_rays = 0;
   EXPECT_EQ(error_of(cfg), "controller.detour_reach_m: 4 sets the detour planner, which is off: set controller.detour_rays >= 1, or 2 here");
+  cfg.controller.detour_margin_m = 0.5;
+  cfg.controller.detour_reach_m = 2.0;
+  cfg.controller.detour_choice = "least_turn";
+  EXPECT_EQ(error_of(cfg), "controller.detour_choice: \"least_turn\" sets the detour planner, which is off: set "
+                           "controller.detour_rays >= 1, or \"fewer_steps\" here");
 }
