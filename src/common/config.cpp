@@ -512,11 +512,17 @@ void validate_course_and_steering(const Config& c) {
   const ControllerConfig off;
   for (const auto& [key, field] : {std::pair{"controller.detour_fov_deg", &ControllerConfig::detour_fov_deg},
                                    std::pair{"controller.detour_margin_m", &ControllerConfig::detour_margin_m},
-                                   std::pair{"controller.detour_reach_m", &ControllerConfig::detour_reach_m}})
+                                   std::pair{"controller.detour_reach_m", &ControllerConfig::detour_reach_m},
+                                   std::pair{"controller.detour_low_height_m", &ControllerConfig::detour_low_height_m}})
     if (c.controller.detour_rays == 0 && c.controller.*field != off.*field)
       fail(key, format_shortest(c.controller.*field) + " sets the detour planner, which is off: set "
                                                        "controller.detour_rays >= 1, or " +
                     format_shortest(off.*field) + " here");
+  if (c.controller.detour_low_height_m == 0 && c.controller.detour_low_margin_m != off.detour_low_margin_m)
+    fail("controller.detour_low_margin_m", format_shortest(c.controller.detour_low_margin_m) +
+                                               " m sets the clearance from the planner's low fan, which is off: set "
+                                               "controller.detour_low_height_m > 0, or " +
+                                               format_shortest(off.detour_low_margin_m) + " here");
   if (c.controller.detour_rays == 0 && c.controller.detour_choice != off.detour_choice)
     fail("controller.detour_choice", "\"" + c.controller.detour_choice +
                                          "\" sets the detour planner, which is off: set controller.detour_rays >= 1, "

@@ -285,6 +285,8 @@ struct ControllerConfig {
   double detour_fov_deg = 180.0;    // deg: the planner fan's spread, centred on the torso's heading
   double detour_margin_m = 0.5;     // m: the clearance asked between the line walked and any point seen
   double detour_reach_m = 2.0;      // m: how far along the line the clearance is checked
+  double detour_low_height_m = 0.0;  // m above the ground: a second fan that maps the low obstacles too (0: off)
+  double detour_low_margin_m = 0.65;  // m: the clearance asked from what the low fan saw
   std::string detour_choice = "fewer_steps";  // the side a blocked line turns to: "fewer_steps" (the one clear
                                     // after fewer 5-deg steps) or "least_turn" (the one whose clear bearing
                                     // is nearest the torso's heading: the smaller turn for the gait)
@@ -373,6 +375,13 @@ struct ControllerConfig {
     t.real(kModelLater, "controller.detour_reach_m", "m", 0.1, 20,
            "detour planner: how far ahead along the line to the goal the clearance is checked",
            &ControllerConfig::detour_reach_m);
+    t.real(kModelLater, "controller.detour_low_height_m", "m", 0, 0.5,
+           "detour planner: a second fan at this height above the ground maps the low obstacles too, to be walked "
+           "around (0: off)",
+           &ControllerConfig::detour_low_height_m);
+    t.real(kModelLater, "controller.detour_low_margin_m", "m", 0.01, 5,
+           "detour planner: clearance between the line to the goal and any point the low fan saw",
+           &ControllerConfig::detour_low_margin_m);
     t.choice(kModelLater, "controller.detour_choice", {"fewer_steps", "least_turn"},
              "detour planner: a blocked line turns to the side clear after fewer steps, or to the side whose clear "
              "bearing needs the smaller turn from the torso's heading",

@@ -17,55 +17,71 @@ ControllerConfig planner_rays(ControllerConfig cc) {
   return cc;
 }
 
+// The low fan: the same rays at controller.detour_low_height_m (none when it is 0).
+ControllerConfig low_rays(const ControllerConfig& cc) {
+  ControllerConfig low = planner_rays(cc);
+  low.range_height_m = cc.detour_low_height_m;
+  if (cc.detour_low_height_m <= 0) low.range_rays = 0;
+  return low;
+}
+
 }  // namespace
 
 DetourPlanner::DetourPlanner(const RobotSpec& spec, const WorldSpec& scene, const ControllerConfig& cc)
-    : rays_(spec, scene, planner_rays(cc)), torso_(std::size_t(spec.torso)), margin_(cc.detour_margin_m),
-      reach_(cc.detour_reach_m), least_turn_(cc.detour_choice == "least_turn") {}
-
-void DetourPlanner::remember(const State& s) {
-  scan_.clear();
-  rays_.hits(s, scan_);
-  for (const Vec2& p : scan_)
-    if (cells_.insert({std::lround(p[0] / kDetourCellM), std::lround(p[1] / kDetourCellM)}).second) seen_.push_back(p);
+    : rays_(spec, scene, planner_rays(cc)), low_rays_(spec, scene, low_rays(cc)), torso_(std::size_t(spec.torso)),
+      reach_(cc.detour_reach_m), least_turn_(cc.detour_choice == "least_turn") {
+  maps_[0].margin = cc.detour_margin_m;
+  maps_[1].margin = cc.detour_low_margin_m;
 }
 
-bool DetourPlanner::clear(const Vec2& from, double bearing, double length, const std::vector<Vec2>& near) const {
+void DetourPlanner::remember(const RangeFinder& rays, const State& s, Map& map) {
+  if (!rays.active()) return;
+  scan_.clear();
+  rays.hits(s, scan_);
+  for (const Vec2& p : scan_)
+    if (map.cells.insert({std::lround(p[0] / kDetourCellM), std::lround(p[1] / kDetourCellM)}).second)
+      map.seen.push_back(p);
+}
+
+bool DetourPlanner::clear(const Vec2& from, double bearing, double length) const {
   const double dx = std::cos(bearing), dy = std::sin(bearing);
-  for (const Vec2& p : near) {
-    const double rx = p[0] - from[0], ry = p[1] - from[1];
-    const double along = rx * dx + ry * dy, across = std::fabs(rx * dy - ry * dx);
-    if (along <= 0) continue;  // behind: being passed or passed
-    if (along <= length ? across < margin_ : std::hypot(along - length, across) < margin_) return false;
-  }
+  for (const Map& map : maps_)
+    for (const Vec2& p : map.near) {
+      const double rx = p[0] - from[0], ry = p[1] - from[1];
+      const double along = rx * dx + ry * dy, across = std::fabs(rx * dy - ry * dx);
+      if (along <= 0) continue;  // behind: being passed or passed
+      if (along <= length ? across < map.margin : std::hypot(along - length, across) < map.margin) return false;
+    }
   return true;
 }
 
-int DetourPlanner::first_clear(const Vec2& from, double bearing, double length, int side,
-                               const std::vector<Vec2>& near) const {
+int DetourPlanner::first_clear(const Vec2& from, double bearing, double length, int side) const {
   for (int k = 1; k <= kMaxSteps; ++k)
-    if (clear(from, bearing + side * k * kDetourStepDeg * kRad, length, near)) return k;
+    if (clear(from, bearing + side * k * kDetourStepDeg * kRad, length)) return k;
   return kMaxSteps + 1;
 }
 
 void DetourPlanner::steer(State& s, const Vec2& goal) {
   s.goal = goal;
-  remember(s);
+  remember(rays_, s, maps_[0]);
+  remember(low_rays_, s, maps_[1]);
   const BodyState& torso = s.bodies[torso_];
   const Vec2 from{torso.pos[0], torso.pos[1]};
   const double distance = std::hypot(goal[0] - from[0], goal[1] - from[1]);
-  if (seen_.empty() || distance < 1e-9) return;
+  if ((maps_[0].seen.empty() && maps_[1].seen.empty()) || distance < 1e-9) return;
   const double length = std::min(reach_, distance);
   // Only points that can be within the margin of a line this long matter.
-  near_.clear();
-  for (const Vec2& p : seen_)
-    if (std::hypot(p[0] - from[0], p[1] - from[1]) < length + margin_) near_.push_back(p);
+  for (Map& map : maps_) {
+    map.near.clear();
+    for (const Vec2& p : map.seen)
+      if (std::hypot(p[0] - from[0], p[1] - from[1]) < length + map.margin) map.near.push_back(p);
+  }
   const double bearing = std::atan2(goal[1] - from[1], goal[0] - from[0]);
-  if (clear(from, bearing, length, near_)) {
+  if (clear(from, bearing, length)) {
     side_ = 0;
     return;
   }
-  const int left = first_clear(from, bearing, length, +1, near_), right = first_clear(from, bearing, length, -1, near_);
+  const int left = first_clear(from, bearing, length, +1), right = first_clear(from, bearing, length, -1);
   if (std::min(left, right) > kMaxSteps) return;  // no clear bearing within 90 deg: the goal as it is
   const double facing = std::remainder(yaw_of(torso.rot) - bearing, 2 * std::numbers::pi);
   // What turning to a side costs, deg: the steps from the goal's bearing, or the turn from the heading.

@@ -44,25 +44,34 @@ class DetourPlanner {
   // stage points at) or, when its line is blocked, to the point as far away on the nearest
   // clear bearing. A clear line leaves `goal` bit for bit.
   void steer(State& s, const std::array<double, 2>& goal);
-  // The points remembered so far (world x, y), in the order first seen.
-  const std::vector<std::array<double, 2>>& seen() const { return seen_; }
+  // The points remembered so far (world x, y), in the order first seen: by the fan at
+  // range_height_m, and by the low fan (controller.detour_low_height_m; empty when off).
+  const std::vector<std::array<double, 2>>& seen() const { return maps_[0].seen; }
+  const std::vector<std::array<double, 2>>& seen_low() const { return maps_[1].seen; }
 
  private:
   using Vec2 = std::array<double, 2>;
-  void remember(const State& s);
-  // Whether the line from `from` along `bearing` for `length` m keeps the margin to every point in `near`.
-  bool clear(const Vec2& from, double bearing, double length, const std::vector<Vec2>& near) const;
+  // What one fan remembers: the points its rays hit (the first in each kDetourCellM cell) and
+  // the clearance the line keeps from them.
+  struct Map {
+    double margin;
+    std::set<std::pair<long, long>> cells;
+    std::vector<Vec2> seen;
+    std::vector<Vec2> near;  // this step's points within reach (kept to reuse its storage)
+  };
+  void remember(const RangeFinder& rays, const State& s, Map& map);
+  // Whether the line from `from` along `bearing` for `length` m keeps each map's margin to its near points.
+  bool clear(const Vec2& from, double bearing, double length) const;
   // The first step k (1..) at which bearing + side x k steps is clear, or a past-the-end k.
-  int first_clear(const Vec2& from, double bearing, double length, int side, const std::vector<Vec2>& near) const;
+  int first_clear(const Vec2& from, double bearing, double length, int side) const;
 
   RangeFinder rays_;
+  RangeFinder low_rays_;                   // controller.detour_low_height_m (inactive: none)
   std::size_t torso_;
-  double margin_, reach_;
+  double reach_;
   bool least_turn_;                        // controller.detour_choice = "least_turn"
-  std::set<std::pair<long, long>> cells_;  // the kDetourCellM cells holding a remembered point
-  std::vector<Vec2> seen_;
+  std::array<Map, 2> maps_;                // the fan at range_height_m, the low fan
   std::vector<Vec2> scan_;                 // this step's hits (kept to reuse its storage)
-  std::vector<Vec2> near_;                 // this step's points within reach (likewise)
   int side_ = 0;                           // +1 left, -1 right: the side of the current detour (0: none)
 };
 

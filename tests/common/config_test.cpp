@@ -106,6 +106,7 @@ Config default_for(const std::string& key) {
     c.controller.range_rays = 1;
     c.controller.range_height_m = 0.3;
     if (key != "controller.detour_rays") c.controller.detour_rays = 9;
+    if (key == "controller.detour_low_margin_m") c.controller.detour_low_height_m = 0.01;
   }
   if (key == "fitness.heading_weight") {
     c.fitness.measure = "course";

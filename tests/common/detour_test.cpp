@@ -149,6 +149,36 @@ TEST(Detour, TheCheaperSideWinsAndADetourKeepsItsSideAgainstOneStep) {
   EXPECT_EQ(detour_side(4 * step, 4 * step, 0, -0.1), -1);
 }
 
+// controller.detour_low_height_m: a 4-cm board on the line stands under the rays at
+// range_height_m, so the goal stays the course's; with the low fan at 1 cm the board is mapped
+// and the goal turns past it by its own margin.
+TEST(Detour, TheLowFanMapsABoardTheLevelRaysPassOver) {
+  for (const double low : {0.0, 0.01}) {
+    Config cfg = planner_config();
+    cfg.controller.detour_low_height_m = low;
+    const RobotSpec spec = make_robot_spec(cfg);
+    const Course c = course_with({{3.0, 0.1, 0, 0.4, 0.6, 0.04}});
+    DetourPlanner planner(spec, make_world_spec(cfg, c), cfg.controller);
+    State s = test::state_at(0, 0, 0);
+    planner.steer(s, {10, 0});
+    EXPECT_TRUE(planner.seen().empty()) << "the level rays pass over the board";
+    if (low == 0) {
+      EXPECT_TRUE(planner.seen_low().empty());
+      EXPECT_EQ(s.goal, (std::array<double, 2>{10, 0}));
+      continue;
+    }
+    ASSERT_FALSE(planner.seen_low().empty());
+    const double b = bearing_of(s, spec) * std::numbers::pi / 180;
+    EXPECT_LT(b, 0) << "the board is left of the line: the goal turns right";
+    for (const auto& p : planner.seen_low()) {
+      const double along = p[0] * std::cos(b) + p[1] * std::sin(b), across = std::fabs(p[0] * std::sin(b) - p[1] * std::cos(b));
+      if (along > 0) {
+        EXPECT_GE(across, cfg.controller.detour_low_margin_m - 1e-9) << p[0] << ", " << p[1];
+      }
+    }
+  }
+}
+
 // controller.detour_choice: a box a little right of the line, the torso already turned 45 deg
 // to the right. "fewer_steps" turns the goal left (that side is clear sooner, though the gait
 // must turn through 45 deg and more to follow); "least_turn" turns it right, the side whose
@@ -206,4 +236,8 @@ TEST(Detour, ThePlannerWithoutHeadingInputsOrLevelRaysIsRefusedByName) {
   cfg.controller.detour_choice = "least_turn";
   EXPECT_EQ(error_of(cfg), "controller.detour_choice: \"least_turn\" sets the detour planner, which is off: set "
                            "controller.detour_rays >= 1, or \"fewer_steps\" here");
+  cfg = planner_config();
+  cfg.controller.detour_low_margin_m = 0.4;
+  EXPECT_EQ(error_of(cfg), "controller.detour_low_margin_m: 0.4 m sets the clearance from the planner's low fan, which "
+                           "is off: set controller.detour_low_height_m > 0, or 0.65 here");
 }
