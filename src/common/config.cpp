@@ -520,9 +520,18 @@ void validate_course_and_steering(const Config& c) {
                     format_shortest(off.*field) + " here");
   if (c.controller.detour_low_height_m == 0 && c.controller.detour_low_margin_m != off.detour_low_margin_m)
     fail("controller.detour_low_margin_m", format_shortest(c.controller.detour_low_margin_m) +
-                                               " m sets the clearance from the planner's low fan, which is off: set "
-                                               "controller.detour_low_height_m > 0, or " +
+                                               " sets the clearance from the planner's low fan, which is off: set "
+                                               "controller.detour_low_height_m > 0 (with the planner on, "
+                                               "controller.detour_rays >= 1), or " +
                                                format_shortest(off.detour_low_margin_m) + " here");
+  // A low fan at or above the level rays maps what the main fan maps (the boxes are upright).
+  if (c.controller.detour_rays > 0 && c.controller.detour_low_height_m > 0 &&
+      c.controller.detour_low_height_m >= c.controller.range_height_m)
+    fail("controller.detour_low_height_m", format_shortest(c.controller.detour_low_height_m) +
+                                               " is not below the level rays' controller.range_height_m = " +
+                                               format_shortest(c.controller.range_height_m) +
+                                               ": the low fan would map what the planner's fan maps; set it lower, "
+                                               "or 0 here");
   if (c.controller.detour_rays == 0 && c.controller.detour_choice != off.detour_choice)
     fail("controller.detour_choice", "\"" + c.controller.detour_choice +
                                          "\" sets the detour planner, which is off: set controller.detour_rays >= 1, "

@@ -278,9 +278,10 @@ struct ControllerConfig {
   // Detour planner (issue 12; 0 = off; docs/MODEL.md "Detour planner"): its own fan of level
   // rays (at range_height_m, range_m long) remembers where they hit; when a remembered point
   // stands within detour_margin_m of the straight line to what the heading inputs read (over at
-  // most detour_reach_m), that point turns aside, 5 deg at a time up to 90 deg, to the nearest
-  // clear bearing. It moves what the heading inputs and the steering reflex read; the network
-  // sees no new input.
+  // most detour_reach_m), that point turns aside, 5 deg at a time up to 90 deg, to the first
+  // clear bearing of the side detour_choice picks; detour_low_height_m adds a fan near the
+  // ground with its own margin. It moves what the heading inputs and the steering reflex read;
+  // the network sees no new input.
   int detour_rays = 0;              // rays of the planner's fan (0: no planner; needs heading_inputs, range_height_m > 0)
   double detour_fov_deg = 180.0;    // deg: the planner fan's spread, centred on the torso's heading
   double detour_margin_m = 0.5;     // m: the clearance asked between the line walked and any point seen
@@ -288,8 +289,9 @@ struct ControllerConfig {
   double detour_low_height_m = 0.0;  // m above the ground: a second fan that maps the low obstacles too (0: off)
   double detour_low_margin_m = 0.65;  // m: the clearance asked from what the low fan saw
   std::string detour_choice = "fewer_steps";  // the side a blocked line turns to: "fewer_steps" (the one clear
-                                    // after fewer 5-deg steps) or "least_turn" (the one whose clear bearing
-                                    // is nearest the torso's heading: the smaller turn for the gait)
+                                    // after fewer 5-deg steps from the goal's bearing) or "least_turn" (the
+                                    // one whose first clear bearing needs the smaller turn from the torso's
+                                    // heading)
 
   // The keys of [controller], in the order of the TOML files.
   static void keys(KeyTable<ControllerConfig>& t) {
@@ -383,8 +385,8 @@ struct ControllerConfig {
            "detour planner: clearance between the line to the goal and any point the low fan saw",
            &ControllerConfig::detour_low_margin_m);
     t.choice(kModelLater, "controller.detour_choice", {"fewer_steps", "least_turn"},
-             "detour planner: a blocked line turns to the side clear after fewer steps, or to the side whose clear "
-             "bearing needs the smaller turn from the torso's heading",
+             "detour planner: a blocked line turns to the side clear after fewer steps, or to the side whose first "
+             "clear bearing needs the smaller turn from the torso's heading",
              &ControllerConfig::detour_choice);
   }
 };

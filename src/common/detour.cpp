@@ -97,10 +97,9 @@ void DetourPlanner::steer(State& s, const Vec2& goal) {
 
 int detour_side(double left, double right, int current, double facing) {
   const int fewer = left < right ? +1 : right < left ? -1 : 0;
-  const double kept = current > 0 ? left : right;
-  // A detour under way keeps its side unless the other costs kDetourHysteresisSteps steps less.
-  if (current != 0 && fewer != current && std::isfinite(kept) &&
-      std::fabs(left - right) < kDetourHysteresisSteps * kDetourStepDeg)
+  // A detour under way keeps its side unless the other costs kDetourHysteresisSteps steps less
+  // (a kept side with no clear bearing, infinite, always loses: the difference is infinite).
+  if (current != 0 && fewer != current && std::fabs(left - right) < kDetourHysteresisSteps * kDetourStepDeg)
     return current;
   if (fewer != 0) return fewer;
   // A tie with no side kept: the side the torso already faces.

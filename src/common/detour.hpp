@@ -3,9 +3,11 @@
 // fixed stage between the course and the sensors. The course points the heading inputs at the
 // next waypoint or a pursuit point on the path; a leg that brushes a tall box on the way is a
 // fall. The planner maps what its own fan of level rays hits (the points, remembered for the
-// trial) and, when one of them stands within the margin of the straight line to the goal,
-// turns the goal aside to the nearest bearing whose line is clear. It reads only what the rays
-// have seen, never the course's obstacle list.
+// trial; with controller.detour_low_height_m a second fan near the ground maps the low boards
+// too, in a map of its own) and, when a point stands within its map's margin of the straight
+// line to the goal, turns the goal aside to the first clear bearing of one side (the side
+// controller.detour_choice picks). It reads only what the rays have seen, never the course's
+// obstacle list.
 #include <array>
 #include <set>
 #include <utility>
@@ -24,7 +26,7 @@ inline constexpr double kDetourStepDeg = 5.0;
 inline constexpr double kDetourMaxDeg = 90.0;
 // The memory's grid, m: a point is stored when no stored point lies in its cell of this size.
 inline constexpr double kDetourCellM = 0.05;
-// A side kept is left for the other only when the other is clear this many steps sooner.
+// A side kept is left for the other only when the other costs this many steps' worth (10 deg) less.
 inline constexpr int kDetourHysteresisSteps = 2;
 
 // The side a blocked line turns to (+1 left, -1 right), from what each side costs (deg: the
@@ -32,8 +34,9 @@ inline constexpr int kDetourHysteresisSteps = 2;
 // "least_turn" the turn from the torso's heading to it; infinite: no clear bearing), the side of
 // the detour under way (0: none) and the torso's heading relative to the goal's bearing (rad,
 // + left): the cheaper side; a side under way is kept unless the other costs
-// kDetourHysteresisSteps steps less or the kept one is not clear at all; a tie with no side
-// under way goes to the side faced.
+// kDetourHysteresisSteps steps less (a kept side with no clear bearing costs infinitely more);
+// a tie with no side under way goes to the side faced. At least one side must be finite (the
+// planner keeps the course's goal when neither is).
 int detour_side(double left_deg, double right_deg, int current_side, double facing_rad);
 
 class DetourPlanner {
@@ -41,8 +44,8 @@ class DetourPlanner {
   DetourPlanner(const RobotSpec& spec, const WorldSpec& scene, const ControllerConfig& cc);
   bool active() const { return rays_.active(); }
   // At each control step: scans and remembers, then sets s.goal to `goal` (what the course
-  // stage points at) or, when its line is blocked, to the point as far away on the nearest
-  // clear bearing. A clear line leaves `goal` bit for bit.
+  // stage points at) or, when its line is blocked, to the point as far away on the first
+  // clear bearing of the side detour_side picks. A clear line leaves `goal` bit for bit.
   void steer(State& s, const std::array<double, 2>& goal);
   // The points remembered so far (world x, y), in the order first seen: by the fan at
   // range_height_m, and by the low fan (controller.detour_low_height_m; empty when off).
@@ -54,7 +57,7 @@ class DetourPlanner {
   // What one fan remembers: the points its rays hit (the first in each kDetourCellM cell) and
   // the clearance the line keeps from them.
   struct Map {
-    double margin;
+    double margin = 0;
     std::set<std::pair<long, long>> cells;
     std::vector<Vec2> seen;
     std::vector<Vec2> near;  // this step's points within reach (kept to reuse its storage)

@@ -142,12 +142,14 @@ TEST(Config, EveryKeyChangedTogetherRoundTrips) {
   Config c;
   std::size_t changed = 0;
   for (const KeyInfo& k : config_keys()) changed += change_key(c, k);
-  // All but seven: randomize.trials (above), world.course and perturb.start_pitch_deg (both
+  // All but nine: randomize.trials (above), world.course and perturb.start_pitch_deg (both
   // refused on world.slope_deg's slope), controller.steer_yield_s (it needs two rays; the
   // loop gives controller.range_rays 1), fitness.heading_weight (it needs the course
   // measure; the loop gives fitness.measure "forward"), fitness.obstacle_gap_m (it needs a
-  // course) and fitness.obstacle_gap_floor (it needs fitness.obstacle_gap_m).
-  EXPECT_GE(changed + 7, config_keys().size());
+  // course), fitness.obstacle_gap_floor (it needs fitness.obstacle_gap_m),
+  // controller.detour_low_height_m (it must stay below controller.range_height_m, which the
+  // loop moves only one step above 0) and controller.detour_low_margin_m (it needs the low fan).
+  EXPECT_GE(changed + 9, config_keys().size());
   const Config d = parse_config(to_toml(c), "test");
   EXPECT_EQ(to_toml(d), to_toml(c));
   EXPECT_EQ(model_toml(d), model_toml(c));

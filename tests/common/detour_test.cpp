@@ -238,6 +238,19 @@ TEST(Detour, ThePlannerWithoutHeadingInputsOrLevelRaysIsRefusedByName) {
                            "controller.detour_rays >= 1, or \"fewer_steps\" here");
   cfg = planner_config();
   cfg.controller.detour_low_margin_m = 0.4;
-  EXPECT_EQ(error_of(cfg), "controller.detour_low_margin_m: 0.4 m sets the clearance from the planner's low fan, which "
-                           "is off: set controller.detour_low_height_m > 0, or 0.65 here");
+  EXPECT_EQ(error_of(cfg), "controller.detour_low_margin_m: 0.4 sets the clearance from the planner's low fan, which "
+                           "is off: set controller.detour_low_height_m > 0 (with the planner on, "
+                           "controller.detour_rays >= 1), or 0.65 here");
+  cfg = planner_config();
+  cfg.controller.detour_rays = 0;
+  cfg.controller.detour_reach_m = 2.0;
+  cfg.controller.detour_low_height_m = 0.01;
+  EXPECT_EQ(error_of(cfg), "controller.detour_low_height_m: 0.01 sets the detour planner, which is off: set "
+                           "controller.detour_rays >= 1, or 0 here");
+  // A low fan at the level rays' height (0.3) maps nothing the planner's fan does not.
+  cfg = planner_config();
+  cfg.controller.detour_low_height_m = 0.3;
+  EXPECT_EQ(error_of(cfg), "controller.detour_low_height_m: 0.3 is not below the level rays' "
+                           "controller.range_height_m = 0.3: the low fan would map what the planner's fan maps; set "
+                           "it lower, or 0 here");
 }
