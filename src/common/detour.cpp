@@ -96,12 +96,12 @@ void DetourPlanner::steer(State& s, const Vec2& goal) {
 }
 
 int detour_side(double left, double right, int current, double facing) {
-  const int fewer = left < right ? +1 : right < left ? -1 : 0;
+  const int cheaper = left < right ? +1 : right < left ? -1 : 0;
   // A detour under way keeps its side unless the other costs kDetourHysteresisSteps steps less
   // (a kept side with no clear bearing, infinite, always loses: the difference is infinite).
-  if (current != 0 && fewer != current && std::fabs(left - right) < kDetourHysteresisSteps * kDetourStepDeg)
+  if (current != 0 && cheaper != current && std::fabs(left - right) < kDetourHysteresisSteps * kDetourStepDeg)
     return current;
-  if (fewer != 0) return fewer;
+  if (cheaper != 0) return cheaper;
   // A tie with no side kept: the side the torso already faces.
   return facing >= 0 ? +1 : -1;
 }
