@@ -208,6 +208,8 @@ Config task_config(const Config& cfg, const TaskSpec& task) {
       draw_single(c, rz, task.trial, d);
     else
       draw_condition(c, rz, d, true);
+  } else if (task.kind == TrialKind::Validation && rz.plain_validation_s > 0) {
+    c.trial.duration = whole_periods(rz.plain_validation_s, c.trial);  // the plain one, longer
   } else if (task.kind == TrialKind::Battery) {
     const std::vector<BatteryCondition> battery = robustness_battery(cfg);
     if (task.trial < 0 || task.trial >= int(battery.size()))
@@ -228,9 +230,12 @@ TrialResult run_task(const Config& cfg, const TaskSpec& task, std::span<const do
   if (task.kind == TrialKind::Plain) return evaluate_genes(cfg, genes);
   const Config c = task_config(cfg, task);
   TrialResult r = run_trial(make_robot_spec(c), genes, c);
-  if (task.kind != TrialKind::Battery && c.trial.duration != cfg.trial.duration)
-    r.fitness *= cfg.trial.duration / c.trial.duration;
+  if (task.kind != TrialKind::Battery) scale_to_nominal(r, cfg, c);
   return r;
+}
+
+void scale_to_nominal(TrialResult& r, const Config& cfg, const Config& task) {
+  if (task.trial.duration != cfg.trial.duration) r.fitness *= cfg.trial.duration / task.trial.duration;
 }
 
 double aggregate_fitness(std::span<const double> f, const RandomizeConfig& rz) {
@@ -264,7 +269,9 @@ TrialResult evaluate(const RobotSpec& spec, std::span<const double> genes, const
   } else {
     // The plain validation trial, recorded: its configuration is task_config's (the randomised
     // phase's fitness terms), as the master ran it.
-    set.push_back(evaluate_plain(spec, genes, task_config(cfg, {TrialKind::Validation, 0, 0}), recording, true));
+    const Config plain = task_config(cfg, {TrialKind::Validation, 0, 0});
+    set.push_back(evaluate_plain(spec, genes, plain, recording, true));
+    scale_to_nominal(set.back(), cfg, plain);
     for (int v = 1; v < cfg.randomize.validation_trials; ++v)
       set.push_back(run_task(cfg, {TrialKind::Validation, 0, v}, genes));
     r = aggregate_result(set, cfg.randomize);

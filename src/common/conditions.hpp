@@ -42,6 +42,8 @@ Config task_config(const Config& cfg, const TaskSpec& task);
 // fitness (Training and Validation) is scaled by trial.duration / its horizon (distance per
 // trial.duration seconds).
 TrialResult run_task(const Config& cfg, const TaskSpec& task, std::span<const double> genes);
+// That scaling: r (a trial of `task`, a task_config of cfg) in metres per cfg's trial.duration.
+void scale_to_nominal(TrialResult& r, const Config& cfg, const Config& task);
 
 // What a rank does with one task; run_task unless a test substitutes another.
 using TaskFunction = std::function<TrialResult(const Config&, const TaskSpec&, std::span<const double>)>;

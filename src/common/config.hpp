@@ -660,6 +660,9 @@ struct RandomizeConfig {
                                     // once, as training does) or "single" (one range per trial,
                                     // in its outer half; docs/MODEL.md)
   int validate_top = 3;             // best genomes of each generation judged on the validation set
+  double plain_validation_s = 0.0;  // s: the plain validation trial's horizon (0: trial.duration), so
+                                    // that champion_must_walk asks for a walk this long; its fitness
+                                    // is scaled to trial.duration like a drawn horizon's
   bool champion_must_walk = false;  // a champion whose plain validation trial walks (result.hpp,
                                     // walks()) beats any that does not, whatever their fitness
   double champion_survival = 0.0;   // a champion that survives at least this share of its
@@ -737,6 +740,9 @@ struct RandomizeConfig {
     t.integer(kConditionLater, "randomize.validate_top", "", 1, 1000,
               "best genomes of each generation judged on the validation set",
               &RandomizeConfig::validate_top);
+    t.real(kConditionLater, "randomize.plain_validation_s", "s", 0, 3600,
+           "horizon of the validation set's plain trial, the one champion_must_walk judges (0: trial.duration)",
+           &RandomizeConfig::plain_validation_s);
     t.boolean(kConditionLater, "randomize.champion_must_walk",
               "a champion that walks (plain validation trial) beats one that does not",
               &RandomizeConfig::champion_must_walk);

@@ -12,6 +12,7 @@
 #include "errors.hpp"
 #include "fsutil.hpp"
 #include "robot.hpp"
+#include "text.hpp"
 
 namespace gaitevo {
 
@@ -215,11 +216,18 @@ std::vector<std::string> evaluation_warnings(const GenomeFile& g, const Config& 
   out.push_back(msg);
   if (const std::vector<std::string> redrawn = single_trial ? std::vector<std::string>{} : redrawn_keys(cfg, differing);
       !redrawn.empty()) {
+    // randomize.plain_validation_s sets the plain trial's horizon too: trial.duration then
+    // reaches no trial of the set.
+    const bool plain_own_horizon = cfg.randomize.plain_validation_s > 0 &&
+                                   std::find(redrawn.begin(), redrawn.end(), "trial.duration") != redrawn.end();
     std::string names;
     for (const std::string& key : redrawn) names += (names.empty() ? "" : ", ") + key;
     out.push_back("the genome's fitness is its validation set's (randomize.trials > 0), whose trials after the plain "
-                  "one draw their own " + names + ": the override reaches the plain trial only; add --set "
-                  "randomize.trials=0 for one trial under it");
+                  "one draw their own " + names + ": the override reaches the plain trial only" +
+                  (plain_own_horizon ? std::string(" (and trial.duration not even that one: randomize.plain_validation_s = ") +
+                                           format_shortest(cfg.randomize.plain_validation_s) + " s is its horizon)"
+                                     : std::string()) +
+                  "; add --set randomize.trials=0 for one trial under it");
   }
   return out;
 }

@@ -349,7 +349,8 @@ GeneticAlgorithm::Evaluated GeneticAlgorithm::evaluated(Bred bred, std::span<con
 std::vector<Task> GeneticAlgorithm::validation_tasks(const std::vector<int>& candidates, double expected_s) const {
   std::vector<Task> tasks;
   for (int c : candidates)
-    for (int t = 0; t < rz_.validation_trials; ++t) tasks.push_back({c, {TrialKind::Validation, 0, t}, expected_s});
+    for (int t = 0; t < rz_.validation_trials; ++t)
+      tasks.push_back({c, {TrialKind::Validation, 0, t}, t == 0 && rz_.plain_validation_s > 0 ? rz_.plain_validation_s : expected_s});
   return tasks;
 }
 

@@ -278,6 +278,49 @@ TEST(Conditions, EvaluateJudgesARandomisedGenomeOnTheValidationSet) {
   }
 }
 
+// randomize.plain_validation_s: the validation set's plain trial runs this long (nothing else
+// changes: every drawn trial and every training trial is as without it), its fitness scaled to
+// trial.duration like a drawn horizon's, and eval's aggregate is the master's. A walker that
+// falls between 10 and 60 s no longer walks by the champion rule's criterion.
+TEST(Conditions, ThePlainValidationTrialLastsPlainValidationSeconds) {
+  const GenomeFile flat = read_genome_file(std::string(GAITEVO_SOURCE_DIR) + "/results/flat-seed1.genome");
+  Config c = parse_config(*flat.config_toml, "flat-seed1");
+  c.randomize = randomised().randomize;
+  c.randomize.validation_trials = 2;
+  c.randomize.duration_max = 10;
+  Config longer = c;
+  longer.randomize.plain_validation_s = 60;
+  EXPECT_NO_THROW(validate(longer));
+  const Config plain = task_config(longer, {TrialKind::Validation, 0, 0});
+  EXPECT_DOUBLE_EQ(plain.trial.duration, 60.0);
+  Config back = plain;
+  back.trial.duration = c.trial.duration;
+  back.randomize.plain_validation_s = 0;
+  EXPECT_EQ(text(back), text(c)) << "only the horizon changes";
+  for (const TaskSpec& t : std::vector<TaskSpec>{{TrialKind::Validation, 0, 1}, {TrialKind::Training, 3, 2}}) {
+    Config got = task_config(longer, t);
+    got.randomize.plain_validation_s = 0;
+    EXPECT_EQ(text(got), text(task_config(c, t))) << int(t.kind) << " " << t.trial;
+  }
+  // flat-seed1 walks the 10-s trial and falls before 60 s (docs/RESULTS.md, "Past the trial").
+  const TrialResult ten = run_task(c, {TrialKind::Validation, 0, 0}, flat.genes);
+  const TrialResult sixty = run_task(longer, {TrialKind::Validation, 0, 0}, flat.genes);
+  EXPECT_TRUE(walks(ten));
+  EXPECT_TRUE(sixty.fell);
+  EXPECT_FALSE(walks(sixty));
+  EXPECT_DOUBLE_EQ(sixty.fitness, run_trial(make_robot_spec(plain), flat.genes, plain).fitness * 10.0 / 60.0);
+  std::vector<TrialResult> trials{sixty, run_task(longer, {TrialKind::Validation, 0, 1}, flat.genes)};
+  const TrialResult judged = evaluate(make_robot_spec(longer), flat.genes, longer);
+  EXPECT_EQ(judged.fitness, aggregate_result(trials, longer.randomize).fitness);
+  EXPECT_EQ(judged.fell, sixty.fell);
+  // Without a validation set (randomize.trials = 0, as the battery and `eval --set
+  // randomize.trials=0` make one) it does nothing, like the other validation keys.
+  Config alone = longer;
+  alone.randomize.trials = 0;
+  EXPECT_NO_THROW(validate(alone));
+  EXPECT_EQ(evaluate(make_robot_spec(alone), flat.genes, alone).fitness, run_trial(make_robot_spec(c), flat.genes, c).fitness);
+}
+
 // randomize.clearance_m: the swing-clearance target of the randomised phase. It sets
 // fitness.clearance_m in every training trial of a randomised generation (level 0 included) and
 // in every validation trial, so those fitnesses are scaled; the plain phase's trials and the

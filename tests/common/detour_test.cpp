@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <string>
 
@@ -184,23 +185,26 @@ TEST(Detour, TheLowFanMapsABoardTheLevelRaysPassOver) {
 // must turn through 45 deg and more to follow); "least_turn" turns it right, the side whose
 // clear bearing is nearest the way the torso faces.
 TEST(Detour, LeastTurnPicksTheSideNearestTheTorsosHeading) {
+  const double facing = -45.0;  // deg, the torso's heading (the goal's bearing is 0)
+  std::map<std::string, double> turned;
   for (const std::string choice : {"fewer_steps", "least_turn"}) {
     Config cfg = planner_config();
     cfg.controller.detour_choice = choice;
     const RobotSpec spec = make_robot_spec(cfg);
     const Course c = course_with({{3.0, -0.1, 0, 0.4, 0.6, 1.0}});
     DetourPlanner planner(spec, make_world_spec(cfg, c), cfg.controller);
-    State s = test::state_at(0, 0, 0, -std::numbers::pi / 4);
+    State s = test::state_at(0, 0, 0, facing * std::numbers::pi / 180);
     planner.steer(s, {10, 0});
     ASSERT_FALSE(planner.seen().empty()) << choice;
-    const double turned = bearing_of(s, spec);
-    if (choice == "fewer_steps") {
-      EXPECT_GT(turned, 0) << "fewer steps: left of the box, got " << turned << " deg";
-    } else {
-      EXPECT_LT(turned, 0) << "least turn: right of the box, got " << turned << " deg";
-      EXPECT_GE(turned, -90.0);
-    }
+    turned[choice] = bearing_of(s, spec);
   }
+  EXPECT_GT(turned["fewer_steps"], 0) << "fewer steps: left of the box";
+  EXPECT_LT(turned["least_turn"], 0) << "least turn: right of the box";
+  EXPECT_LT(std::fabs(turned["least_turn"] - facing), std::fabs(turned["fewer_steps"] - facing))
+      << "the side picked is the one the torso turns less to face: " << turned["least_turn"] << " against "
+      << turned["fewer_steps"] << " deg";
+  EXPECT_GT(std::fabs(turned["least_turn"]), std::fabs(turned["fewer_steps"]))
+      << "the box is right of the line: the right side's first clear bearing is the farther from the goal's";
 }
 
 // A wall across every bearing within 90 deg (closer to the torso than the margin on the

@@ -187,6 +187,15 @@ TEST(EvaluationWarnings, AConditionTheValidationDrawsReplaceIsNamed) {
   EXPECT_EQ(evaluation_warnings(written_with(own), slippery, "g").size(), 1u);
   sloped.randomize.trials = 0;  // one trial under the slope: nothing redrawn
   EXPECT_EQ(evaluation_warnings(written_with(own), sloped, "g").size(), 1u);
+  // With randomize.plain_validation_s the plain trial has its own horizon: a trial.duration
+  // override reaches no trial of the set, and the warning says so.
+  Config long_plain = own;
+  long_plain.randomize.plain_validation_s = 60;
+  Config longer = long_plain;
+  longer.trial.duration = 20;
+  const auto d = evaluation_warnings(written_with(long_plain), longer, "g");
+  ASSERT_EQ(d.size(), 2u) << joined(d);
+  EXPECT_NE(d[1].find("trial.duration not even that one: randomize.plain_validation_s = 60 s"), std::string::npos) << d[1];
 }
 
 // A fingerprint that the genome's own configuration does not give: another model version
