@@ -49,10 +49,12 @@ RandomizeConfig scaled(RandomizeConfig rz, double scale) {
 }
 
 // A generated course's difficulty at a fraction of the curriculum: the largest turn and the
-// number of obstacles grow with the ranges (the leg lengths and the draw do not change).
+// number of obstacles grow with the ranges, the smallest turn with them (the leg lengths and
+// the draw do not change).
 void scale_course(WorldConfig& w, double scale) {
   if (w.course != "random" || scale >= 1.0) return;
   w.course_turn_deg *= scale;
+  w.course_turn_min_deg *= scale;
   w.course_obstacles = int(std::lround(double(w.course_obstacles) * scale));
 }
 

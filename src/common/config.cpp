@@ -471,6 +471,10 @@ void validate_fitness_terms(const Config& c) {
 
 // Courses, the course sensors and the steering reflex.
 void validate_course_and_steering(const Config& c) {
+  if (c.world.course_turn_min_deg > c.world.course_turn_deg)
+    fail("world.course_turn_min_deg", format_shortest(c.world.course_turn_min_deg) +
+                                          " deg is above world.course_turn_deg = " +
+                                          format_shortest(c.world.course_turn_deg) + " deg");
   if (c.world.course_leg_min_m > c.world.course_leg_max_m)
     fail("world.course_leg_min_m", format_shortest(c.world.course_leg_min_m) + " m is above world.course_leg_max_m = " +
                                        format_shortest(c.world.course_leg_max_m) + " m");

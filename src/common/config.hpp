@@ -545,6 +545,8 @@ struct WorldConfig {
   std::uint64_t course_seed = 0;    // seed of a generated course (>= 1000000: held-out only)
   int course_waypoints = 3;         // waypoints of a generated course
   double course_turn_deg = 60.0;    // deg: largest turn between consecutive legs
+  double course_turn_min_deg = 0.0; // deg: smallest turn (in magnitude) between legs; 0 = the
+                                    // turns fill +-course_turn_deg (> 0: sharp turns only)
   int course_obstacles = 5;         // obstacles of a generated course, each across a leg's line
   double course_leg_min_m = 4.0;    // m: shortest leg
   double course_leg_max_m = 8.0;    // m: longest leg
@@ -562,6 +564,8 @@ struct WorldConfig {
               &WorldConfig::course_waypoints);
     t.real(kConditionLater, "world.course_turn_deg", "deg", 0, 180,
            "largest turn between legs of a generated course", &WorldConfig::course_turn_deg);
+    t.real(kConditionLater, "world.course_turn_min_deg", "deg", 0, 180,
+           "smallest turn (in magnitude) between legs of a generated course", &WorldConfig::course_turn_min_deg);
     t.integer(kConditionLater, "world.course_obstacles", "", 0, 200,
               "obstacles of a generated course (each across a leg)", &WorldConfig::course_obstacles);
     t.real(kConditionLater, "world.course_leg_min_m", "m", 3.5, 100,

@@ -259,6 +259,15 @@ std::string resolve_course(const std::string& value, const std::string& origin) 
 
 // ---- generated courses -----------------------------------------------------------------
 
+// A leg's turn in deg: uniform in +-course_turn_deg, or with course_turn_min_deg > 0 uniform
+// in magnitude between the two, either side alike (one draw in both cases, so the obstacles'
+// draws that follow do not move).
+static double draw_turn(boost::random::mt19937_64& e, const WorldConfig& wc) {
+  if (wc.course_turn_min_deg <= 0) return uniform(e, -wc.course_turn_deg, wc.course_turn_deg);
+  const double u = uniform(e, -1, 1);
+  return std::copysign(wc.course_turn_min_deg + std::fabs(u) * (wc.course_turn_deg - wc.course_turn_min_deg), u);
+}
+
 Course generate_course(const WorldConfig& wc) {
   boost::random::mt19937_64 e(derive_seed({wc.course_seed, kCourseStream}));
   Course c;
@@ -267,7 +276,7 @@ Course generate_course(const WorldConfig& wc) {
   std::vector<double> leg_heading;
   for (int i = 0; i < wc.course_waypoints; ++i) {
     const double len = uniform(e, wc.course_leg_min_m, wc.course_leg_max_m);
-    const double turn = uniform(e, -wc.course_turn_deg, wc.course_turn_deg) * kDeg;
+    const double turn = draw_turn(e, wc) * kDeg;
     if (i > 0) heading += turn;
     at = {at[0] + len * std::cos(heading), at[1] + len * std::sin(heading)};
     c.waypoints.push_back(at);

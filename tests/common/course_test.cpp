@@ -97,6 +97,40 @@ TEST(Course, GeneratedCoursesKeepTheirBounds) {
   }
 }
 
+// With world.course_turn_min_deg every turn's magnitude lies between the two bounds, turns go
+// either way, and the obstacles keep their legs; at 0 the key changes no course.
+TEST(Course, ASmallestTurnKeepsEveryTurnBetweenTheBounds) {
+  int left = 0, right = 0;
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    WorldConfig w = random_world(seed, 4, 90);
+    const std::string unchanged = course_text(generate_course(w));
+    w.course_turn_min_deg = 0.0;
+    EXPECT_EQ(course_text(generate_course(w)), unchanged);
+    w.course_turn_min_deg = 60.0;
+    const Course c = generate_course(w);
+    double heading = 0;
+    Vec2 from{0, 0};
+    for (std::size_t i = 0; i < c.waypoints.size(); ++i) {
+      const Vec2& p = c.waypoints[i];
+      const double h = std::atan2(p[1] - from[1], p[0] - from[0]);
+      const double turn = std::remainder(h - heading, 2 * std::numbers::pi);
+      if (i > 0) {
+        EXPECT_GE(std::fabs(turn), 60 * kDeg - 1e-9) << "seed " << seed << " leg " << i;
+        EXPECT_LE(std::fabs(turn), 90 * kDeg + 1e-9) << "seed " << seed << " leg " << i;
+        (turn > 0 ? left : right) += 1;
+      }
+      heading = h;
+      from = p;
+    }
+    for (std::size_t k = 0; k < c.obstacles.size(); ++k) {
+      const std::size_t leg = k % c.waypoints.size();
+      EXPECT_TRUE(crosses(c.obstacles[k], leg == 0 ? Vec2{0, 0} : c.waypoints[leg - 1], c.waypoints[leg]));
+    }
+  }
+  EXPECT_GT(left, 250);
+  EXPECT_GT(right, 250);
+}
+
 // A generated course is a pure function of the world.course_* keys.
 TEST(Course, AGeneratedCourseIsAPureFunctionOfItsKeys) {
   EXPECT_EQ(course_text(generate_course(random_world(7))), course_text(generate_course(random_world(7))));
@@ -178,6 +212,8 @@ TEST(Course, BadCourseFilesAndKeysAreRefusedWithTheProblemNamed) {
   const std::string bad_size = temp_file("d.toml", "waypoints = [[5.0, 0.0]]\n[[obstacle]]\ncenter = [1, 1]\nsize = [1, 1]\n");
   EXPECT_NE(refusal("world.course=" + bad_size).find("obstacle 1.size"), std::string::npos);
   EXPECT_NE(refusal("fitness.measure=course").find("needs a course"), std::string::npos);
+  EXPECT_NE(refusal("world.course_turn_min_deg=70").find("world.course_turn_min_deg"), std::string::npos);
+  EXPECT_NE(refusal("world.course_turn_min_deg=70").find("above world.course_turn_deg = 60"), std::string::npos);
   const std::string far = temp_file("f.toml", "waypoints = [[50000.0, 0.0]]\n");
   EXPECT_NE(refusal("world.course=" + far).find("within 10 km"), std::string::npos);
   const std::string dir = std::filesystem::path(far).parent_path().string();
@@ -471,6 +507,9 @@ TEST(Course, TrainingDrawsCoursesBelowTheHeldOutSeeds) {
   cfg.randomize.ramp_generations = 10;
   const Config half = task_config(cfg, {TrialKind::Training, 5, 0});
   EXPECT_EQ(half.world.course_turn_deg, 30.0);
+  cfg.world.course_turn_min_deg = 40;
+  EXPECT_EQ(task_config(cfg, {TrialKind::Training, 5, 0}).world.course_turn_min_deg, 20.0);
+  cfg.world.course_turn_min_deg = 0;
   EXPECT_EQ(half.world.course_obstacles, 3);
   EXPECT_EQ(task_config(cfg, {TrialKind::Training, 10, 0}).world.course_obstacles, 5);
   EXPECT_EQ(task_config(cfg, {TrialKind::Validation, 0, 2}).world.course_obstacles, 5);
