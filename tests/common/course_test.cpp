@@ -98,14 +98,13 @@ TEST(Course, GeneratedCoursesKeepTheirBounds) {
 }
 
 // With world.course_turn_min_deg every turn's magnitude lies between the two bounds, turns go
-// either way, and the obstacles keep their legs; at 0 the key changes no course.
+// either way, and the obstacles keep their legs. (At 0, its default, no course changes: the
+// recorded held-out courses of tests/results, Champions.WalkTheirHeldOutCoursesAsRecorded,
+// guard that bit for bit.)
 TEST(Course, ASmallestTurnKeepsEveryTurnBetweenTheBounds) {
   int left = 0, right = 0;
   for (std::uint64_t seed = 0; seed < 200; ++seed) {
     WorldConfig w = random_world(seed, 4, 90);
-    const std::string unchanged = course_text(generate_course(w));
-    w.course_turn_min_deg = 0.0;
-    EXPECT_EQ(course_text(generate_course(w)), unchanged);
     w.course_turn_min_deg = 60.0;
     const Course c = generate_course(w);
     double heading = 0;
