@@ -47,6 +47,27 @@ bool crosses(const CourseObstacle& o, const Vec2& a, const Vec2& b) {
   return false;
 }
 
+// The turn (rad, + left) onto each leg from the one before, from the waypoints; entry 0 is the
+// first leg's turn from the start heading (+x).
+std::vector<double> leg_turns(const Course& c) {
+  std::vector<double> turns;
+  double heading = 0;
+  Vec2 from{0, 0};
+  for (const Vec2& w : c.waypoints) {
+    const double h = std::atan2(w[1] - from[1], w[0] - from[0]);
+    turns.push_back(std::remainder(h - heading, 2 * std::numbers::pi));
+    heading = h;
+    from = w;
+  }
+  return turns;
+}
+
+// Whether obstacle k crosses the straight line of its leg (leg k mod legs).
+bool on_its_leg(const Course& c, std::size_t k) {
+  const std::size_t leg = k % c.waypoints.size();
+  return crosses(c.obstacles[k], leg == 0 ? Vec2{0, 0} : c.waypoints[leg - 1], c.waypoints[leg]);
+}
+
 using gaitevo::test::error_of;
 
 std::string temp_file(const std::string& name, const std::string& text) {
@@ -68,16 +89,15 @@ TEST(Course, GeneratedCoursesKeepTheirBounds) {
     ASSERT_EQ(c.waypoints.size(), 3u);
     ASSERT_EQ(c.obstacles.size(), 5u);
     EXPECT_EQ(course_problem(c), "");
+    const std::vector<double> turns = leg_turns(c);
     Vec2 from{0, 0};
-    double heading = 0;
     for (std::size_t i = 0; i < c.waypoints.size(); ++i) {
       const Vec2& w = c.waypoints[i];
-      const double len = std::hypot(w[0] - from[0], w[1] - from[1]), h = std::atan2(w[1] - from[1], w[0] - from[0]);
+      const double len = std::hypot(w[0] - from[0], w[1] - from[1]);
       EXPECT_GE(len, 4.0);
       EXPECT_LE(len, 8.0);
-      if (i == 0) EXPECT_NEAR(h, 0.0, 1e-12) << "the first leg runs along the start heading";
-      else EXPECT_LE(std::fabs(std::remainder(h - heading, 2 * std::numbers::pi)), 60 * kDeg + 1e-9);
-      heading = h;
+      if (i == 0) EXPECT_NEAR(turns[0], 0.0, 1e-12) << "the first leg runs along the start heading";
+      else EXPECT_LE(std::fabs(turns[i]), 60 * kDeg + 1e-9);
       from = w;
     }
     int tall = 0;
@@ -89,9 +109,7 @@ TEST(Course, GeneratedCoursesKeepTheirBounds) {
         EXPECT_GE(o.height, 0.02);
         EXPECT_LE(o.height, 0.06);
       }
-      const std::size_t leg = k % 3;
-      const Vec2 a = leg == 0 ? Vec2{0, 0} : c.waypoints[leg - 1];
-      EXPECT_TRUE(crosses(o, a, c.waypoints[leg])) << "seed " << seed << " obstacle " << k;
+      EXPECT_TRUE(on_its_leg(c, k)) << "seed " << seed << " obstacle " << k;
     }
     EXPECT_LE(tall, 5);
   }
@@ -107,24 +125,13 @@ TEST(Course, ASmallestTurnKeepsEveryTurnBetweenTheBounds) {
     WorldConfig w = random_world(seed, 4, 90);
     w.course_turn_min_deg = 60.0;
     const Course c = generate_course(w);
-    double heading = 0;
-    Vec2 from{0, 0};
-    for (std::size_t i = 0; i < c.waypoints.size(); ++i) {
-      const Vec2& p = c.waypoints[i];
-      const double h = std::atan2(p[1] - from[1], p[0] - from[0]);
-      const double turn = std::remainder(h - heading, 2 * std::numbers::pi);
-      if (i > 0) {
-        EXPECT_GE(std::fabs(turn), 60 * kDeg - 1e-9) << "seed " << seed << " leg " << i;
-        EXPECT_LE(std::fabs(turn), 90 * kDeg + 1e-9) << "seed " << seed << " leg " << i;
-        (turn > 0 ? left : right) += 1;
-      }
-      heading = h;
-      from = p;
+    const std::vector<double> turns = leg_turns(c);
+    for (std::size_t i = 1; i < turns.size(); ++i) {
+      EXPECT_GE(std::fabs(turns[i]), 60 * kDeg - 1e-9) << "seed " << seed << " leg " << i;
+      EXPECT_LE(std::fabs(turns[i]), 90 * kDeg + 1e-9) << "seed " << seed << " leg " << i;
+      (turns[i] > 0 ? left : right) += 1;
     }
-    for (std::size_t k = 0; k < c.obstacles.size(); ++k) {
-      const std::size_t leg = k % c.waypoints.size();
-      EXPECT_TRUE(crosses(c.obstacles[k], leg == 0 ? Vec2{0, 0} : c.waypoints[leg - 1], c.waypoints[leg]));
-    }
+    for (std::size_t k = 0; k < c.obstacles.size(); ++k) EXPECT_TRUE(on_its_leg(c, k)) << "seed " << seed << " obstacle " << k;
   }
   EXPECT_GT(left, 250);
   EXPECT_GT(right, 250);
