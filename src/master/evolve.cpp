@@ -272,8 +272,9 @@ void EvolveRun::prepare_files() {
 void EvolveRun::write_generation(const GaState& st, double wall_s, const Evaluator::Usage& usage) {
   const GenerationStats& s = st.history.back();
   const fs::path d(dir_);
-  // Hall of fame, champion and statistics first, the checkpoint last: a checkpoint of
-  // generation g implies every file of generation g is on disk.
+  // Hall of fame, champion and statistics first, then the checkpoint: a checkpoint of
+  // generation g implies those files of generation g are on disk. timing.csv comes last, as
+  // its row records the checkpoint's write time; a resume rewrites it from the checkpoint.
   const TrialResult& best = st.best_judged ? *st.best_judged : st.results[static_cast<std::size_t>(s.best_index)];
   write_genome_file((d / "best" / best_file_name(s.generation)).string(),
                     genome_file(st.population[static_cast<std::size_t>(s.best_index)], best, s.generation));
