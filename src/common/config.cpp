@@ -467,6 +467,9 @@ void validate_fitness_terms(const Config& c) {
   if (c.fitness.heading_weight > 0 && c.fitness.measure != "course")
     fail("fitness.heading_weight", format_shortest(c.fitness.heading_weight) +
                                        " weighs the heading error on a course: set fitness.measure = \"course\", or 0 here");
+  if (c.fitness.heading_free_deg > 0 && c.fitness.heading_weight == 0)
+    fail("fitness.heading_free_deg", format_shortest(c.fitness.heading_free_deg) +
+                                         " deg shapes the heading term, which is off: set fitness.heading_weight > 0, or 0 here");
 }
 
 // Courses, the course sensors and the steering reflex.

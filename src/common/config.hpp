@@ -477,6 +477,8 @@ struct FitnessConfig {
                                     // in the hold too (0 = the paper's trial only)
   double heading_weight = 0.0;      // 1/rad: course fitness x exp(-weight x the trial's mean heading
                                     // error, course.heading_error_deg in rad) (0 = off; measure "course")
+  double heading_free_deg = 0.0;    // deg: the heading term weighs only the error above this
+                                    // (0 = the whole error, as before): a hinge at the target
   double clearance_m = 0.0;         // m: fitness x min(1, the trial's mean swing-foot clearance / this)
                                     // (0 = off): a gait that shuffles its feet trips at the first bump
   double clearance_floor = 0.0;     // 0..1: the share of the fitness the clearance term keeps at zero
@@ -517,6 +519,9 @@ struct FitnessConfig {
            &FitnessConfig::hold_s);
     t.real(kModelLater, "fitness.heading_weight", "1/rad", 0, 100,
            "course fitness x exp(-weight x mean heading error) (0: off)", &FitnessConfig::heading_weight);
+    t.real(kModelLater, "fitness.heading_free_deg", "deg", 0, 90,
+           "the heading term weighs only the mean heading error above this (0: all of it)",
+           &FitnessConfig::heading_free_deg);
     t.real(kModelLater, "fitness.clearance_m", "m", 0, 1,
            "fitness x min(1, mean swing-foot clearance / this) (0: off)", &FitnessConfig::clearance_m);
     t.real(kModelLater, "fitness.clearance_floor", "", 0, 1,

@@ -35,7 +35,10 @@ double trial_fitness(const TrialResult& r, const FitnessConfig& fc, double durat
     const double paced = r.course.completed ? r.time_s : std::min(alive, duration);
     f *= std::min(1.0, measured / std::max(1.0, paced) / fc.speed_target_mps);
   }
-  if (fc.heading_weight > 0) f *= std::exp(-fc.heading_weight * r.course.heading_error_deg * std::numbers::pi / 180.0);
+  if (fc.heading_weight > 0) {
+    const double excess_deg = std::max(0.0, r.course.heading_error_deg - fc.heading_free_deg);
+    f *= std::exp(-fc.heading_weight * excess_deg * std::numbers::pi / 180.0);
+  }
   if (r.fell) f *= fc.fallen_factor;
   return std::isfinite(f) ? f : 0.0;
 }

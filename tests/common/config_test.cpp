@@ -108,10 +108,11 @@ Config default_for(const std::string& key) {
     if (key != "controller.detour_rays") c.controller.detour_rays = 9;
     if (key == "controller.detour_low_margin_m") c.controller.detour_low_height_m = 0.01;
   }
-  if (key == "fitness.heading_weight") {
+  if (key == "fitness.heading_weight" || key == "fitness.heading_free_deg") {
     c.fitness.measure = "course";
     c.world.course = "random";
   }
+  if (key == "fitness.heading_free_deg") c.fitness.heading_weight = 0.5;
   if (key == "fitness.clearance_floor") c.fitness.clearance_m = 0.08;
   if (key == "fitness.obstacle_gap_m" || key == "fitness.obstacle_gap_floor") c.world.course = "random";
   if (key == "fitness.obstacle_gap_floor") c.fitness.obstacle_gap_m = 0.1;
@@ -142,14 +143,15 @@ TEST(Config, EveryKeyChangedTogetherRoundTrips) {
   Config c;
   std::size_t changed = 0;
   for (const KeyInfo& k : config_keys()) changed += change_key(c, k);
-  // All but nine: randomize.trials (above), world.course and perturb.start_pitch_deg (both
+  // All but ten: randomize.trials (above), world.course and perturb.start_pitch_deg (both
   // refused on world.slope_deg's slope), controller.steer_yield_s (it needs two rays; the
   // loop gives controller.range_rays 1), fitness.heading_weight (it needs the course
-  // measure; the loop gives fitness.measure "forward"), fitness.obstacle_gap_m (it needs a
+  // measure; the loop gives fitness.measure "forward"), fitness.heading_free_deg (it needs
+  // fitness.heading_weight), fitness.obstacle_gap_m (it needs a
   // course), fitness.obstacle_gap_floor (it needs fitness.obstacle_gap_m),
   // controller.detour_low_height_m (it must stay below controller.range_height_m, which the
   // loop moves only one step above 0) and controller.detour_low_margin_m (it needs the low fan).
-  EXPECT_GE(changed + 9, config_keys().size());
+  EXPECT_GE(changed + 10, config_keys().size());
   const Config d = parse_config(to_toml(c), "test");
   EXPECT_EQ(to_toml(d), to_toml(c));
   EXPECT_EQ(model_toml(d), model_toml(c));
@@ -318,7 +320,7 @@ TEST(Config, EveryKeyDeclaresItsRule) {
 // they are part of the model like any other key.
 TEST(Config, LaterKeysAtTheirDefaultLeaveTheFingerprintAlone) {
   const Config def;
-  for (const char* key : {"hold_s", "posture_kp", "posture_kd", "step_kv", "heading_weight", "clearance_m",
+  for (const char* key : {"hold_s", "posture_kp", "posture_kd", "step_kv", "heading_weight", "heading_free_deg", "clearance_m",
                           "clearance_floor", "obstacle_gap_m", "obstacle_gap_floor"})
     EXPECT_EQ(model_toml(def).find(std::string(key) + " ="), std::string::npos) << key;
   Config held = def;

@@ -494,6 +494,34 @@ TEST(Course, TheHeadingWeightDiscountsProgressByTheHeadingError) {
   EXPECT_EQ(error_of(cfg), "");
 }
 
+// fitness.heading_free_deg puts a hinge in the heading term: an error up to it costs nothing,
+// the excess is weighed as the whole error was (0 keeps the old term); without the heading
+// weight it is refused by name.
+TEST(Course, AFreeHeadingErrorWeighsOnlyTheExcess) {
+  TrialResult r = test::course_trial(12.0);
+  FitnessConfig fc;
+  fc.measure = "course";
+  fc.heading_weight = 2.0;
+  const auto fitness_at = [&](double error_deg, double free_deg) {
+    r.course.heading_error_deg = error_deg;
+    fc.heading_free_deg = free_deg;
+    return trial_fitness(r, fc, 20.0);
+  };
+  EXPECT_EQ(fitness_at(4.0, 5.0), 12.0);
+  EXPECT_EQ(fitness_at(5.0, 5.0), 12.0);
+  EXPECT_DOUBLE_EQ(fitness_at(15.0, 5.0), fitness_at(10.0, 0.0));
+  EXPECT_GT(fitness_at(8.0, 5.0), fitness_at(12.0, 5.0));
+  Config cfg;
+  cfg.fitness.measure = "course";
+  cfg.world.course = "random";
+  cfg.fitness.heading_free_deg = 5.0;
+  const std::string msg = error_of(cfg);
+  EXPECT_NE(msg.find("fitness.heading_free_deg"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("fitness.heading_weight"), std::string::npos) << msg;
+  cfg.fitness.heading_weight = 2.0;
+  EXPECT_EQ(error_of(cfg), "");
+}
+
 // Training and validation draw their courses below the held-out seeds, a different one per
 // trial; the plain trial keeps the configuration's own.
 TEST(Course, TrainingDrawsCoursesBelowTheHeldOutSeeds) {
