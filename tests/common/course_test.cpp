@@ -509,6 +509,8 @@ TEST(Course, AFreeHeadingErrorWeighsOnlyTheExcess) {
   };
   EXPECT_EQ(fitness_at(4.0, 5.0), 12.0);
   EXPECT_EQ(fitness_at(5.0, 5.0), 12.0);
+  // At 0 free the term is the old one, bit for bit.
+  EXPECT_EQ(fitness_at(10.0, 0.0), 12.0 * std::exp(-2.0 * 10.0 * std::numbers::pi / 180.0));
   EXPECT_DOUBLE_EQ(fitness_at(15.0, 5.0), fitness_at(10.0, 0.0));
   EXPECT_GT(fitness_at(8.0, 5.0), fitness_at(12.0, 5.0));
   Config cfg;

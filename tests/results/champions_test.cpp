@@ -127,7 +127,8 @@ TEST(Champions, RobustOnesStayUpSixtySecondsAndPassNinetyPercent) {
 
 // Each course champion with a committed held-out check (FILE.courses.json: the `gaitevo
 // courses --json` it printed and the --set overrides it ran under) walks those courses as
-// recorded: course by course the same waypoints reached, completion, fall and progress.
+// recorded: course by course the same waypoints reached, completion, fall, progress, heading
+// error and time (the heading step's criteria among them).
 TEST(Champions, WalkTheirHeldOutCoursesAsRecorded) {
   int checked = 0;
   for (const fs::path& f : champions()) {
@@ -147,6 +148,8 @@ TEST(Champions, WalkTheirHeldOutCoursesAsRecorded) {
       EXPECT_EQ(r.course.completed, row["completed"].get<bool>()) << f << " course " << seed;
       EXPECT_EQ(r.fell, row["fell"].get<bool>()) << f << " course " << seed;
       EXPECT_EQ(r.course.progress_m, row["progress_m"].get<double>()) << f << " course " << seed;
+      EXPECT_EQ(r.course.heading_error_deg, row["heading_error_deg"].get<double>()) << f << " course " << seed;
+      EXPECT_EQ(r.fell ? r.fall_time_s : r.time_s, row["time_s"].get<double>()) << f << " course " << seed;
     }
     ++checked;
   }
