@@ -74,7 +74,7 @@ void lesion_steering(ControllerConfig& cc, const std::vector<std::string>& lesio
 }
 
 nlohmann::ordered_json row(std::uint64_t seed, const TrialResult& r) {
-  const double time = r.fell ? r.fall_time_s : r.time_s;
+  const double time = course_check_time_s(r);
   return {{"course_seed", seed},
           {"waypoints", r.course.waypoints},
           {"reached", r.course.reached},

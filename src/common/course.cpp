@@ -313,6 +313,8 @@ Config course_check_config(Config c, std::uint64_t seed, double duration_s) {
   return c;
 }
 
+double course_check_time_s(const TrialResult& r) { return r.fell ? r.fall_time_s : r.time_s; }
+
 bool course_from_file(const WorldConfig& wc) { return wc.course != "none" && wc.course != "random"; }
 
 Course course_of(const WorldConfig& wc) {

@@ -49,6 +49,8 @@ inline constexpr std::string_view kCourseTextPrefix = "course-1;";
 // the generated course of `seed` (unless the configuration names a course file), one plain
 // trial of duration_s, no randomised trials. Validated.
 Config course_check_config(Config c, std::uint64_t seed, double duration_s);
+// The time a held-out check reports for one trial, s: the fall's, else the trial's end.
+double course_check_time_s(const TrialResult& r);
 
 // Whether world.course holds a course read from a file (its canonical text), not "none" or
 // "random".

@@ -149,7 +149,7 @@ TEST(Champions, WalkTheirHeldOutCoursesAsRecorded) {
       EXPECT_EQ(r.fell, row["fell"].get<bool>()) << f << " course " << seed;
       EXPECT_EQ(r.course.progress_m, row["progress_m"].get<double>()) << f << " course " << seed;
       EXPECT_EQ(r.course.heading_error_deg, row["heading_error_deg"].get<double>()) << f << " course " << seed;
-      EXPECT_EQ(r.fell ? r.fall_time_s : r.time_s, row["time_s"].get<double>()) << f << " course " << seed;
+      EXPECT_EQ(course_check_time_s(r), row["time_s"].get<double>()) << f << " course " << seed;
     }
     ++checked;
   }
