@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "controller.hpp"
 #include "course.hpp"
 #include "elman.hpp"
 #include "errors.hpp"
@@ -132,7 +133,7 @@ int run_courses(const CoursesOptions& o) {
                       cfg.world.course.substr(0, 60) + "...): walk it with `gaitevo eval`, or add --set world.course=random");
   const RobotSpec spec = make_robot_spec(cfg);
   const std::vector<std::string> lesioned = lesioned_inputs(o.lesion, spec);
-  if (!lesioned.empty()) genome.genes = lesion_inputs(genome.genes, topology_for(spec), spec.input_names, lesioned);
+  if (!lesioned.empty()) genome.genes = lesion_network_inputs(genome.genes, spec, lesioned);
   lesion_steering(cfg.controller, lesioned);
   nlohmann::ordered_json j;
   j["genome"] = o.genome_path;

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "controller.hpp"
 #include "course.hpp"
 #include "errors.hpp"
 #include "fsutil.hpp"
@@ -96,9 +97,11 @@ nlohmann::ordered_json trace_json(const RobotSpec& spec, const GenomeFile& genom
 // scripts/controller_reference.py runs, and, with trace_s > 0, a recorded trace to check it on.
 nlohmann::ordered_json controller_json(const GenomeFile& genome, const Config& cfg, double trace_s) {
   const RobotSpec spec = make_robot_spec(cfg);
-  const ControllerConfig& cc = cfg.controller;
+  // With controller.reflex_gain_octaves the genome's last genes set the reflex's gains: the file
+  // holds the gains they give.
+  const ControllerConfig cc = genome_reflex_gains(cfg.controller, genome.genes);
   const ElmanTopology topo = topology_for(spec);
-  const ElmanNet net(topo, genome.genes, cc.weight_range, cc.sigmoid_alpha);
+  const ElmanNet net(topo, network_genes(cc, genome.genes), cc.weight_range, cc.sigmoid_alpha);
   nlohmann::ordered_json j;
   j["format"] = "gaitevo-controller";
   j["format_version"] = 1;

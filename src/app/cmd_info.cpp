@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "controller.hpp"
 #include "elman.hpp"
 #include "robot.hpp"
 
@@ -17,14 +18,16 @@ void register_info(CLI::App& app, int& exit_code) {
     const Config cfg = build_config(*o);
     const RobotSpec spec = make_robot_spec(cfg);
     const ElmanTopology t = topology_for(spec);
+    const ControllerLayout layout = controller_layout(spec);
     nlohmann::ordered_json j;
-    j["topology"] = t.fingerprint();
+    j["topology"] = layout.topology;
     j["inputs"] = spec.input_names;
     j["hidden"] = t.hidden;
     std::vector<std::string> outs;
     for (auto& a : spec.axes) outs.push_back(a.name);
     j["outputs"] = outs;
-    j["gene_count"] = t.gene_count();
+    j["gene_count"] = layout.gene_count;
+    j["reflex_genes"] = reflex_gene_count(cfg.controller);
     j["bodies"] = spec.bodies.size();
     j["joints"] = spec.joints.size();
     j["mass_kg"] = total_mass(spec);
@@ -32,9 +35,10 @@ void register_info(CLI::App& app, int& exit_code) {
     if (*json) {
       std::cout << j.dump() << "\n";
     } else {
-      std::cout << "topology:    " << t.fingerprint() << " (Elman: " << t.inputs << " inputs, " << t.hidden
-                << " hidden + " << t.hidden << " context, " << t.outputs << " outputs)\n"
-                << "gene count:  " << t.gene_count() << "\n"
+      std::cout << "topology:    " << layout.topology << " (Elman: " << t.inputs << " inputs, " << t.hidden
+                << " hidden + " << t.hidden << " context, " << t.outputs << " outputs"
+                << (reflex_gene_count(cfg.controller) > 0 ? "; 3 reflex gain genes" : "") << ")\n"
+                << "gene count:  " << layout.gene_count << "\n"
                 << "robot:       " << spec.bodies.size() << " bodies, " << spec.joints.size() << " joints, "
                 << total_mass(spec) << " kg\n"
                 << "model:       " << model_fingerprint(cfg) << "\ninputs:\n";

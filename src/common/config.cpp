@@ -449,6 +449,17 @@ void validate_search(const Config& c) {
     fail("ga.elitism", format_shortest(c.ga.elitism) + " keeps the whole population; valid: below 1 - 1/population");
 }
 
+// Controller keys that need another key.
+void validate_controller(const Config& c) {
+  const ControllerConfig& cc = c.controller;
+  // reflex_gain_octaves with every gain at 0 is allowed: the genes then scale nothing, which is
+  // how a genome that carries them is run with the reflex off (the ablation).
+  if (c.ga.reflex_gene_start != GaConfig{}.reflex_gene_start && cc.reflex_gain_octaves == 0)
+    fail("ga.reflex_gene_start", "\"" + c.ga.reflex_gene_start +
+                                     "\" starts the reflex gain genes, which are off: set controller.reflex_gain_octaves > 0, or \"" +
+                                     GaConfig{}.reflex_gene_start + "\" here");
+}
+
 // Fitness terms that need another key (their target, a course).
 void validate_fitness_terms(const Config& c) {
   const RandomizeConfig& rz = c.randomize;
@@ -550,6 +561,7 @@ void validate_course_and_steering(const Config& c) {
 void validate(const Config& c) {
   validate_robot_and_trial(c);
   validate_search(c);
+  validate_controller(c);
   validate_fitness_terms(c);
   validate_course_and_steering(c);
 }

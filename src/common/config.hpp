@@ -247,6 +247,10 @@ struct ControllerConfig {
   double posture_kp = 0.0;          // rad of hip target per rad of torso tilt
   double posture_kd = 0.0;          // rad of hip target per rad/s of torso tilt rate (s)
   double step_kv = 0.0;             // rad of swing-hip target per m/s of CoM velocity (rad s/m)
+  // Reflex gains among the genes (0 = off): the genome carries three more genes, after the
+  // network's, that scale posture_kp, posture_kd and step_kv by 2^(reflex_gain_octaves (2 g - 1)),
+  // so each from 2^-octaves to 2^octaves times its configured value (gene 0.5: the value itself).
+  double reflex_gain_octaves = 0.0;  // octaves either way of the configured gains
   // Course sensors (issue 12), off by default so that existing genomes keep their topology.
   bool foot_angle_inputs = false;   // pitch and roll of each foot (the paper's two angles per foot),
                                     // scaled by tilt_scale_deg
@@ -328,6 +332,9 @@ struct ControllerConfig {
     t.real(kModelLater, "controller.step_kv", "rad s/m", 0, 10,
            "balance reflex: swing hips step along the CoM velocity (0: off)",
            &ControllerConfig::step_kv);
+    t.real(kModelLater, "controller.reflex_gain_octaves", "octaves", 0, 10,
+           "three genes scale the balance reflex's gains by 2^-octaves to 2^octaves (0: off, fixed gains)",
+           &ControllerConfig::reflex_gain_octaves);
     t.boolean(kModelLater, "controller.foot_angle_inputs", "pitch and roll of each foot as inputs",
               &ControllerConfig::foot_angle_inputs);
     t.boolean(kModelLater, "controller.heading_inputs",
@@ -824,6 +831,9 @@ struct GaConfig {
                                     // restart_level starts again from random genes, plain phase
                                     // first (0: never)
   int restart_level = 3;            // the curriculum level an attempt must reach to go on
+  // The reflex gain genes (controller.reflex_gain_octaves) of a random first generation:
+  // "configured" starts them at 0.5 (the configured gains), "random" draws them as any gene.
+  std::string reflex_gene_start = "configured";
   std::uint64_t seed = 1;           // seed of every random stream of the run
   bool overlap_validation = true;   // randomised runs: a generation's validation set runs in one
                                     // batch with the next generation's trials (the same bits; one
@@ -863,6 +873,9 @@ struct GaConfig {
     t.integer(kSearch, "ga.restart_level", "", 1, 1000000,
               "curriculum level an attempt must have trained at within ga.restart_after generations",
               &GaConfig::restart_level);
+    t.choice(kSearch, "ga.reflex_gene_start", {"configured", "random"},
+             "a random first generation's reflex gain genes: at the configured gains, or drawn like the network's",
+             &GaConfig::reflex_gene_start);
     t.seed(kSearch, "ga.seed", "seed of every random stream of the run", &GaConfig::seed);
     t.boolean(kSearch, "ga.overlap_validation",
               "randomised runs: validate a generation in one batch with the next one's trials (same results)",

@@ -26,6 +26,8 @@ struct Observation {
 class Controller {
  public:
   virtual ~Controller() = default;
+  // The network's genes and topology; a genome's (the reflex gain genes included) are
+  // controller_layout's.
   virtual int gene_count() const = 0;
   virtual std::string topology() const = 0;  // e.g. "elman-i18-h20-o14"
   virtual void reset() = 0;
@@ -70,6 +72,28 @@ struct ControllerLayout {
   std::vector<std::string> inputs;  // the network's input names, in order (the sensor table)
 };
 ControllerLayout controller_layout(const RobotSpec& spec);
+
+// The reflex gains among the genes (controller.reflex_gain_octaves > 0): the genome's last
+// kReflexGenes genes, after the network's, scale posture_kp, posture_kd and step_kv.
+inline constexpr int kReflexGenes = 3;
+inline int reflex_gene_count(const ControllerConfig& cc) { return cc.reflex_gain_octaves > 0 ? kReflexGenes : 0; }
+// The network's genes: all but the reflex genes at the end.
+std::span<const double> network_genes(const ControllerConfig& cc, std::span<const double> genes);
+// cc with the balance reflex's gains that the genome's reflex genes set (cc itself without them):
+// gain x 2^(octaves (2 g - 1)), exactly the configured gain at g = 0.5.
+ControllerConfig genome_reflex_gains(const ControllerConfig& cc, std::span<const double> genes);
+
+// lesion_inputs (elman.hpp) on the network's genes of a genome for `spec`'s controller; the
+// reflex genes kept.
+std::vector<double> lesion_network_inputs(std::span<const double> genes, const RobotSpec& spec,
+                                          const std::vector<std::string>& lesioned);
+// A genome of `from`'s controller (inputs `from_names`) as one of `to`'s (`evolve --init-genome`):
+// the network's genes by transfer_inputs (elman.hpp); the reflex genes copied when both have
+// them and both scale the same gains by the same octaves, 0.5 (the configured gains) when only
+// `to` has them. Throws std::invalid_argument when only `from` has them (its evolved gains
+// would be lost), when they would scale other gains, or when the network's do not fit.
+std::vector<double> transfer_genome(std::span<const double> genes, const RobotSpec& from,
+                                    const std::vector<std::string>& from_names, const RobotSpec& to);
 
 // The configured controller for `genes`: the Elman network (mirrored when
 // controller.mirrored), under the balance reflex when any of its gains is set. control_period

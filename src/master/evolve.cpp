@@ -195,16 +195,14 @@ void EvolveRun::find_ancestor(const EvolveRequest& req) {
   const GenomeFile g = read_genome_file(path);
   const RobotSpec to = make_robot_spec(cfg_);
   std::vector<std::string> names = g.inputs;
-  ElmanTopology from_topology;
   try {
     if (!g.config_toml) throw DataError(path + ": no embedded configuration, so its inputs are unknown");
     const RobotSpec from = make_robot_spec(parse_config(*g.config_toml, path + " (embedded config)"));
     if (names.empty()) names = from.input_names;
-    from_topology = topology_for(from);
-    if (from_topology.fingerprint() != g.topology)
-      throw DataError(path + ": topology " + g.topology + " is not what its configuration gives (" +
-                      from_topology.fingerprint() + ")");
-    ancestor_ = transfer_inputs(g.genes, from_topology, names, topology_for(to), to.input_names);
+    const std::string from_topology = controller_layout(from).topology;
+    if (from_topology != g.topology)
+      throw DataError(path + ": topology " + g.topology + " is not what its configuration gives (" + from_topology + ")");
+    ancestor_ = transfer_genome(g.genes, from, names, to);
   } catch (const ConfigError& e) {
     throw DataError(e.what());
   } catch (const std::invalid_argument& e) {
@@ -331,6 +329,7 @@ int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
   GeneticAlgorithm ga = start_ ? GeneticAlgorithm(cfg_.ga, gene_count_, *start_, cfg_.randomize)
                                : GeneticAlgorithm(cfg_.ga, gene_count_, cfg_.randomize);
   if (ancestor_ && !start_) ga.set_ancestor(*ancestor_);
+  if (cfg_.ga.reflex_gene_start == "configured") ga.set_start_tail(reflex_gene_count(cfg_.controller), 0.5);
   start_.reset();
   const int limit = cfg_.ga.generations;
   const int first = ga.generation();

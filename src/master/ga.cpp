@@ -301,8 +301,12 @@ GeneticAlgorithm::Bred GeneticAlgorithm::breed_next(int gen, const std::vector<G
   const bool randomised = randomised_generation(rz_, in_attempt);
   const int level = randomised ? level_of(in_attempt, randomize_level) : -1;
   if (in_attempt == 1) {  // the run's first generation, or a restart's (ga.restart_after): nothing kept
-    b.pop = gen == 0 && ancestor_ ? initial_population_from(*ancestor_, ga_, engine)
-                                  : initial_population(ga_.population, gene_count_, engine);
+    if (gen == 0 && ancestor_) {
+      b.pop = initial_population_from(*ancestor_, ga_, engine);
+    } else {
+      b.pop = initial_population(ga_.population, gene_count_, engine);
+      for (Genes& g : b.pop) std::fill(g.end() - tail_count_, g.end(), tail_value_);
+    }
   } else {
     std::vector<double> fitness(results.size());
     for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = results[i].fitness;

@@ -151,6 +151,10 @@ class GeneticAlgorithm {
   // A fresh run's first generation descends from this genome instead of random genes
   // (initial_population_from); ignored once a generation is evaluated.
   void set_ancestor(Genes ancestor) { ancestor_ = std::move(ancestor); }
+  // A random first generation (the run's or a restart's) starts its last `count` genes at
+  // `value` (ga.reflex_gene_start = "configured": the reflex gain genes at the configured gains).
+  // From the configuration, not GA state: a resumed run sets it again.
+  void set_start_tail(int count, double value) { tail_count_ = count; tail_value_ = value; }
 
   const GaState& state() const { return state_; }
   int generation() const { return state_.generation; }
@@ -214,6 +218,8 @@ class GeneticAlgorithm {
   int gene_count_;
   GaState state_;
   std::optional<Genes> ancestor_;
+  int tail_count_ = 0;
+  double tail_value_ = 0.5;
   // ga.overlap_validation: the next generation, evaluated in the batch that validated the
   // last one (in memory only: a resumed run evaluates it again, to the same bits).
   std::optional<Evaluated> lookahead_;

@@ -114,6 +114,7 @@ Config default_for(const std::string& key) {
   }
   if (key == "fitness.heading_free_deg") c.fitness.heading_weight = 0.5;
   if (key == "fitness.clearance_floor") c.fitness.clearance_m = 0.08;
+  if (key == "ga.reflex_gene_start") c.controller.reflex_gain_octaves = 1.0;
   if (key == "fitness.obstacle_gap_m" || key == "fitness.obstacle_gap_floor") c.world.course = "random";
   if (key == "fitness.obstacle_gap_floor") c.fitness.obstacle_gap_m = 0.1;
   if (key == "randomize.champion_order") {
@@ -320,7 +321,7 @@ TEST(Config, EveryKeyDeclaresItsRule) {
 // they are part of the model like any other key.
 TEST(Config, LaterKeysAtTheirDefaultLeaveTheFingerprintAlone) {
   const Config def;
-  for (const char* key : {"hold_s", "posture_kp", "posture_kd", "step_kv", "heading_weight", "heading_free_deg", "clearance_m",
+  for (const char* key : {"hold_s", "posture_kp", "posture_kd", "step_kv", "reflex_gain_octaves", "heading_weight", "heading_free_deg", "clearance_m",
                           "clearance_floor", "obstacle_gap_m", "obstacle_gap_floor"})
     EXPECT_EQ(model_toml(def).find(std::string(key) + " ="), std::string::npos) << key;
   Config held = def;
@@ -332,6 +333,15 @@ TEST(Config, LaterKeysAtTheirDefaultLeaveTheFingerprintAlone) {
   EXPECT_NE(model_fingerprint(reflex), model_fingerprint(def));
   // The full configuration text (run.toml, genome files) still lists every key.
   EXPECT_NE(to_toml(def).find("hold_s = 0.0"), std::string::npos);
+}
+
+// How the reflex gain genes start means nothing without them: the refusal names both keys. The
+// genes with every gain at 0 are accepted (they scale nothing: the reflex-off ablation).
+TEST(Config, ReflexGeneStartNeedsReflexGenes) {
+  const std::string msg = error_of([] { parse_config("[ga]\nreflex_gene_start = \"random\"\n", "f.toml"); });
+  EXPECT_NE(msg.find("ga.reflex_gene_start"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("controller.reflex_gain_octaves"), std::string::npos) << msg;
+  EXPECT_TRUE(error_of([] { parse_config("[controller]\nreflex_gain_octaves = 1.0\n[ga]\nreflex_gene_start = \"random\"\n", "f.toml"); }).empty());
 }
 
 TEST(Config, HoldMustBeAWholeNumberOfControlPeriods) {

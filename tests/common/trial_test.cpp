@@ -1,10 +1,12 @@
 // The trial: no NaN, falls detected, deterministic to the bit in any order and process.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <iostream>
 
+#include "controller.hpp"
 #include "fitness.hpp"
 #include "genome.hpp"
 #include "test_util.hpp"
@@ -312,6 +314,76 @@ TEST(Trial, BalanceReflexReducesTheTiltOfAPushedRobot) {
     std::cout << "push (" << v[0] << ", " << v[1] << "): max tilt " << off.gait.max_tilt_deg << " deg without, "
               << on.gait.max_tilt_deg << " with the reflex; fell " << off.fell << "/" << on.fell << "\n";
   }
+}
+
+// controller.reflex_gain_octaves: the genome's last three genes scale the reflex's gains. At gene
+// 0.5 a trial is the one with the configured gains, bit for bit; a gene at 1 (or 0) is the
+// trial with that gain 2^octaves times larger (or smaller); the network's genes read as before.
+TEST(Trial, ReflexGenesScaleTheConfiguredGainsAndAtOneHalfChangeNothing) {
+  Config fixed;
+  fixed.controller.output_mapping = "rest";
+  fixed.controller.posture_kp = 1.0;
+  fixed.controller.posture_kd = 0.2;
+  fixed.controller.step_kv = 0.3;
+  fixed.trial.duration = 2.0;
+  fixed.trial.stop_on_fall = false;
+  const Genes net = genes_for(fixed, 21);
+  Config evolved = fixed;
+  evolved.controller.reflex_gain_octaves = 2.0;
+  const RobotSpec se = make_robot_spec(evolved);
+  ASSERT_EQ(controller_layout(se).gene_count, int(net.size()) + kReflexGenes);
+  EXPECT_EQ(controller_layout(se).topology, topology_for(se).fingerprint() + "-reflex3");
+  const auto with_tail = [&](double kp, double kd, double kv) {
+    Genes g = net;
+    g.insert(g.end(), {kp, kd, kv});
+    return g;
+  };
+  EXPECT_TRUE(same(run_trial(se, with_tail(0.5, 0.5, 0.5), evolved), run_trial(make_robot_spec(fixed), net, fixed)));
+  Config scaled = fixed;
+  scaled.controller.posture_kp = 4.0;
+  scaled.controller.posture_kd = 0.05;
+  const TrialResult by_genes = run_trial(se, with_tail(1.0, 0.0, 0.5), evolved);
+  EXPECT_TRUE(same(by_genes, run_trial(make_robot_spec(scaled), net, scaled)));
+  EXPECT_FALSE(same(by_genes, run_trial(make_robot_spec(fixed), net, fixed))) << "the genes must reach the reflex";
+  const ControllerConfig g = genome_reflex_gains(evolved.controller, with_tail(1.0, 0.0, 0.75));
+  EXPECT_EQ(g.posture_kp, 4.0);
+  EXPECT_EQ(g.posture_kd, 0.05);
+  EXPECT_DOUBLE_EQ(g.step_kv, 0.6);
+  // The reflex off (every gain 0, the ablation): the genes scale nothing, the network runs alone.
+  Config off = evolved, bare = fixed;
+  off.controller.posture_kp = off.controller.posture_kd = off.controller.step_kv = 0;
+  bare.controller.posture_kp = bare.controller.posture_kd = bare.controller.step_kv = 0;
+  EXPECT_TRUE(same(run_trial(make_robot_spec(off), with_tail(1.0, 0.0, 0.75), off), run_trial(make_robot_spec(bare), net, bare)));
+}
+
+// A genome without reflex genes starts a run that has them at gene 0.5 (the configured gains);
+// one with them keeps them, and is refused by a configuration without them or one where they
+// would scale other gains; a lesion keeps them.
+TEST(Trial, ReflexGenesTravelWithTheGenomeThroughTransferAndLesion) {
+  Config fixed;
+  fixed.controller.posture_kp = 2.0;
+  Config evolved = fixed;
+  evolved.controller.reflex_gain_octaves = 1.5;
+  const RobotSpec sf = make_robot_spec(fixed), se = make_robot_spec(evolved);
+  const Genes net = genes_for(fixed, 5);
+  const std::vector<double> up = transfer_genome(net, sf, sf.input_names, se);
+  ASSERT_EQ(up.size(), net.size() + 3);
+  EXPECT_TRUE(std::equal(net.begin(), net.end(), up.begin()));
+  EXPECT_EQ(std::vector<double>(up.end() - 3, up.end()), std::vector<double>(3, 0.5));
+  Genes tailed = net;
+  tailed.insert(tailed.end(), {0.1, 0.2, 0.9});
+  EXPECT_EQ(transfer_genome(tailed, se, se.input_names, se), tailed);
+  EXPECT_THROW(transfer_genome(tailed, se, se.input_names, sf), std::invalid_argument);
+  // Under other octaves or other gains the same genes would be other gains: refused.
+  Config wider = evolved, stiffer = evolved;
+  wider.controller.reflex_gain_octaves = 2.0;
+  stiffer.controller.posture_kp = 3.0;
+  EXPECT_THROW(transfer_genome(tailed, se, se.input_names, make_robot_spec(wider)), std::invalid_argument);
+  EXPECT_THROW(transfer_genome(tailed, se, se.input_names, make_robot_spec(stiffer)), std::invalid_argument);
+  const std::vector<double> lesioned = lesion_network_inputs(tailed, se, {se.input_names.front()});
+  ASSERT_EQ(lesioned.size(), tailed.size());
+  EXPECT_EQ(std::vector<double>(lesioned.end() - 3, lesioned.end()), (std::vector<double>{0.1, 0.2, 0.9}));
+  EXPECT_EQ(lesioned[0], 0.5);
 }
 
 // fitness.hold_s simulates past the trial: what the trial measured stays, but a fall in the

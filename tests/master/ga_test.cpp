@@ -725,6 +725,37 @@ TEST(Ga, AStuckAttemptRestartsFromRandomGenesWithItsOwnPlainPhase) {
   EXPECT_EQ(other.state().population, alg.state().population);
 }
 
+// ga.reflex_gene_start = "configured": a random first generation, the run's or a restart's,
+// starts its last genes (the reflex gain genes) at 0.5; the others are the draws they would be
+// without it, and later generations breed all genes alike.
+TEST(Ga, AStartTailHoldsTheLastGenesOfEveryRandomFirstGeneration) {
+  GaConfig ga = small_ga();
+  ga.restart_after = 3;
+  ga.restart_level = 2;
+  ga.mutation_rate = 0.5;
+  GeneticAlgorithm plain(ga, 6, adaptive(6)), tailed(ga, 6, adaptive(6));
+  tailed.set_start_tail(2, 0.5);
+  LevelEvaluator stuck(0);
+  bool bred_tail_moved = false;
+  for (int g = 0; g < 7; ++g) {
+    plain.step(stuck);
+    tailed.step(stuck);
+    const bool first_of_attempt = g == 0 || g == 5;  // the run's generation 1, the restart's 6
+    for (std::size_t i = 0; i < tailed.state().population.size(); ++i) {
+      const Genes& t = tailed.state().population[i];
+      if (first_of_attempt) {
+        EXPECT_EQ(t[4], 0.5) << "generation " << g + 1;
+        EXPECT_EQ(t[5], 0.5) << "generation " << g + 1;
+        EXPECT_TRUE(std::equal(t.begin(), t.begin() + 4, plain.state().population[i].begin())) << g + 1;
+      } else {
+        bred_tail_moved = bred_tail_moved || t[4] != 0.5 || t[5] != 0.5;
+      }
+    }
+  }
+  ASSERT_EQ(tailed.state().attempt_start, 6);
+  EXPECT_TRUE(bred_tail_moved) << "mutation must reach the tail genes";
+}
+
 // After a restart the plain phase breeds with ga.selection again: the attempt's own generations
 // count, not the run's. Rank and roulette draw alike from the engine, so the two runs differ
 // only where rank breeds (generations 4 and 5, from randomised parents) and meet again at the
