@@ -2,6 +2,7 @@
 // interrupted run resumes to the files of an uninterrupted one; the refusals; the report hook.
 #include "evolve.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -153,6 +154,43 @@ TEST(Evolve, AnInitGenomeSeedsTheFirstGenerationAndIsKept) {
   bare.config_toml.reset();
   write_genome_file((d.path / "a.genome").string(), bare);
   EXPECT_THROW(EvolveRun(req(d.path / "three", false)), DataError);
+}
+
+// The reflex gain genes in a run: the genome files carry them (topology -reflex3); a random
+// first generation starts them at 0.5 (the configured gains) unless ga.reflex_gene_start asks
+// for random ones; an ancestor without them gets them at 0.5.
+TEST(Evolve, ReflexGenesStartAtTheConfiguredGainsUnlessAskedForRandomOnes) {
+  TempDir d;
+  Fake ev;
+  auto req = [&](const fs::path& out, const std::string& start) {
+    EvolveRequest r = request(out, 1);
+    r.config.controller.posture_kp = 2.0;
+    r.config.controller.reflex_gain_octaves = 1.0;
+    r.config.ga.reflex_gene_start = start;
+    return r;
+  };
+  const auto tail_of = [](const GenomeFile& g) { return std::vector<double>(g.genes.end() - 3, g.genes.end()); };
+  EvolveRun(req(d.path / "configured", "configured")).run(ev, {});
+  EvolveRun(req(d.path / "random", "random")).run(ev, {});
+  const GenomeFile configured = read_genome_file((d.path / "configured" / "champion.genome").string());
+  const RobotSpec spec = make_robot_spec(req(d.path, "configured").config);
+  EXPECT_EQ(configured.topology, topology_for(spec).fingerprint() + "-reflex3");
+  EXPECT_EQ(configured.genes.size(), std::size_t(topology_for(spec).gene_count() + 3));
+  EXPECT_EQ(tail_of(configured), std::vector<double>(3, 0.5));
+  EXPECT_NE(tail_of(read_genome_file((d.path / "random" / "champion.genome").string())), std::vector<double>(3, 0.5));
+
+  const Config plain;
+  GenomeFile a;
+  a.genes = random_genes(topology_for(make_robot_spec(plain)).gene_count(), 3);
+  a.topology = topology_for(make_robot_spec(plain)).fingerprint();
+  a.config_toml = to_toml(plain);
+  write_genome_file((d.path / "a.genome").string(), a);
+  EvolveRequest from = req(d.path / "from", "configured");
+  from.init_genome = (d.path / "a.genome").string();
+  EvolveRun(from).run(ev, {});
+  const GenomeFile kept = read_genome_file((d.path / "from" / "init.genome").string());
+  EXPECT_TRUE(std::equal(a.genes.begin(), a.genes.end(), kept.genes.begin()));
+  EXPECT_EQ(tail_of(kept), std::vector<double>(3, 0.5));
 }
 
 // Training never runs a held-out course: evolve refuses world.course_seed >= 1000000.
