@@ -27,7 +27,7 @@ void register_info(CLI::App& app, int& exit_code) {
     for (auto& a : spec.axes) outs.push_back(a.name);
     j["outputs"] = outs;
     j["gene_count"] = layout.gene_count;
-    j["reflex_genes"] = reflex_gene_count(cfg.controller);
+    j["reflex_genes"] = layout.gene_count - t.gene_count();
     j["bodies"] = spec.bodies.size();
     j["joints"] = spec.joints.size();
     j["mass_kg"] = total_mass(spec);
@@ -37,7 +37,8 @@ void register_info(CLI::App& app, int& exit_code) {
     } else {
       std::cout << "topology:    " << layout.topology << " (Elman: " << t.inputs << " inputs, " << t.hidden
                 << " hidden + " << t.hidden << " context, " << t.outputs << " outputs"
-                << (reflex_gene_count(cfg.controller) > 0 ? "; 3 reflex gain genes" : "") << ")\n"
+                << (layout.gene_count > t.gene_count() ? "; " + std::to_string(layout.gene_count - t.gene_count()) + " reflex gain genes" : "")
+                << ")\n"
                 << "gene count:  " << layout.gene_count << "\n"
                 << "robot:       " << spec.bodies.size() << " bodies, " << spec.joints.size() << " joints, "
                 << total_mass(spec) << " kg\n"

@@ -23,11 +23,17 @@ std::span<const double> network_genes(const ControllerConfig& cc, std::span<cons
   return genes.first(genes.size() - reflex);
 }
 
+namespace {
+// The reflex genes: those after the network's (none without controller.reflex_gain_octaves).
+std::span<const double> reflex_genes(const ControllerConfig& cc, std::span<const double> genes) {
+  return genes.subspan(network_genes(cc, genes).size());
+}
+}  // namespace
+
 ControllerConfig genome_reflex_gains(const ControllerConfig& cc, std::span<const double> genes) {
   ControllerConfig out = cc;
   if (reflex_gene_count(cc) == 0) return out;
-  if (genes.size() < std::size_t(kReflexGenes)) throw std::invalid_argument("fewer genes than the reflex genes");
-  const std::span<const double> tail = genes.last(std::size_t(kReflexGenes));
+  const std::span<const double> tail = reflex_genes(cc, genes);
   const auto scale = [&](double g) { return std::exp2(cc.reflex_gain_octaves * (2 * g - 1)); };
   out.posture_kp = cc.posture_kp * scale(tail[0]);
   out.posture_kd = cc.posture_kd * scale(tail[1]);
@@ -37,9 +43,9 @@ ControllerConfig genome_reflex_gains(const ControllerConfig& cc, std::span<const
 
 std::vector<double> lesion_network_inputs(std::span<const double> genes, const RobotSpec& spec,
                                           const std::vector<std::string>& lesioned) {
-  const std::span<const double> net = network_genes(spec.controller, genes);
-  std::vector<double> out = lesion_inputs(net, topology_for(spec), spec.input_names, lesioned);
-  out.insert(out.end(), genes.begin() + std::ptrdiff_t(net.size()), genes.end());
+  std::vector<double> out = lesion_inputs(network_genes(spec.controller, genes), topology_for(spec), spec.input_names, lesioned);
+  const std::span<const double> tail = reflex_genes(spec.controller, genes);
+  out.insert(out.end(), tail.begin(), tail.end());
   return out;
 }
 
@@ -54,9 +60,10 @@ std::vector<double> transfer_genome(std::span<const double> genes, const RobotSp
                   fc.posture_kd != tc.posture_kd || fc.step_kv != tc.step_kv))
     throw std::invalid_argument("its reflex genes scale other gains (controller.reflex_gain_octaves, posture_kp, posture_kd, "
                                 "step_kv differ from this configuration's), so they would give it other gains here");
-  const std::span<const double> net = network_genes(from.controller, genes);
-  std::vector<double> out = transfer_inputs(net, topology_for(from), from_names, topology_for(to), to.input_names);
-  if (had > 0) out.insert(out.end(), genes.begin() + std::ptrdiff_t(net.size()), genes.end());
+  std::vector<double> out =
+      transfer_inputs(network_genes(fc, genes), topology_for(from), from_names, topology_for(to), to.input_names);
+  const std::span<const double> tail = reflex_genes(fc, genes);
+  if (had > 0) out.insert(out.end(), tail.begin(), tail.end());
   else out.insert(out.end(), std::size_t(wants), 0.5);
   return out;
 }
