@@ -9,7 +9,8 @@
 # says which and why). Either way gaitevo gets --expect-ranks $SLURM_NTASKS, so a launch
 # that starts separate one-rank copies is refused (exit 2) before it touches OUTDIR.
 # Every start passes --resume: an OUTDIR with a checkpoint continues from it, an empty or
-# new OUTDIR starts fresh, a finished run exits at once (add --generations N to extend it),
+# new OUTDIR starts fresh, a finished run exits at once (add --generations N to extend it,
+# or --max-simulated-s S for a run that ended on its budget, ga.max_simulated_s),
 # and an OUTDIR holding a run with another configuration is refused by gaitevo.
 # Before the time limit Slurm sends USR1 to this script (--signal below); the script
 # forwards it to the launcher (srun or mpirun, which pass it to the ranks), the run writes

@@ -26,6 +26,7 @@ struct EvolveOptions {
   ConfigOptions config;
   std::string out;
   std::optional<int> generations;
+  std::optional<double> max_simulated_s;
   std::optional<int> population;
   std::optional<std::uint64_t> seed;
   bool resume = false;
@@ -43,18 +44,20 @@ void write_status(const std::string& path, int code) {
   f << code << "\n";
 }
 
-// Defaults, the --config file, every --set, then --generations/--population/--seed; checked.
+// Defaults, the --config file, every --set, then --generations/--max-simulated-s/--population/--seed; checked.
 EvolveRequest make_request(const EvolveOptions& o) {
   EvolveRequest req;
   req.out_dir = o.out;
   req.resume = o.resume;
   req.generations = o.generations;
+  req.max_simulated_s = o.max_simulated_s;
   req.init_genome = o.init_genome;
   req.config_given = !o.config.config_path.empty() || !o.config.overrides.empty() || !o.config.engine.empty() ||
                      o.population.has_value() || o.seed.has_value();
   Config cfg = o.config.config_path.empty() ? Config{} : load_config(o.config.config_path);
   apply_overrides(cfg, o.config);
   if (o.generations) cfg.ga.generations = *o.generations;
+  if (o.max_simulated_s) cfg.ga.max_simulated_s = *o.max_simulated_s;
   if (o.population) cfg.ga.population = *o.population;
   if (o.seed) cfg.ga.seed = *o.seed;
   validate(cfg);
@@ -169,6 +172,9 @@ void register_evolve(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", o->out, "run folder (created; see docs/EVOLVE.md)")->required();
   cmd->add_option("--generations", o->generations, "generation limit (ga.generations)")
       ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--max-simulated-s", o->max_simulated_s,
+                  "budget, simulated s: end after the generation whose trials reach it (ga.max_simulated_s; 0: none)")
+      ->check(CLI::Range(0.0, 1e12));
   cmd->add_option("--population", o->population, "genomes per generation (ga.population)")
       ->check(CLI::Range(1, 1000000));
   cmd->add_option("--seed", o->seed, "seed of every random stream (ga.seed)")

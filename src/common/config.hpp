@@ -810,6 +810,8 @@ struct BatteryConfig {
 struct GaConfig {
   int population = 100;             // genomes per generation
   int generations = 200;            // generation limit
+  double max_simulated_s = 0.0;     // s: the run also ends after the generation that brings its
+                                    // trials' simulated time to this budget (0: no budget)
   double elitism = 0.20;            // fraction of the best passed on unchanged
   double crossover_rate = 0.70;     // probability of single-point crossover per child
   double mutation_rate = 0.01;      // per-gene mutation probability
@@ -845,6 +847,9 @@ struct GaConfig {
               &GaConfig::population);
     t.integer(kSearch, "ga.generations", "", 1, 1000000, "generation limit (Table 2: up to 200)",
               &GaConfig::generations);
+    t.real(kSearch, "ga.max_simulated_s", "s", 0, 1e12,
+           "budget: end after the generation whose trials bring the simulated time to this (0: none)",
+           &GaConfig::max_simulated_s);
     t.real(kSearch, "ga.elitism", "", 0, 1, "fraction passed on unchanged (Table 2: 0.2)",
            &GaConfig::elitism);
     t.real(kSearch, "ga.crossover_rate", "", 0, 1,

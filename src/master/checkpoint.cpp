@@ -1,6 +1,7 @@
 #include "checkpoint.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -138,6 +139,8 @@ void io(Ar& ar, Checkpoint& c, std::uint32_t format) {
   if (format < 4) return;
   ar & s.attempt_start;
   for (GenerationStats& g : s.history) ar & g.attempt_start;
+  if (format < 5) return;  // older runs: their simulated seconds count from the resume
+  ar & s.simulated_s_total;
 }
 
 bool share_or_unset(double x) { return x == -1.0 || (x >= 0.0 && x <= 1.0); }
@@ -164,6 +167,8 @@ void check_consistent(const Checkpoint& c) {
   if (s.randomize_level < 0 || s.randomize_level > 1000000)
     throw DataError("curriculum level " + std::to_string(s.randomize_level) + " outside 0 to 1000000");
   if (!share_or_unset(s.champion.survival)) throw DataError("champion survival outside [0, 1]");
+  if (!(s.simulated_s_total >= 0.0) || !std::isfinite(s.simulated_s_total))
+    throw DataError("simulated seconds " + format_shortest(s.simulated_s_total) + " are not a finite count >= 0");
   if (s.attempt_start < 1 || s.attempt_start > s.generation + 1)
     throw DataError("attempt start " + std::to_string(s.attempt_start) + " outside 1 to generation + 1 (" +
                     std::to_string(s.generation + 1) + ")");

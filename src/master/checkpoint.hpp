@@ -26,8 +26,9 @@ namespace gaitevo {
 // their defaults). Format 3: trial results carry the course fields (25 doubles, result.hpp);
 // the layout is that of format 2, whose shorter results read with the course fields at zero.
 // Format 4 appends GaState::attempt_start (ga.restart_after), then each generation's; older
-// formats read them as 1.
-inline constexpr std::uint32_t kCheckpointFormat = 4;
+// formats read them as 1. Format 5 appends GaState::simulated_s_total (ga.max_simulated_s);
+// older formats read it as 0, so such a run's budget counts from its resume.
+inline constexpr std::uint32_t kCheckpointFormat = 5;
 inline constexpr std::uint32_t kOldestCheckpointFormat = 1;
 inline constexpr std::size_t kCheckpointHeaderSize = 32;
 

@@ -1,5 +1,6 @@
 #include "evolve.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cmath>
@@ -49,16 +50,16 @@ std::string signal_name(int s) {
 }
 
 // Refuses a resume whose configuration differs from the run's, except a larger
-// generation limit.
+// generation limit or another budget.
 void check_same_run(const Config& run_cfg, const Config& want, const std::string& dir,
                     const std::string& origin) {
   std::vector<std::string> diffs;
   for (const std::string& k : differing_keys(want, run_cfg, false)) {
-    if (k != "ga.generations") diffs.push_back(k);
+    if (k != "ga.generations" && k != "ga.max_simulated_s") diffs.push_back(k);
   }
   if (!diffs.empty()) {
     std::string msg = "cannot resume " + dir + " with a different configuration (" + origin +
-                      "); only a larger ga.generations may change. Differences:";
+                      "); only a larger ga.generations or another ga.max_simulated_s may change. Differences:";
     for (const std::string& k : diffs) {
       msg += "\n  " + k + ": the run has " + config_value_text(run_cfg, k) + ", the request has " +
              config_value_text(want, k);
@@ -113,11 +114,14 @@ EvolveRun::EvolveRun(const EvolveRequest& req) : dir_(req.out_dir) {
       Config want = run_cfg;
       if (req.config_given) {
         want = req.config;
-        // Only --generations may extend a run; a config file's own limit does not.
+        // Only --generations and --max-simulated-s may extend a run; a config file's own
+        // limits do not.
         if (!req.generations) want.ga.generations = run_cfg.ga.generations;
+        if (!req.max_simulated_s) want.ga.max_simulated_s = run_cfg.ga.max_simulated_s;
         check_same_run(run_cfg, want, dir_, "--config/--set/--population/--seed");
-      } else if (req.generations) {
-        want.ga.generations = *req.generations;
+      } else {
+        if (req.generations) want.ga.generations = *req.generations;
+        if (req.max_simulated_s) want.ga.max_simulated_s = *req.max_simulated_s;
       }
       const int done = ck.state.generation;
       const int limit = run_cfg.ga.generations;
@@ -130,7 +134,17 @@ EvolveRun::EvolveRun(const EvolveRequest& req) : dir_(req.out_dir) {
         throw ConfigError("cannot resume " + dir_ + " with a smaller generation limit (" +
                           std::to_string(want.ga.generations) + ") than the run's (" +
                           std::to_string(limit) + "); only a larger one may be given");
+      } else if (budget_spent(want.ga, ck.state.simulated_s_total)) {
+        nothing_to_do_ = true;
+        std::cerr << "gaitevo: " << dir_ << " has spent its budget (" << format_shortest(ck.state.simulated_s_total)
+                  << " simulated s of ga.max_simulated_s = " << format_shortest(want.ga.max_simulated_s)
+                  << " after " << done << " generations); no generation to run (with run.battery: the champion's"
+                  << " battery, if not yet cached). Pass a larger --max-simulated-s to extend it.\n";
       }
+      if (!nothing_to_do_ && want.ga.max_simulated_s > 0 && ck.state.simulated_s_total == 0.0)
+        std::cerr << "gaitevo: warning: " << loaded->path << " does not count simulated seconds (checkpoint format"
+                  << " before 5): the budget ga.max_simulated_s = " << format_shortest(want.ga.max_simulated_s)
+                  << " counts from this resume\n";
       validate(want);
       cfg_ = want;
       start_ = std::move(ck.state);
@@ -148,6 +162,7 @@ EvolveRun::EvolveRun(const EvolveRequest& req) : dir_(req.out_dir) {
         } else {
           cfg_ = run_cfg;
           if (req.generations) cfg_.ga.generations = *req.generations;
+          if (req.max_simulated_s) cfg_.ga.max_simulated_s = *req.max_simulated_s;
           validate(cfg_);
         }
       }
@@ -333,6 +348,7 @@ int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
   start_.reset();
   const int limit = cfg_.ga.generations;
   const int first = ga.generation();
+  const double first_simulated_s = ga.state().simulated_s_total;
   const auto session_start = Clock::now();
   bool reported_last = false;
   auto interrupted = [&] {
@@ -346,7 +362,8 @@ int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
     std::cerr << "; continue with: gaitevo evolve --out " << dir_ << " --resume\n";
     return kExitInterrupted;
   };
-  while (ga.generation() < limit) {
+  const auto budget_spent_now = [&] { return budget_spent(cfg_.ga, ga.state().simulated_s_total); };
+  while (ga.generation() < limit && !budget_spent_now()) {
     if (stop && stop()) return interrupted();
     const auto t0 = Clock::now();
     try {
@@ -361,15 +378,21 @@ int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
     // Progress: generation, fitness, speed, throughput, time left.
     const double elapsed = seconds_since(session_start);
     const int done_here = ga.generation() - first;
-    const double eta = elapsed / done_here * (limit - ga.generation());
+    double eta = elapsed / done_here * (limit - ga.generation());
+    char budget[64] = "";
+    if (cfg_.ga.max_simulated_s > 0) {
+      const double spent = st.simulated_s_total, here = spent - first_simulated_s;
+      if (here > 0) eta = std::min(eta, std::max(0.0, elapsed / here * (cfg_.ga.max_simulated_s - spent)));
+      std::snprintf(budget, sizeof budget, "  %.0f/%.0f simulated s", spent, cfg_.ga.max_simulated_s);
+    }
     char level[64] = "";
     if (s.randomize_level >= 0)
       std::snprintf(level, sizeof level, "  level %d/%d (elite survived %.0f%%)", s.randomize_level,
                     cfg_.randomize.ramp_generations, 100.0 * s.elite_survival);
     char line[320];
     std::snprintf(line, sizeof line,
-                  "gaitevo: generation %d/%d  best %.4f  mean %.4f  best speed %.3f m/s%s  %.1f evals/s  eta %s\n",
-                  s.generation, limit, s.best_fitness, s.mean_fitness, s.best_speed_mps, level,
+                  "gaitevo: generation %d/%d  best %.4f  mean %.4f  best speed %.3f m/s%s%s  %.1f evals/s  eta %s\n",
+                  s.generation, limit, s.best_fitness, s.mean_fitness, s.best_speed_mps, level, budget,
                   wall > 0 ? s.evaluations / wall : 0.0, hms(eta).c_str());
     std::cerr << line << std::flush;
     if (st.attempt_start == s.generation + 1 && s.generation < limit)
@@ -383,7 +406,11 @@ int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
     }
   }
   const Champion& c = ga.state().champion;
-  std::cerr << "gaitevo: evolve finished: " << limit << " generations; champion fitness "
+  std::cerr << "gaitevo: evolve finished: " << ga.generation() << " generations";
+  if (ga.generation() < limit)
+    std::cerr << " (of " << limit << "; the budget ga.max_simulated_s = " << format_shortest(cfg_.ga.max_simulated_s)
+              << " is spent: " << format_shortest(ga.state().simulated_s_total) << " simulated s)";
+  std::cerr << "; champion fitness "
             << format_shortest(c.result.fitness) << " (generation " << c.generation << ") in "
             << (fs::path(dir_) / "champion.genome").string() << "\n";
   if (battery_due()) return champion_battery(evaluator);  // refreshes the report

@@ -18,13 +18,14 @@ struct EvolveRequest {
   Config config;                    // defaults, --config, --set, then the flags below; validated
   bool config_given = false;        // any of --config, --set, --population, --seed was given
   std::optional<int> generations;   // --generations N (already applied to `config`)
+  std::optional<double> max_simulated_s;  // --max-simulated-s S (already applied to `config`)
   std::string init_genome;          // --init-genome FILE: the first generation descends from it
 };
 
 class EvolveRun {
  public:
   // Looks at DIR and decides: a fresh run, a resumed one, or nothing to do (a finished run
-  // resumed without a larger --generations). Takes DIR's lock. Refusals throw ConfigError
+  // resumed without a larger --generations or --max-simulated-s). Takes DIR's lock. Refusals throw ConfigError
   // (exit 2) or DataError (exit 3) before anything in DIR is written.
   explicit EvolveRun(const EvolveRequest& request);
   ~EvolveRun();
@@ -42,8 +43,9 @@ class EvolveRun {
   int champion_battery(Evaluator& evaluator);
   int start_generation() const { return start_ ? start_->generation : 0; }
 
-  // Writes run.toml, then runs generations up to ga.generations, writing every output after
-  // each. Returns kExitOk when the limit is reached, kExitInterrupted when `stop` asked
+  // Writes run.toml, then runs generations up to ga.generations, or until the trials' simulated
+  // time reaches ga.max_simulated_s, writing every output after each. Returns kExitOk when
+  // the limit or the budget is reached, kExitInterrupted when `stop` asked
   // (the newest checkpoint then holds the last complete generation).
   int run(Evaluator& evaluator, const StopPredicate& stop);
 

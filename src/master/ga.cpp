@@ -26,6 +26,13 @@ double standard_normal(Engine& e) { return boost::random::normal_distribution<do
 
 double rank_key(double f) { return std::isfinite(f) ? f : -std::numeric_limits<double>::infinity(); }
 
+// Simulated seconds of these trials, summed in task order (the same bits on any rank count).
+double simulated_seconds(std::span<const TrialResult> trials) {
+  double s = 0.0;
+  for (const TrialResult& t : trials) s += t.time_s;
+  return s;
+}
+
 }  // namespace
 
 std::string engine_state(const Engine& e) {
@@ -134,6 +141,10 @@ int tournament_pick(std::span<const double> fitness, int size, Engine& engine) {
     if (fi > fb || (fi == fb && i < best)) best = i;
   }
   return best;
+}
+
+bool budget_spent(const GaConfig& ga, double simulated_s) {
+  return ga.max_simulated_s > 0.0 && simulated_s >= ga.max_simulated_s;
 }
 
 int elite_count(const GaConfig& ga) {
@@ -338,6 +349,7 @@ GeneticAlgorithm::Evaluated GeneticAlgorithm::evaluated(Bred bred, std::span<con
   e.level = bred.level;
   e.engine = std::move(bred.engine);
   e.evaluations = static_cast<int>(bred.tasks.size());
+  e.simulated_s = simulated_seconds(task_results);
   if (bred.level >= 0) {
     Judged trained = aggregate(task_results, bred.pop.size(), rz_.trials, rz_.advance_speed);
     e.results = std::move(trained.results);
@@ -430,6 +442,7 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
   s.generation = cur.gen;
   s.attempt_start = state_.attempt_start;
   int evaluations = cur.evaluations;
+  double simulated_s = cur.simulated_s;
   int next = state_.randomize_level;
   std::vector<double> fitness(results.size());
   for (std::size_t i = 0; i < fitness.size(); ++i) fitness[i] = results[i].fitness;
@@ -466,7 +479,11 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
     const std::size_t n_validation = tasks.size();
     std::vector<Genes> genomes = cur.pop;
     std::optional<Bred> bred;
-    if (ga_.overlap_validation && cur.gen < ga_.generations) {
+    // The next generation is not bred ahead when this one may spend the budget (ga.max_simulated_s):
+    // its validation trials counted at their full horizon, the hold (fitness.hold_s) aside.
+    const double validation_bound = double(n_validation) * std::max({rz_.duration_max, rz_.duration_min, rz_.plain_validation_s});
+    if (ga_.overlap_validation && cur.gen < ga_.generations &&
+        !budget_spent(ga_, state_.simulated_s_total + simulated_s + validation_bound)) {
       bred = breed_next(cur.gen, cur.pop, results, cur.engine, next, attempt);
       const int offset = static_cast<int>(genomes.size());
       genomes.insert(genomes.end(), bred->pop.begin(), bred->pop.end());
@@ -480,6 +497,7 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
     judged = aggregate(std::span(all).first(n_validation), candidates.size(), rz_.validation_trials);
     if (bred) following = evaluated(std::move(*bred), std::span(all).subspan(n_validation));
     evaluations += static_cast<int>(n_validation);
+    simulated_s += simulated_seconds(std::span(all).first(n_validation));
     best_judged = judged.results.front();
   }
   // Walking (randomize.champion_must_walk) and survival (champion_survival), in
@@ -506,6 +524,7 @@ const GenerationStats& GeneticAlgorithm::step(Evaluator& evaluator) {
   state_.engine = std::move(cur.engine);
   state_.champion = std::move(champion);
   state_.evaluations_total = s.evaluations_total;
+  state_.simulated_s_total += simulated_s;
   state_.randomize_level = next;
   state_.attempt_start = attempt;
   state_.best_judged = std::move(best_judged);

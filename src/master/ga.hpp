@@ -52,6 +52,9 @@ int tournament_pick(std::span<const double> fitness, int size, Engine& engine);
 // Number of elites: floor(elitism * population), at most population.
 int elite_count(const GaConfig& ga);
 
+// Whether a run that has simulated this many seconds has spent ga.max_simulated_s (never when 0).
+bool budget_spent(const GaConfig& ga, double simulated_s);
+
 // 4 - Single-point crossover: child = a[0, cut) + b[cut, n). cut in [1, n-1].
 Genes crossover(const Genes& a, const Genes& b, int cut);
 // A crossover point uniform in [1, n-1] (n >= 2).
@@ -124,6 +127,8 @@ struct GaState {
   std::vector<GenerationStats> history;  // one entry per generation, 1..generation
   Champion champion;
   long long evaluations_total = 0;
+  double simulated_s_total = 0.0;     // s: simulated time of every trial run so far, summed in
+                                      // task order (ga.max_simulated_s; checkpoint format 5)
   int randomize_level = 1;            // randomize.schedule = "adaptive": the level of the next
                                       // randomised generation
   int attempt_start = 1;              // ga.restart_after: the generation the current attempt began
@@ -182,6 +187,7 @@ class GeneticAlgorithm {
     std::vector<double> survival;   // randomised: per genome
     int level = -1;
     int evaluations = 0;
+    double simulated_s = 0.0;       // of its trials, in task order
     std::string engine;
   };
   // Generation gen + 1 from generation gen's population and results (gen 0: the initial one),

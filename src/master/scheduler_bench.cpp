@@ -63,6 +63,7 @@ nlohmann::ordered_json bench_master(const Config& base, int generations, Evaluat
   Config cfg = base;
   cfg.trial.stop_on_fall = false;
   cfg.ga.generations = generations;  // the last step evaluates no generation beyond (overlap_validation)
+  cfg.ga.max_simulated_s = 0.0;      // a budget would cut the lookahead being measured
   const ControllerLayout layout = controller_layout(make_robot_spec(cfg));
   GeneticAlgorithm ga(cfg.ga, layout.gene_count, cfg.randomize);
   // Checkpoints go to a scratch folder that is removed afterwards.

@@ -68,6 +68,7 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
   EXPECT_EQ(a.state.population, b.state.population);
   EXPECT_EQ(a.state.engine, b.state.engine);
   EXPECT_EQ(a.state.evaluations_total, b.state.evaluations_total);
+  EXPECT_EQ(a.state.simulated_s_total, b.state.simulated_s_total);
   ASSERT_EQ(a.state.results.size(), b.state.results.size());
   for (std::size_t i = 0; i < a.state.results.size(); ++i) {
     EXPECT_EQ(pack(a.state.results[i]), pack(b.state.results[i]));
@@ -103,9 +104,11 @@ TEST(Checkpoint, RoundTripsBitForBit) {
 
 // Format 2 keeps the adaptive curriculum's level, each generation's level and elite survival,
 // and the champion's validation survival; format 4 the attempt's first generation
-// (ga.restart_after); values outside their ranges are refused.
+// (ga.restart_after); format 5 the simulated seconds so far (ga.max_simulated_s); values
+// outside their ranges are refused.
 TEST(Checkpoint, CurriculumAndSurvivalRoundTrip) {
   Checkpoint c = sample();
+  c.state.simulated_s_total = 703337.25;
   c.state.randomize_level = 7;
   c.state.attempt_start = c.state.generation;
   c.state.champion.survival = 0.625;
@@ -117,6 +120,8 @@ TEST(Checkpoint, CurriculumAndSurvivalRoundTrip) {
   for (auto bad : {+[](Checkpoint& k) { k.state.champion.survival = 1.5; },
                    +[](Checkpoint& k) { k.state.randomize_level = -2; },
                    +[](Checkpoint& k) { k.state.attempt_start = 0; },
+                   +[](Checkpoint& k) { k.state.simulated_s_total = -1.0; },
+                   +[](Checkpoint& k) { k.state.simulated_s_total = std::nan(""); },
                    +[](Checkpoint& k) { k.state.attempt_start = k.state.generation + 2; },
                    +[](Checkpoint& k) { k.state.history[0].elite_survival = std::nan(""); }}) {
     Checkpoint e = c;
@@ -313,6 +318,7 @@ TEST(Checkpoint, AFormat2FileOfCommitA23ea44ReadsWithTheLaterFieldsAtTheirDefaul
   ASSERT_EQ(c.state.results.size(), 10u);
   EXPECT_EQ(c.state.randomize_level, 2) << "the level of generation 3 (expected/curriculum.csv)";
   EXPECT_EQ(c.state.attempt_start, 1) << "no restart before format 4";
+  EXPECT_EQ(c.state.simulated_s_total, 0.0) << "no simulated seconds before format 5";
   const Checkpoint again = decode_checkpoint(encode_checkpoint(c), "re-encoded");
   EXPECT_EQ(encode_checkpoint(again), encode_checkpoint(c));
 }

@@ -3,6 +3,7 @@
 #include "evolve.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -10,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "checkpoint.hpp"
 #include "elman.hpp"
 #include "errors.hpp"
 #include "failpoint.hpp"
@@ -103,6 +105,96 @@ TEST(Evolve, ExtendingAFinishedRunEqualsALongerRun) {
   // --generations does (issue 3).
   EvolveRequest config_only = request(d.path / "ext", 9, true);
   EXPECT_TRUE(EvolveRun(config_only).nothing_to_do());
+}
+
+// Fake's scores, with trials whose simulated length depends on the genome (1-11 s).
+class TimedFake : public Fake {
+ protected:
+  TrialResult score(const Genes& g) const override {
+    TrialResult r = Fake::score(g);
+    r.time_s = 1.0 + 10.0 * g[2];
+    return r;
+  }
+};
+
+double simulated_after(const fs::path& run, int generation) {
+  const fs::path ck = run / "checkpoints" / checkpoint_file_name(generation);
+  return decode_checkpoint(read_file(ck.string()), ck.string()).state.simulated_s_total;
+}
+
+// The same statistics, champion and last best genome (the genome files embed each run's own
+// [ga] limits, so their genes, fitness and generation are compared).
+void expect_same_run(const fs::path& a, const fs::path& b, int last) {
+  EXPECT_TRUE(read_file((a / "stats.csv").string()) == read_file((b / "stats.csv").string())) << a << " vs " << b;
+  char best[32];
+  std::snprintf(best, sizeof best, "best/gen-%04d.genome", last);
+  for (const std::string& f : {std::string("champion.genome"), std::string(best)}) {
+    const GenomeFile x = read_genome_file((a / f).string()), y = read_genome_file((b / f).string());
+    EXPECT_EQ(x.genes, y.genes) << f;
+    EXPECT_EQ(x.fitness, y.fitness) << f;
+    EXPECT_EQ(x.generation, y.generation) << f;
+  }
+}
+
+// ga.max_simulated_s ends a run after the generation whose trials reach the budget: the run is
+// the shorter run it would be with that generation limit, a resume with another budget goes
+// on to the longer run's files, and a spent budget leaves nothing to do. Plain, and
+// randomised (validation trials, the next generation evaluated ahead: ga.overlap_validation).
+void expect_budget_ends_the_run(bool randomised) {
+  TempDir d;
+  TimedFake ev;
+  const auto req = [&](const char* name, int generations, bool resume = false) {
+    EvolveRequest r = request(d.path / name, generations, resume);
+    if (randomised) {
+      r.config.randomize.trials = 2;
+      r.config.randomize.validation_trials = 3;
+      r.config.randomize.validate_top = 2;
+    }
+    return r;
+  };
+  EvolveRequest whole = req("long", 8);
+  whole.config.run.checkpoint_keep = 100;
+  EvolveRun(whole).run(ev, {});
+  EvolveRun(req("short", 4)).run(ev, {});
+  const double before = simulated_after(d.path / "long", 3), after = simulated_after(d.path / "long", 4);
+  ASSERT_LT(before, after);
+  EXPECT_GT(before, 0.0);
+
+  EvolveRequest budget = req("budget", 8);
+  budget.config.ga.max_simulated_s = (before + after) / 2;
+  {
+    EvolveRun run(budget);
+    EXPECT_EQ(run.run(ev, {}), kExitOk);
+  }
+  EXPECT_EQ(simulated_after(d.path / "budget", 4), after);
+  expect_same_run(d.path / "budget", d.path / "short", 4);
+  EXPECT_FALSE(fs::exists(d.path / "budget/best/gen-0005.genome"));
+
+  EvolveRequest own = req("budget", 8, true);
+  own.config_given = false;  // the run's own configuration, its budget spent
+  own.config = Config{};
+  EXPECT_TRUE(EvolveRun(own).nothing_to_do());
+  EvolveRequest config_only = req("budget", 8, true);  // a file's own budget (none) does not extend it
+  config_only.config.ga.max_simulated_s = 0;
+  EXPECT_TRUE(EvolveRun(config_only).nothing_to_do());
+  EvolveRequest generations_only = own;  // nor do more generations
+  generations_only.generations = 9;
+  EXPECT_TRUE(EvolveRun(generations_only).nothing_to_do());
+
+  EvolveRequest more = own;
+  more.max_simulated_s = 0.0;  // --max-simulated-s 0: no budget
+  {
+    EvolveRun rest(more);
+    EXPECT_FALSE(rest.nothing_to_do());
+    EXPECT_EQ(rest.run(ev, {}), kExitOk);
+  }
+  expect_same_run(d.path / "budget", d.path / "long", 8);
+  EXPECT_EQ(simulated_after(d.path / "budget", 8), simulated_after(d.path / "long", 8));
+}
+
+TEST(Evolve, ABudgetOfSimulatedSecondsEndsTheRunWhereItsGenerationsWouldHave) {
+  expect_budget_ends_the_run(false);
+  expect_budget_ends_the_run(true);
 }
 
 TEST(Evolve, Refusals) {
