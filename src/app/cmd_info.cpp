@@ -19,6 +19,7 @@ void register_info(CLI::App& app, int& exit_code) {
     const RobotSpec spec = make_robot_spec(cfg);
     const ElmanTopology t = topology_for(spec);
     const ControllerLayout layout = controller_layout(spec);
+    const int reflex_genes = layout.gene_count - t.gene_count();  // after the network's
     nlohmann::ordered_json j;
     j["topology"] = layout.topology;
     j["inputs"] = spec.input_names;
@@ -27,7 +28,7 @@ void register_info(CLI::App& app, int& exit_code) {
     for (auto& a : spec.axes) outs.push_back(a.name);
     j["outputs"] = outs;
     j["gene_count"] = layout.gene_count;
-    j["reflex_genes"] = layout.gene_count - t.gene_count();
+    j["reflex_genes"] = reflex_genes;
     j["bodies"] = spec.bodies.size();
     j["joints"] = spec.joints.size();
     j["mass_kg"] = total_mass(spec);
@@ -37,7 +38,7 @@ void register_info(CLI::App& app, int& exit_code) {
     } else {
       std::cout << "topology:    " << layout.topology << " (Elman: " << t.inputs << " inputs, " << t.hidden
                 << " hidden + " << t.hidden << " context, " << t.outputs << " outputs"
-                << (layout.gene_count > t.gene_count() ? "; " + std::to_string(layout.gene_count - t.gene_count()) + " reflex gain genes" : "")
+                << (reflex_genes > 0 ? "; " + std::to_string(reflex_genes) + " reflex gain genes" : "")
                 << ")\n"
                 << "gene count:  " << layout.gene_count << "\n"
                 << "robot:       " << spec.bodies.size() << " bodies, " << spec.joints.size() << " joints, "

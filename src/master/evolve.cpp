@@ -362,8 +362,7 @@ int EvolveRun::run(Evaluator& evaluator, const StopPredicate& stop) {
     std::cerr << "; continue with: gaitevo evolve --out " << dir_ << " --resume\n";
     return kExitInterrupted;
   };
-  const auto budget_spent_now = [&] { return budget_spent(cfg_.ga, ga.state().simulated_s_total); };
-  while (ga.generation() < limit && !budget_spent_now()) {
+  while (ga.generation() < limit && !budget_spent(cfg_.ga, ga.state().simulated_s_total)) {
     if (stop && stop()) return interrupted();
     const auto t0 = Clock::now();
     try {

@@ -3,7 +3,6 @@
 #include "evolve.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -126,9 +125,7 @@ double simulated_after(const fs::path& run, int generation) {
 // [ga] limits, so their genes, fitness and generation are compared).
 void expect_same_run(const fs::path& a, const fs::path& b, int last) {
   EXPECT_TRUE(read_file((a / "stats.csv").string()) == read_file((b / "stats.csv").string())) << a << " vs " << b;
-  char best[32];
-  std::snprintf(best, sizeof best, "best/gen-%04d.genome", last);
-  for (const std::string& f : {std::string("champion.genome"), std::string(best)}) {
+  for (const fs::path& f : {fs::path("champion.genome"), fs::path("best") / best_file_name(last)}) {
     const GenomeFile x = read_genome_file((a / f).string()), y = read_genome_file((b / f).string());
     EXPECT_EQ(x.genes, y.genes) << f;
     EXPECT_EQ(x.fitness, y.fitness) << f;
